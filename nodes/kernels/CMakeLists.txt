@@ -1,0 +1,13 @@
+# Geometry kernels: plain functions on plain data. No graph types, no file I/O.
+add_library(grotto_kernels STATIC
+  frames.cpp
+  gltf.cpp
+  noise.cpp
+  spline.cpp
+  sweep.cpp
+  weld.cpp
+)
+target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto_kernels
+  PUBLIC glm::glm
+  PRIVATE grotto_warnings TinyGLTF::TinyGLTF TBB::tbb)

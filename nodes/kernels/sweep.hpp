@@ -1,0 +1,38 @@
+// Sweep of an annular circular profile along oriented samples (paper §3.2).
+#pragma once
+
+#include <cstddef>
+
+#include "nodes/kernels/result.hpp"
+#include "nodes/kernels/types.hpp"
+
+namespace grotto::kernels {
+
+struct SweepParams {
+  int resolution = 32;         // profile vertices around the circle, >= 3 (paper Table 2: 32)
+  double outer_radius = 300;   // cm, > inner_radius (paper: 300)
+  double inner_radius = 250;   // cm, > 0; the walkable passage wall (paper: 250)
+  double texture_size = 200;   // cm covered by one texture repeat, > 0
+  std::size_t max_vertex_count = 1u << 25;  // refuse (kTooLarge) if either mesh would exceed it
+};
+
+struct SweepResult {
+  // Thick-walled tube: the solid between the two radii. Outer wall normals face away from the
+  // axis, inner wall normals face the passage (towards the axis), annular end caps face out of
+  // the ends. Closed and consistently oriented after welding identical positions.
+  Mesh tube;
+  // The passage volume: a closed tube at inner_radius with disc end caps, normals outward. Its
+  // wall positions are bit-identical to the tube's inner wall (input for the Boolean node).
+  Mesh tunnel;
+};
+
+// Each sample's profile is positioned, rotated by the sample frame and scaled by the sample
+// scale. UVs are cylindrical: u = arc length / texture_size, v runs around the profile from 0 to
+// a whole number of repeats (closest to circumference / texture_size, at least 1) so the
+// duplicated seam vertices meet. Caps get planar UVs in the end frame.
+// Errors: kInvalidInput ("resolution", "inner_radius", "outer_radius", "texture_size", or
+// "samples" for a curve with < 2 samples or mismatched arrays); kTooLarge ("resolution").
+// Cost: linear in samples x resolution; parallel above a few thousand samples.
+KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams& params);
+
+}  // namespace grotto::kernels

@@ -1,0 +1,47 @@
+include(GoogleTest)
+
+add_library(grotto_test_common STATIC
+  common/mesh_checks.cpp
+)
+target_include_directories(grotto_test_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto_test_common PUBLIC grotto_kernels GTest::gtest PRIVATE grotto_warnings)
+
+function(grotto_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE grotto_test_common GTest::gtest_main grotto_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "GROTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+grotto_test(grotto_kernel_tests
+  kernels/frames_test.cpp
+  kernels/gltf_test.cpp
+  kernels/noise_test.cpp
+  kernels/spline_test.cpp
+  kernels/sweep_test.cpp
+)
+
+grotto_test(grotto_graph_tests
+  graph/cache_test.cpp
+  graph/graph_test.cpp
+  graph/param_test.cpp
+  graph/serialize_test.cpp
+)
+target_link_libraries(grotto_graph_tests PRIVATE grotto_graph)
+
+grotto_test(grotto_node_tests
+  nodes/export_gltf_test.cpp
+  nodes/noise_test.cpp
+  nodes/registry_test.cpp
+  nodes/spline_test.cpp
+  nodes/sweep_test.cpp
+)
+target_link_libraries(grotto_node_tests PRIVATE grotto_nodes)
+
+grotto_test(grotto_io_tests
+  io/cli_test.cpp
+  io/loader_corpus_test.cpp
+)
+target_link_libraries(grotto_io_tests PRIVATE grotto_nodes TinyGLTF::TinyGLTF)
+target_compile_definitions(grotto_io_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
+add_dependencies(grotto_io_tests grotto)
