@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include <glm/vec3.hpp>
 
@@ -44,6 +45,9 @@ glm::dvec3 displacement_at(const PerlinNoise& noise, const NoiseParams& params,
 // UVs and indices are unchanged. Precondition: mesh.normals has one entry per vertex.
 // Errors: kInvalidInput ("amplitude", "scale", "octaves", or "mesh" without normals).
 KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params);
+
+// The parameter checks displace_mesh runs (amplitude, scale, octaves): first problem or nullopt.
+std::optional<KernelError> check_noise_params(const NoiseParams& params);
 
 // Area-weighted vertex normals. Vertices with bit-identical positions share the sum of their
 // faces when their current normals agree (dot > 0.5), so UV seams stay smooth and hard creases

@@ -67,4 +67,8 @@ struct SplineParams {
 // "points[i].radius_scale" or "subdivisions"; kTooLarge naming "subdivisions".
 KernelResult<Curve> sample_spline(const SplineParams& params);
 
+// The validation sample_spline runs first, without sampling: the first problem, or nullopt.
+// Lets a node check its params when a graph is loaded, before anything is evaluated.
+std::optional<KernelError> check_spline_params(const SplineParams& params);
+
 }  // namespace grotto::kernels

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 
 #include "nodes/kernels/result.hpp"
 #include "nodes/kernels/types.hpp"
@@ -34,5 +35,9 @@ struct SweepResult {
 // "samples" for a curve with < 2 samples or mismatched arrays); kTooLarge ("resolution").
 // Cost: linear in samples x resolution; parallel above a few thousand samples.
 KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams& params);
+
+// The parameter checks sweep_annulus runs that do not depend on the samples (resolution, radii,
+// texture size): the first problem, or nullopt.
+std::optional<KernelError> check_sweep_params(const SweepParams& params);
 
 }  // namespace grotto::kernels

@@ -1,0 +1,16 @@
+# The DAG core. Knows no geometry: it moves opaque typed values (STYLE.md section 1).
+add_library(grotto_graph STATIC
+  cache.cpp
+  error.cpp
+  evaluator.cpp
+  graph.cpp
+  hash.cpp
+  node_decl.cpp
+  param.cpp
+  registry.cpp
+  serialize.cpp
+)
+target_include_directories(grotto_graph PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto_graph
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE grotto_warnings TBB::tbb)

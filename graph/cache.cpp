@@ -1,0 +1,52 @@
+#include "graph/cache.hpp"
+
+namespace grotto::graph {
+
+std::shared_ptr<const CachedOutputs> Cache::find(const Hash128& key) {
+  std::lock_guard lock(mutex_);
+  auto it = entries_.find(key);
+  if (it == entries_.end()) {
+    ++misses_;
+    return nullptr;
+  }
+  ++hits_;
+  lru_.splice(lru_.begin(), lru_, it->second.lru);
+  return it->second.outputs;
+}
+
+void Cache::insert(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs) {
+  std::lock_guard lock(mutex_);
+  if (auto it = entries_.find(key); it != entries_.end()) {
+    bytes_ -= it->second.outputs->byte_size;
+    lru_.erase(it->second.lru);
+    entries_.erase(it);
+  }
+  bytes_ += outputs->byte_size;
+  lru_.push_front(key);
+  entries_.emplace(key, Entry{std::move(outputs), lru_.begin()});
+  evict_locked();
+}
+
+void Cache::evict_locked() {
+  // The newest entry always stays, even if it alone exceeds the budget.
+  while (bytes_ > max_bytes_ && entries_.size() > 1) {
+    auto it = entries_.find(lru_.back());
+    bytes_ -= it->second.outputs->byte_size;
+    entries_.erase(it);
+    lru_.pop_back();
+  }
+}
+
+void Cache::clear() {
+  std::lock_guard lock(mutex_);
+  entries_.clear();
+  lru_.clear();
+  bytes_ = 0;
+}
+
+CacheStats Cache::stats() const {
+  std::lock_guard lock(mutex_);
+  return CacheStats{hits_, misses_, entries_.size(), bytes_};
+}
+
+}  // namespace grotto::graph

@@ -1,0 +1,222 @@
+#include "graph/evaluator.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+namespace grotto::graph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Hash128 node_key(const Graph& graph, const Node& node, const std::map<std::string, Hash128>& keys) {
+  const NodeDecl& decl = graph.decl(node);
+  Hasher h;
+  h.add(decl.type_id).add(static_cast<std::uint64_t>(decl.version));
+  for (const auto& p : decl.params) h.add(p.name).add(param_to_json(p, node.params.at(p.name)).dump());
+  for (const auto& in : decl.inputs) {
+    h.add(in.name);
+    for (const auto& l : graph.links_into(node.id, in.name)) h.add(keys.at(l.from.node)).add(l.from.port);
+  }
+  return h.digest();
+}
+
+std::vector<PortSummary> summarize(const NodeDecl& decl, const CachedOutputs& outputs) {
+  std::vector<PortSummary> out;
+  for (std::size_t i = 0; i < decl.outputs.size(); ++i) {
+    const Value& v = outputs.outputs[i];
+    PortSummary s{decl.outputs[i].name, decl.outputs[i].type, {}};
+    if (v && v.type && v.type->summarize) s.counts = v.type->summarize(v.data.get());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* node_status_name(NodeStatus status) {
+  switch (status) {
+    case NodeStatus::kComputed: return "computed";
+    case NodeStatus::kCached: return "cached";
+    case NodeStatus::kFailed: return "failed";
+    case NodeStatus::kUpstreamFailed: return "upstream_failed";
+    case NodeStatus::kCancelled: return "cancelled";
+  }
+  return "?";
+}
+
+bool EvalResult::ok() const {
+  for (const auto& n : nodes)
+    if (n.status != NodeStatus::kComputed && n.status != NodeStatus::kCached) return false;
+  return true;
+}
+
+bool EvalResult::has_bad_input() const {
+  for (const auto& n : nodes)
+    if (n.status == NodeStatus::kFailed && n.error.is_bad_input) return true;
+  return false;
+}
+
+const NodeReport* EvalResult::report(const std::string& id) const {
+  for (const auto& n : nodes)
+    if (n.id == id) return &n;
+  return nullptr;
+}
+
+Value EvalResult::output(const std::string& node, const std::string& port, const Graph& graph) const {
+  auto it = outputs.find(node);
+  const Node* n = graph.find_node(node);
+  if (it == outputs.end() || !n) return {};
+  const int index = graph.decl(*n).output_index(port);
+  return index < 0 ? Value{} : it->second->outputs[static_cast<std::size_t>(index)];
+}
+
+std::map<std::string, Hash128> cache_keys(const Graph& graph) {
+  std::map<std::string, Hash128> keys;
+  for (const auto& id : graph.topological_order()) keys[id] = node_key(graph, *graph.find_node(id), keys);
+  return keys;
+}
+
+EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options) {
+  const auto start = Clock::now();
+  const std::vector<std::string> order =
+      options.targets.empty() ? graph.topological_order() : graph.upstream_closure(options.targets);
+  const std::map<std::string, Hash128> keys = cache_keys(graph);
+
+  // Level = longest path from a source; nodes of one level depend only on earlier levels.
+  std::map<std::string, std::size_t> index_of, level_of;
+  for (std::size_t i = 0; i < order.size(); ++i) index_of[order[i]] = i;
+  std::vector<std::vector<std::size_t>> levels;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    std::size_t level = 0;
+    for (const auto& l : graph.links())
+      if (l.to.node == order[i] && level_of.count(l.from.node))
+        level = std::max(level, level_of[l.from.node] + 1);
+    level_of[order[i]] = level;
+    if (levels.size() <= level) levels.resize(level + 1);
+    levels[level].push_back(i);
+  }
+
+  EvalResult result;
+  result.nodes.resize(order.size());
+  std::vector<std::shared_ptr<const CachedOutputs>> produced(order.size());
+  std::mutex callback_mutex;
+
+  auto run_node = [&](std::size_t i) {
+    const Node& node = *graph.find_node(order[i]);
+    const NodeDecl& decl = graph.decl(node);
+    NodeReport& report = result.nodes[i];
+    report.id = node.id;
+    report.type = node.type;
+    report.key = keys.at(node.id);
+    auto finish = [&] {
+      if (options.on_node_done) {
+        std::lock_guard lock(callback_mutex);
+        options.on_node_done(report);
+      }
+    };
+
+    // Gather inputs; any failed or missing upstream stops this node.
+    std::vector<std::vector<Value>> inputs(decl.inputs.size());
+    for (std::size_t p = 0; p < decl.inputs.size(); ++p) {
+      for (const auto& l : graph.links_into(node.id, decl.inputs[p].name)) {
+        const std::size_t src = index_of.at(l.from.node);
+        if (!produced[src]) {
+          report.status = result.nodes[src].status == NodeStatus::kCancelled
+                              ? NodeStatus::kCancelled
+                              : NodeStatus::kUpstreamFailed;
+          report.error = port_error(node.id, decl.inputs[p].name,
+                                    "not evaluated because \"" + l.from.node + "\" failed");
+          report.error.is_bad_input = result.nodes[src].error.is_bad_input;
+          return finish();
+        }
+        const Node& src_node = *graph.find_node(l.from.node);
+        const int out = graph.decl(src_node).output_index(l.from.port);
+        Value v = produced[src]->outputs[static_cast<std::size_t>(out)];
+        if (!v) {
+          report.status = NodeStatus::kFailed;
+          report.error = port_error(node.id, decl.inputs[p].name,
+                                    l.from.to_string() + " produced nothing (is its own input connected?)");
+          report.error.is_bad_input = true;
+          return finish();
+        }
+        inputs[p].push_back(std::move(v));
+      }
+      if (decl.inputs[p].is_required && inputs[p].empty()) {
+        report.status = NodeStatus::kFailed;
+        report.error = port_error(node.id, decl.inputs[p].name,
+                                  "required input is not connected (expects " + decl.inputs[p].type + ")");
+        return finish();
+      }
+    }
+    if (options.cancel && options.cancel->load()) {
+      report.status = NodeStatus::kCancelled;
+      report.error = node_error(node.id, "evaluation cancelled");
+      return finish();
+    }
+    if (auto cached = cache.find(report.key)) {
+      produced[i] = cached;
+      report.status = NodeStatus::kCached;
+      report.outputs = summarize(decl, *cached);
+      return finish();
+    }
+    const ParamSet params(decl.params, node.params);
+    if (decl.validate) {
+      if (auto issue = decl.validate(params)) {
+        report.status = NodeStatus::kFailed;
+        report.error = param_error(node.id, issue->param, issue->message);
+        return finish();
+      }
+    }
+    if (options.on_node_start) {
+      std::lock_guard lock(callback_mutex);
+      options.on_node_start(node.id, node.type);
+    }
+    ExecContext ctx(node.id, decl, params, std::move(inputs), options.cancel);
+    const Registry& registry = graph.registry();
+    ctx.resolve_type = [&registry](std::string_view name) { return registry.find_port_type(name); };
+    const auto t0 = Clock::now();
+    try {
+      decl.execute(ctx);
+    } catch (const std::bad_alloc&) {
+      ctx.fail("ran out of memory; lower the resolution or subdivisions");
+    } catch (const std::exception& e) {
+      ctx.fail(std::string("internal error: ") + e.what());
+    }
+    report.ms = ms_since(t0);
+    if (const auto& f = ctx.failure()) {
+      report.status = ctx.is_cancelled() ? NodeStatus::kCancelled : NodeStatus::kFailed;
+      report.error = Error{node.id, f->port, f->param, f->message, f->is_bad_input};
+      return finish();
+    }
+    auto outputs = std::make_shared<CachedOutputs>();
+    outputs->outputs = std::move(ctx.outputs());
+    for (const auto& v : outputs->outputs)
+      if (v && v.type && v.type->byte_size) outputs->byte_size += v.type->byte_size(v.data.get());
+    report.outputs = summarize(decl, *outputs);
+    report.status = NodeStatus::kComputed;
+    cache.insert(report.key, outputs);
+    produced[i] = std::move(outputs);
+    finish();
+  };
+
+  for (const auto& level : levels) {
+    if (options.is_parallel && level.size() > 1) {
+      tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t k) { run_node(level[k]); });
+    } else {
+      for (std::size_t i : level) run_node(i);
+    }
+  }
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (produced[i]) result.outputs[order[i]] = produced[i];
+  result.total_ms = ms_since(start);
+  return result;
+}
+
+}  // namespace grotto::graph

@@ -1,0 +1,34 @@
+// The graph file format (docs/graph-format.md): JSON with `format` and `version`, sorted keys,
+// nodes keyed by id, links sorted, so files diff and merge cleanly. Graph files are shared
+// between people and treated as untrusted input.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "graph/error.hpp"
+#include "graph/graph.hpp"
+
+namespace grotto::graph {
+
+inline constexpr const char* kGraphFormat = "grotto-graph";
+inline constexpr int kGraphVersion = 1;
+inline constexpr std::size_t kMaxGraphFileBytes = 64u << 20;
+
+// Parses and checks a graph. Every node, param and link goes through the same checks as an
+// edit. Unconnected required inputs and cross-param rules are not load errors (the editor opens
+// work in progress); run Graph::validate() before evaluating. Errors name the node, port or
+// param; JSON syntax errors give the byte offset. Older versions are migrated on load.
+Expected<Graph> load_graph(std::string_view json_text, const Registry& registry);
+Expected<Graph> load_graph_file(const std::string& path, const Registry& registry);
+
+// Canonical text: 2-space indent, sorted keys, every param written, trailing newline.
+// load_graph(save_graph(g)) reproduces g exactly.
+std::string save_graph(const Graph& graph);
+
+// Writes `bytes` to `path` atomically: a temporary file in the same folder, then rename.
+// On failure nothing is left behind and the old file (if any) is untouched.
+Status write_file_atomic(const std::string& path, std::string_view bytes);
+
+}  // namespace grotto::graph

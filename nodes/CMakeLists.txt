@@ -1,0 +1,11 @@
+# Node types: thin adapters between the graph and the kernels, one file per node type.
+add_library(grotto_nodes STATIC
+  export_gltf.cpp
+  noise.cpp
+  port_types.cpp
+  register_all.cpp
+  spline.cpp
+  sweep.cpp
+)
+target_include_directories(grotto_nodes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto_nodes PUBLIC grotto_graph grotto_kernels PRIVATE grotto_warnings)

@@ -1,0 +1,48 @@
+// ExportGltf: encodes the cave as a glTF 2.0 binary. The bytes are an output value; the CLI and
+// the editor write them to disk atomically, so no node does file I/O.
+#include "graph/registry.hpp"
+#include "nodes/kernels/gltf.hpp"
+#include "nodes/port_types.hpp"
+#include "nodes/register_all.hpp"
+
+namespace grotto::nodes {
+namespace {
+
+// ---- Declaration -------------------------------------------------------------------------
+graph::NodeDecl declaration() {
+  graph::NodeDecl d;
+  d.type_id = "ExportGltf";
+  d.category = "Output";
+  d.doc = "Encodes the cave as a glTF 2.0 binary (.glb): positions, normals, UVs, indices";
+  d.version = 1;
+  d.inputs = {{"mesh", kMeshType, true, false, "The cave mesh"}};
+  d.outputs = {{"glb", kGltfType, true, false, "The encoded .glb file"}};
+  d.params = {
+      graph::string_param("mesh_name", "cave", 128, "Name of the cave mesh and node in the file"),
+  };
+  return d;
+}
+
+// ---- Execute -----------------------------------------------------------------------------
+void execute(graph::ExecContext& ctx) {
+  kernels::GltfScene scene;
+  scene.meshes.push_back({ctx.params().get_string("mesh_name"), *input_as<kernels::Mesh>(ctx, "mesh")});
+  auto glb = kernels::encode_glb(scene);
+  if (!glb.ok()) {
+    kernels::KernelError e = glb.error();
+    e.field = "mesh";
+    return fail_from_kernel(ctx, e);
+  }
+  output_as(ctx, "glb", std::move(glb).value());
+}
+
+}  // namespace
+
+// ---- Registration ------------------------------------------------------------------------
+void register_export_gltf(graph::Registry& registry) {
+  graph::NodeDecl d = declaration();
+  d.execute = execute;
+  registry.add_node(std::move(d));
+}
+
+}  // namespace grotto::nodes

@@ -1,0 +1,24 @@
+#include "nodes/register_all.hpp"
+
+#include "nodes/port_types.hpp"
+
+namespace grotto::nodes {
+
+void register_all(graph::Registry& registry) {
+  register_port_types(registry);
+  register_export_gltf(registry);
+  register_noise(registry);
+  register_spline(registry);
+  register_sweep(registry);
+}
+
+const graph::Registry& builtin_registry() {
+  static const graph::Registry registry = [] {
+    graph::Registry r;
+    register_all(r);
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace grotto::nodes

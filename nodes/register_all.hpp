@@ -1,0 +1,20 @@
+// Registration of every node type and port type this build ships.
+#pragma once
+
+#include "graph/registry.hpp"
+
+namespace grotto::nodes {
+
+// One per node file, in nodes/<snake_name>.cpp.
+void register_export_gltf(graph::Registry& registry);
+void register_noise(graph::Registry& registry);
+void register_spline(graph::Registry& registry);
+void register_sweep(graph::Registry& registry);
+
+// Port types first, then every node type (alphabetical).
+void register_all(graph::Registry& registry);
+
+// A registry with everything registered, built once.
+const graph::Registry& builtin_registry();
+
+}  // namespace grotto::nodes
