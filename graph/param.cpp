@@ -366,14 +366,23 @@ Expected<ParamValue> param_from_json(const ParamDecl& decl, const json& j) {
 
 Expected<ParamValue> param_from_text(const ParamDecl& decl, const std::string& text) {
   if (decl.type == ParamType::kEnum || decl.type == ParamType::kString) {
-    json j = json::parse(text, nullptr, false);
+    json j;
+    try {
+      j = json::parse(text, nullptr, false);
+    } catch (const json::exception&) {
+    }
     return param_from_json(decl, j.is_string() ? j : json(text));
   }
   std::string source = text;
   if ((decl.type == ParamType::kVec3 || decl.type == ParamType::kRange) && !text.empty() &&
       text.front() != '[')
     source = "[" + text + "]";
-  json j = json::parse(source, nullptr, false);
+  json j;
+  try {
+    j = json::parse(source, nullptr, false);
+  } catch (const json::exception&) {  // number overflow throws even without exceptions enabled
+    j = json(json::value_t::discarded);
+  }
   if (j.is_discarded()) return plain("\"" + text.substr(0, 64) + "\" is not a valid " +
                                      param_type_name(decl.type) + " value");
   return param_from_json(decl, j);

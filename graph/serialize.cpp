@@ -139,6 +139,8 @@ Expected<Graph> load_graph(std::string_view json_text, const Registry& registry)
   } catch (const json::parse_error& e) {
     return file_error("malformed JSON at byte " + std::to_string(e.byte) + ": " +
                       std::string(e.what()).substr(0, 200));
+  } catch (const json::out_of_range& e) {
+    return file_error(std::string("a number is too large to represent: ") + e.what());
   } catch (const std::exception& e) {
     return file_error(std::string("could not read the graph: ") + e.what());
   }
