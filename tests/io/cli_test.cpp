@@ -1,0 +1,138 @@
+// End to end: the `grotto` binary on the shipped graphs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "nodes/kernels/gltf.hpp"
+#include "tests/io/cli_runner.hpp"
+
+using namespace grotto;
+using nlohmann::json;
+
+namespace {
+
+std::vector<std::uint8_t> read_bytes(const std::filesystem::path& p) {
+  const std::string s = tests::read_text(p);
+  return std::vector<std::uint8_t>(s.begin(), s.end());
+}
+
+}  // namespace
+
+TEST(Cli, EvalWritesAGlbThatMatchesItsStats) {
+  const auto dir = tests::scratch_dir("stats");
+  const auto out = dir / "sub" / "cave.glb";
+  const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + out.string() + "' --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json stats = json::parse(r.out);
+  EXPECT_TRUE(stats["ok"].get<bool>());
+  EXPECT_EQ(stats["nodes"].size(), 4u);
+  for (const auto& n : stats["nodes"]) {
+    EXPECT_TRUE(n.contains("ms"));
+    EXPECT_FALSE(n["cache_hit"].get<bool>());
+  }
+  auto scene = kernels::decode_glb(read_bytes(out));
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  std::int64_t vertices = 0, triangles = 0;
+  for (const auto& m : scene.value().meshes) {
+    vertices += static_cast<std::int64_t>(m.mesh.vertex_count());
+    triangles += static_cast<std::int64_t>(m.mesh.triangle_count());
+  }
+  EXPECT_EQ(stats["vertices"].get<std::int64_t>(), vertices);
+  EXPECT_EQ(stats["triangles"].get<std::int64_t>(), triangles);
+  EXPECT_EQ(stats["bytes"].get<std::size_t>(), std::filesystem::file_size(out));
+  EXPECT_GT(triangles, 10000);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, EvalPrintsAOneScreenSummary) {
+  const auto dir = tests::scratch_dir("summary");
+  const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / "c.glb").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* id : {"spline", "sweep", "noise", "export"}) EXPECT_NE(r.out.find(id), std::string::npos);
+  EXPECT_NE(r.out.find("4 nodes evaluated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("triangles"), std::string::npos);
+  EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 25);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
+  const auto dir = tests::scratch_dir("determinism");
+  const auto a = dir / "a.glb", b = dir / "b.glb", c = dir / "c.glb";
+  ASSERT_EQ(tests::run_grotto("eval graphs/paper-default.json -o '" + a.string() + "'").exit_code, 0);
+  ASSERT_EQ(tests::run_grotto("eval graphs/paper-default.json -o '" + b.string() + "'").exit_code, 0);
+  ASSERT_EQ(tests::run_grotto("--threads 1 eval graphs/paper-default.json -o '" + c.string() + "'").exit_code, 0);
+  EXPECT_EQ(tests::read_text(a), tests::read_text(b));
+  EXPECT_EQ(tests::read_text(a), tests::read_text(c));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, SetOverridesAParameter) {
+  const auto dir = tests::scratch_dir("set");
+  const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / "c.glb").string() +
+                                   "' --set sweep.resolution=8 --set noise.amplitude=0 --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json stats = json::parse(r.out);
+  // 10 points x 16 subdivisions = 145 samples; 8 around: two walls and two annular caps.
+  EXPECT_EQ(stats["triangles"].get<std::int64_t>(), 2 * 144 * 8 * 2 + 2 * 8 * 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BadSetIsExit2WithTheParamNamedAndNoFile) {
+  const auto dir = tests::scratch_dir("badset");
+  const auto out = dir / "c.glb";
+  for (const char* set : {"sweep.inner_radius=400", "sweep.resolution=nan", "sweep.radius=3", "ghost.x=1",
+                          "noequals", "noise.seed=-1"}) {
+    const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + out.string() + "' --set " + set);
+    EXPECT_EQ(r.exit_code, 2) << set;
+    EXPECT_NE(r.err.find("error:"), std::string::npos) << set;
+    EXPECT_FALSE(std::filesystem::exists(out)) << set;
+  }
+  const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + out.string() + "' --set sweep.inner_radius=400");
+  EXPECT_NE(r.err.find("node \"sweep\", param \"inner_radius\""), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, ResourceBudgetIsRefusedWithExit2) {
+  const auto dir = tests::scratch_dir("budget");
+  const auto out = dir / "c.glb";
+  const auto r = tests::run_grotto("eval graphs/long-cave-128.json -o '" + out.string() +
+                                   "' --set spline.subdivisions=1024 --set sweep.resolution=1024");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("node \"sweep\", param \"resolution\""), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, UnwritableOutputIsExit1AndLeavesNothing) {
+  const auto r = tests::run_grotto("eval graphs/paper-default.json -o /proc/grotto-cannot/c.glb");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ValidateAcceptsEveryShippedGraph) {
+  for (const char* g : {"graphs/paper-default.json", "graphs/paper-table2.json", "graphs/long-cave-128.json"}) {
+    const auto r = tests::run_grotto(std::string("validate ") + g);
+    EXPECT_EQ(r.exit_code, 0) << g << ": " << r.err;
+    EXPECT_NE(r.out.find("ok:"), std::string::npos);
+  }
+}
+
+TEST(Cli, NodesListsEveryTypeWithPortsAndParams) {
+  const auto text = tests::run_grotto("nodes");
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("Sweep"), std::string::npos);
+  EXPECT_NE(text.out.find("inner_radius"), std::string::npos);
+  const auto j = tests::run_grotto("nodes --json");
+  ASSERT_EQ(j.exit_code, 0);
+  const json listing = json::parse(j.out);
+  EXPECT_EQ(listing["nodes"].size(), 4u);
+}
+
+TEST(Cli, UsageErrorsAreExit2) {
+  EXPECT_EQ(tests::run_grotto("").exit_code, 2);
+  EXPECT_EQ(tests::run_grotto("frobnicate").exit_code, 2);
+  EXPECT_EQ(tests::run_grotto("eval graphs/paper-default.json").exit_code, 2);  // no -o
+  EXPECT_EQ(tests::run_grotto("eval missing.json -o x.glb").exit_code, 2);
+  EXPECT_EQ(tests::run_grotto("--version").exit_code, 0);
+}

@@ -1,0 +1,48 @@
+// Helpers for node tests: graphs from JSON text with the built-in registry, typed outputs.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "graph/evaluator.hpp"
+#include "graph/serialize.hpp"
+#include "nodes/port_types.hpp"
+#include "nodes/register_all.hpp"
+
+namespace grotto::tests {
+
+inline graph::Graph load_or_die(const std::string& json_text) {
+  auto g = graph::load_graph(json_text, nodes::builtin_registry());
+  if (!g) ADD_FAILURE() << g.error().to_string();
+  return g ? std::move(g).value() : graph::Graph(nodes::builtin_registry());
+}
+
+template <class T>
+const T* output_of(const graph::EvalResult& r, const graph::Graph& g, const std::string& node,
+                   const std::string& port) {
+  return nodes::input_as<T>(r.output(node, port, g));
+}
+
+// Spline -> Sweep -> Noise -> ExportGltf with the given params objects (JSON text).
+inline std::string pipeline_json(const std::string& spline_params, const std::string& sweep_params = "{}",
+                                 const std::string& noise_params = "{}") {
+  return R"({"format": "grotto-graph", "version": 1, "nodes": {
+    "spline": {"type": "Spline", "params": )" + spline_params + R"(},
+    "sweep": {"type": "Sweep", "params": )" + sweep_params + R"(},
+    "noise": {"type": "Noise", "params": )" + noise_params + R"(},
+    "export": {"type": "ExportGltf"}},
+    "links": [{"from": "spline.curve", "to": "sweep.curve"}, {"from": "sweep.tube", "to": "noise.mesh"},
+              {"from": "sweep.tunnel", "to": "noise.tunnel"}, {"from": "noise.mesh", "to": "export.mesh"}]})";
+}
+
+inline const char* kThreePoints =
+    R"({"points": [{"position": [0, 0, 0]}, {"position": [1000, 0, 0]}, {"position": [2000, 500, 800]}],
+        "subdivisions": 8})";
+
+inline std::string source_dir() {
+  const char* dir = std::getenv("GROTTO_SOURCE_DIR");
+  return dir ? dir : ".";
+}
+
+}  // namespace grotto::tests
