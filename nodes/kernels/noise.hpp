@@ -40,9 +40,12 @@ glm::dvec3 displacement_at(const PerlinNoise& noise, const NoiseParams& params,
                            const glm::dvec3& position, const glm::dvec3& unit_normal);
 
 // Displaces every vertex along its normal by the field above. Vertices with bit-identical
-// positions (seams, creases) move together, along their normalised summed normal, so a closed
-// mesh stays closed. Normals are then recomputed (area-weighted; seams shared, creases kept).
-// UVs and indices are unchanged. Precondition: mesh.normals has one entry per vertex.
+// positions (seams, creases) move together, so a closed mesh stays closed: along the normalised
+// sum of the normals that agree (dot > 0.5) with the first such vertex's, so the far side of a
+// crease (a cap rim) does not tilt a wall, and a wall shared with negated normals (tube inner
+// wall and tunnel) moves bit-identically. Normals are then recomputed (area-weighted; seams
+// shared, creases kept). UVs and indices are unchanged. Precondition: mesh.normals has one
+// entry per vertex.
 // Errors: kInvalidInput ("amplitude", "scale", "octaves", or "mesh" without normals).
 KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params);
 

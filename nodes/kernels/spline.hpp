@@ -64,7 +64,8 @@ struct SplineParams {
 // al. 2008): no twist or flip through loops or vertical stretches. Radius scale is interpolated
 // with the h01 smoothstep between control points. Arc length is the cumulative chord length.
 // Errors: kInvalidInput naming "points", "points[i].position", "points[i].tangent",
-// "points[i].radius_scale" or "subdivisions"; kTooLarge naming "subdivisions".
+// "points[i].radius_scale", "subdivisions" or "up" (zero or not finite); kTooLarge naming
+// "subdivisions".
 KernelResult<Curve> sample_spline(const SplineParams& params);
 
 // The validation sample_spline runs first, without sampling: the first problem, or nullopt.

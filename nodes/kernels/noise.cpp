@@ -1,0 +1,313 @@
+#include "nodes/kernels/noise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+
+#include "nodes/kernels/weld.hpp"
+
+namespace grotto::kernels {
+namespace {
+
+constexpr std::size_t kParallelCount = std::size_t{1} << 14;
+constexpr std::size_t kGrain = 4096;
+constexpr int kMaxOctaves = 8;
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// Same-position vertices whose current normals are closer than 60 degrees are one smooth
+// surface (a UV seam); further apart they meet at a crease (a cap rim) and stay separate.
+constexpr float kSmoothCos = 0.5f;
+
+// Each channel of D(p) reads the fBm at its own far, non-integer offset so the three are
+// decorrelated and none sits on the lattice where the noise vanishes (paper §3.3).
+constexpr glm::dvec3 kChannelOffsets[3] = {
+    {31.416, 47.853, 12.791}, {-83.219, 19.507, 66.343}, {54.677, -71.129, -38.961}};
+
+template <class F>
+void for_each_index(std::size_t n, const F& f) {
+  if (n < kParallelCount) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) f(i);
+                    });
+}
+
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+double lerp(double t, double a, double b) { return a + t * (b - a); }
+
+// Perlin 2002's grad(): hash & 15 picks one of the 12 cube-edge gradients (4 repeated). Written
+// as a table so the eight lookups per sample do not branch; x*gx + y*gy + z*gz with gradient
+// components in {-1, 0, 1} gives the reference's u + v bit for bit.
+struct Gradients {
+  double x[16], y[16], z[16];
+};
+constexpr Gradients kGradients = {{1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0, 1, 0, -1, 0},
+                                  {1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1},
+                                  {0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1}};
+
+double grad(int hash, double x, double y, double z) {
+  const int h = hash & 15;
+  return x * kGradients.x[h] + y * kGradients.y[h] + z * kGradients.z[h];
+}
+
+// Splits x into its lattice cell (mod 256) and the fraction within it. The noise has period
+// 256, so large inputs are first wrapped into [0, 256) where an int conversion is safe.
+void lattice(double x, int& cell, double& fraction) {
+  if (!(std::abs(x) < 1e9)) x = std::isfinite(x) ? x - 256.0 * std::floor(x / 256.0) : 0.0;
+  const int truncated = static_cast<int>(x);
+  const int floor = truncated - (x < truncated ? 1 : 0);
+  cell = floor & 255;
+  fraction = x - floor;
+}
+
+double fbm(const PerlinNoise& noise, glm::dvec3 p, int octaves) {
+  double sum = 0.0;
+  double weight = 1.0;
+  double total = 0.0;
+  for (int o = 0; o < octaves; ++o) {
+    sum += weight * noise.at(p);
+    total += weight;
+    weight *= 0.5;
+    p *= 2.0;
+  }
+  return sum / total;
+}
+
+bool is_finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::optional<KernelError> check_mesh(const Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  if (mesh.normals.size() != n) {
+    return invalid_input("mesh", "The mesh has " + std::to_string(mesh.normals.size()) +
+                                     " normals for " + std::to_string(n) +
+                                     " vertices; compute normals before displacing it.");
+  }
+  if (mesh.indices.size() % 3 != 0 || std::any_of(mesh.indices.begin(), mesh.indices.end(),
+                                                  [n](std::uint32_t i) { return i >= n; })) {
+    return invalid_input("mesh",
+                         "The mesh's triangle indices are incomplete or point past its "
+                         "vertices; regenerate the mesh.");
+  }
+  if (!std::all_of(mesh.positions.begin(), mesh.positions.end(),
+                   [](const glm::vec3& v) { return is_finite(v); })) {
+    return invalid_input("mesh",
+                         "The mesh has a vertex with a non-finite position; fix the "
+                         "step that produced it.");
+  }
+  return std::nullopt;
+}
+
+// Vertices of each weld group, in vertex order (compressed rows).
+struct Groups {
+  std::vector<std::uint32_t> offsets;  // group g's members are members[offsets[g], offsets[g+1])
+  std::vector<std::uint32_t> members;
+};
+
+Groups group_members(const Weld& weld) {
+  Groups g;
+  g.offsets.assign(weld.group_count + 1, 0);
+  for (std::uint32_t id : weld.group) ++g.offsets[id + 1];
+  std::partial_sum(g.offsets.begin(), g.offsets.end(), g.offsets.begin());
+  g.members.resize(weld.group.size());
+  std::vector<std::uint32_t> cursor(g.offsets.begin(), g.offsets.end() - 1);
+  for (std::size_t v = 0; v < weld.group.size(); ++v) {
+    g.members[cursor[weld.group[v]]++] = static_cast<std::uint32_t>(v);
+  }
+  return g;
+}
+
+bool agree(const glm::vec3& a, const glm::vec3& b) {
+  return glm::dot(a, b) > kSmoothCos * std::sqrt(glm::dot(a, a) * glm::dot(b, b));
+}
+
+bool is_usable(const glm::vec3& v) {
+  const float len2 = glm::dot(v, v);
+  return len2 > 0.0f && std::isfinite(len2);
+}
+
+bool normalise(const glm::vec3& v, glm::vec3& out) {
+  const float len = glm::length(v);
+  if (!(len > 0.0f) || !std::isfinite(len)) return false;
+  out = v / len;
+  return true;
+}
+
+std::vector<glm::vec3> recompute_normals(const Mesh& mesh, const Weld& weld, const Groups& groups) {
+  const std::size_t n = mesh.positions.size();
+  const bool has_normals = mesh.normals.size() == n;
+  std::vector<glm::vec3> face_sums(n, glm::vec3(0.0f));
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+    const glm::vec3& pa = mesh.positions[a];
+    // Unnormalised, so each face weighs by twice its area.
+    const glm::vec3 face = glm::cross(mesh.positions[b] - pa, mesh.positions[c] - pa);
+    if (!is_finite(face)) continue;
+    face_sums[a] += face;
+    face_sums[b] += face;
+    face_sums[c] += face;
+  }
+
+  // Each member joins the smooth sheet of the first sheet leader it agrees with, or leads a new
+  // one. Sheet sums gather in the leader's slot in vertex order, so seam copies share their
+  // normal bit for bit. Unit normals admit at most 12 leaders 60 degrees or more apart.
+  constexpr int kMaxLeaders = 16;
+  std::vector<std::uint32_t> sheet(n);
+  std::vector<glm::vec3> normals(n);
+  for_each_index(weld.group_count, [&](std::size_t g) {
+    const std::uint32_t* first = groups.members.data() + groups.offsets[g];
+    const std::uint32_t* last = groups.members.data() + groups.offsets[g + 1];
+    std::uint32_t leaders[kMaxLeaders];
+    int leader_count = 0;
+    for (const std::uint32_t* m = first; m != last; ++m) {
+      sheet[*m] = *m;
+      if (!has_normals) {
+        sheet[*m] = *first;
+      } else {
+        for (int l = 0; l < leader_count; ++l) {
+          if (agree(mesh.normals[leaders[l]], mesh.normals[*m])) {
+            sheet[*m] = leaders[l];
+            break;
+          }
+        }
+        if (sheet[*m] == *m && leader_count < kMaxLeaders && is_usable(mesh.normals[*m])) {
+          leaders[leader_count++] = *m;
+        }
+      }
+      if (sheet[*m] != *m) face_sums[sheet[*m]] += face_sums[*m];
+    }
+    for (const std::uint32_t* m = first; m != last; ++m) {
+      if (!normalise(face_sums[sheet[*m]], normals[*m])) {
+        normals[*m] = has_normals ? mesh.normals[*m] : glm::vec3(0.0f);
+      }
+    }
+  });
+  return normals;
+}
+
+}  // namespace
+
+std::optional<KernelError> check_noise_params(const NoiseParams& p) {
+  if (!std::isfinite(p.amplitude) || p.amplitude < 0.0) {
+    return invalid_input("amplitude", "Amplitude is " + std::to_string(p.amplitude) +
+                                          " cm; it must be a finite number, 0 or more.");
+  }
+  if (!std::isfinite(p.scale) || p.scale < 0.0) {
+    return invalid_input("scale", "Scale is " + std::to_string(p.scale) +
+                                      " per cm; it must be a finite number, 0 or more.");
+  }
+  if (p.octaves < 1 || p.octaves > kMaxOctaves) {
+    return invalid_input(
+        "octaves", "Octaves is " + std::to_string(p.octaves) + "; use a whole number from 1 to 8.");
+  }
+  return std::nullopt;
+}
+
+PerlinNoise::PerlinNoise(std::uint64_t seed) {
+  std::array<std::uint8_t, 256> p;
+  std::iota(p.begin(), p.end(), std::uint8_t{0});
+  std::uint64_t state = seed;
+  for (std::size_t i = p.size() - 1; i > 0; --i) {
+    const std::size_t j = splitmix64(state) % (i + 1);
+    std::swap(p[i], p[j]);
+  }
+  for (std::size_t i = 0; i < 512; ++i) perm_[i] = p[i & 255];
+}
+
+double PerlinNoise::at(const glm::dvec3& p) const {
+  int xi, yi, zi;
+  double x, y, z;
+  lattice(p.x, xi, x);
+  lattice(p.y, yi, y);
+  lattice(p.z, zi, z);
+  const double u = fade(x), v = fade(y), w = fade(z);
+  const auto& q = perm_;
+  const int a = q[xi] + yi, aa = q[a] + zi, ab = q[a + 1] + zi;
+  const int b = q[xi + 1] + yi, ba = q[b] + zi, bb = q[b + 1] + zi;
+  const double value =
+      lerp(w,
+           lerp(v, lerp(u, grad(q[aa], x, y, z), grad(q[ba], x - 1, y, z)),
+                lerp(u, grad(q[ab], x, y - 1, z), grad(q[bb], x - 1, y - 1, z))),
+           lerp(v, lerp(u, grad(q[aa + 1], x, y, z - 1), grad(q[ba + 1], x - 1, y, z - 1)),
+                lerp(u, grad(q[ab + 1], x, y - 1, z - 1), grad(q[bb + 1], x - 1, y - 1, z - 1))));
+  // The 12-gradient noise peaks at about +/-1.04 in rare spots; clamp to the documented range.
+  return std::clamp(value, -1.0, 1.0);
+}
+
+glm::dvec3 displacement_at(const PerlinNoise& noise, const NoiseParams& params,
+                           const glm::dvec3& position, const glm::dvec3& unit_normal) {
+  if (params.amplitude == 0.0 || params.scale == 0.0) return glm::dvec3(0.0);
+  const glm::dvec3 p = position * params.scale;
+  const glm::dvec3 field(fbm(noise, p + kChannelOffsets[0], params.octaves),
+                         fbm(noise, p + kChannelOffsets[1], params.octaves),
+                         fbm(noise, p + kChannelOffsets[2], params.octaves));
+  // Flipping the normal flips both the dot product and the direction, so the result depends
+  // only on the normal's line: bit for bit, as negation is exact.
+  const double amount = std::clamp(glm::dot(field, unit_normal) * params.amplitude,
+                                   -params.amplitude, params.amplitude);
+  return amount * unit_normal;
+}
+
+KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params) {
+  if (auto error = check_noise_params(params)) return *error;
+  if (auto error = check_mesh(mesh)) return *error;
+  if (params.amplitude == 0.0 || params.scale == 0.0) return mesh;
+
+  const Weld weld = weld_identical_positions(mesh.positions);
+  const Groups groups = group_members(weld);
+  const PerlinNoise noise(params.seed);
+  Mesh out;
+  out.positions.resize(mesh.positions.size());
+  std::vector<glm::vec3> moved(weld.group_count);
+  for_each_index(weld.group_count, [&](std::size_t g) {
+    // A group moves once, along the summed normal of the members on the first member's smooth
+    // sheet: a cap rim copy (a crease) does not tilt the wall it sits on, so a tube's inner
+    // wall and the tunnel (same positions, negated normals) stay bit-identical.
+    const std::uint32_t* first = groups.members.data() + groups.offsets[g];
+    const std::uint32_t* last = groups.members.data() + groups.offsets[g + 1];
+    const glm::vec3& lead = mesh.normals[*first];
+    glm::vec3 sum = lead;
+    for (const std::uint32_t* m = first + 1; m != last; ++m) {
+      if (agree(lead, mesh.normals[*m])) sum += mesh.normals[*m];
+    }
+    glm::vec3 direction;
+    const glm::vec3& p = mesh.positions[*first];
+    if (!normalise(sum, direction) && !normalise(lead, direction)) {
+      moved[g] = p;
+      return;
+    }
+    moved[g] = glm::vec3(glm::dvec3(p) + displacement_at(noise, params, p, direction));
+  });
+  for_each_index(mesh.positions.size(),
+                 [&](std::size_t v) { out.positions[v] = moved[weld.group[v]]; });
+
+  out.normals = mesh.normals;  // the creases are detected on the input's normals
+  out.uvs = mesh.uvs;
+  out.indices = mesh.indices;
+  out.normals = recompute_normals(out, weld, groups);
+  return out;
+}
+
+std::vector<glm::vec3> recompute_normals(const Mesh& mesh) {
+  const Weld weld = weld_identical_positions(mesh.positions);
+  return recompute_normals(mesh, weld, group_members(weld));
+}
+
+}  // namespace grotto::kernels

@@ -1,0 +1,334 @@
+#include "nodes/kernels/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace grotto::kernels {
+namespace {
+
+// Below this many ring vertices a sweep is faster on one thread than the cost of forking.
+constexpr std::size_t kParallelRingVertices = std::size_t{1} << 16;
+
+// Vertex and index offsets of each block of the two meshes (paper §3.2). Tube: outer wall rings,
+// inner wall rings, start cap (outer ring, inner ring), end cap (same). Tunnel: wall rings, then
+// start and end discs, each a centre followed by its rim.
+struct Layout {
+  std::size_t samples = 0;  // S
+  std::size_t resolution = 0;  // R: ring j = 0..R-1 plus the seam copy j = R on the walls
+  std::size_t ring = 0;  // R + 1
+  std::size_t tube_inner = 0, tube_start_cap = 0, tube_end_cap = 0, tube_vertices = 0;
+  std::size_t tube_inner_indices = 0, tube_start_cap_indices = 0, tube_end_cap_indices = 0;
+  std::size_t tube_indices = 0;
+  std::size_t tunnel_start_disc = 0, tunnel_end_disc = 0, tunnel_vertices = 0;
+  std::size_t tunnel_start_disc_indices = 0, tunnel_end_disc_indices = 0, tunnel_indices = 0;
+
+  Layout(std::size_t s, std::size_t r) : samples(s), resolution(r), ring(r + 1) {
+    tube_inner = s * ring;
+    tube_start_cap = 2 * s * ring;
+    tube_end_cap = tube_start_cap + 2 * r;
+    tube_vertices = tube_end_cap + 2 * r;
+    const std::size_t wall_indices = (s - 1) * r * 6;
+    tube_inner_indices = wall_indices;
+    tube_start_cap_indices = 2 * wall_indices;
+    tube_end_cap_indices = tube_start_cap_indices + 6 * r;
+    tube_indices = tube_end_cap_indices + 6 * r;
+    tunnel_start_disc = s * ring;
+    tunnel_end_disc = tunnel_start_disc + ring;
+    tunnel_vertices = tunnel_end_disc + ring;
+    tunnel_start_disc_indices = wall_indices;
+    tunnel_end_disc_indices = wall_indices + 3 * r;
+    tunnel_indices = tunnel_end_disc_indices + 3 * r;
+  }
+};
+
+bool is_finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace
+
+std::optional<KernelError> check_sweep_params(const SweepParams& p) {
+  if (p.resolution < 3) {
+    return invalid_input("resolution", "Resolution is " + std::to_string(p.resolution) +
+                                           "; a profile needs at least 3 vertices around.");
+  }
+  const auto inner = static_cast<float>(p.inner_radius);
+  const auto outer = static_cast<float>(p.outer_radius);
+  if (!std::isfinite(inner) || !(inner > 0.0f)) {
+    return invalid_input("inner_radius", "Inner radius is " + std::to_string(p.inner_radius) +
+                                             " cm; it must be a finite number above 0.");
+  }
+  if (!std::isfinite(outer)) {
+    return invalid_input("outer_radius", "Outer radius is " + std::to_string(p.outer_radius) +
+                                             " cm; it must be a finite number.");
+  }
+  if (!(inner < outer)) {
+    return invalid_input("inner_radius", "Inner radius " + std::to_string(p.inner_radius) +
+                                             " cm is not below the outer radius " +
+                                             std::to_string(p.outer_radius) +
+                                             " cm; make the inner radius smaller, the wall is "
+                                             "the space between the two.");
+  }
+  if (!std::isfinite(p.texture_size) || !(p.texture_size > 0.0)) {
+    return invalid_input("texture_size", "Texture size is " + std::to_string(p.texture_size) +
+                                             " cm; it must be a finite number above 0.");
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+std::optional<KernelError> validate_samples(const Curve& c, const SweepParams& p) {
+  const std::size_t n = c.positions.size();
+  if (c.rotations.size() != n || c.scales.size() != n || c.arc_lengths.size() != n) {
+    return invalid_input("samples",
+                         "The curve's positions, rotations, scales and arc lengths "
+                         "have different lengths; regenerate the curve.");
+  }
+  if (n < 2) {
+    return invalid_input("samples", "A sweep needs at least 2 curve samples, got " +
+                                        std::to_string(n) + "; raise the spline subdivisions.");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::quat& q = c.rotations[i];
+    const float q_norm = glm::dot(q, q);
+    const bool is_bad = !is_finite(c.positions[i]) || !std::isfinite(q_norm) ||
+                        std::abs(q_norm - 1.0f) > 1e-3f || !std::isfinite(c.arc_lengths[i]) ||
+                        !(c.scales[i] > 0.0f) ||
+                        !std::isfinite(static_cast<float>(p.outer_radius * c.scales[i]));
+    if (is_bad) {
+      return invalid_input("samples", "Curve sample " + std::to_string(i) +
+                                          " has a non-finite position, a non-unit rotation, "
+                                          "or a radius scale that is not above 0 and finite.");
+    }
+  }
+  return std::nullopt;
+}
+
+// a * b + c > limit, for any sizes, without overflow.
+bool exceeds(std::size_t a, std::size_t b, std::size_t c, std::size_t limit) {
+  if (c > limit) return true;
+  return a != 0 && b > (limit - c) / a;
+}
+
+// A whole number of texture repeats around a circle of radius r: v spans [0, repeats] so the
+// seam copies at j = 0 and j = R both land on an integer.
+double v_repeats(double radius, double texture_size) {
+  return std::max(1.0, std::round(2.0 * std::numbers::pi * radius / texture_size));
+}
+
+struct Profile {
+  std::vector<float> cos, sin;  // per j in [0, R]; j = R repeats j = 0 exactly
+  std::vector<float> v_outer, v_inner;  // per j in [0, R]
+};
+
+Profile make_profile(std::size_t r, const SweepParams& p) {
+  Profile profile;
+  profile.cos.resize(r + 1);
+  profile.sin.resize(r + 1);
+  profile.v_outer.resize(r + 1);
+  profile.v_inner.resize(r + 1);
+  const double outer_repeats = v_repeats(p.outer_radius, p.texture_size);
+  const double inner_repeats = v_repeats(p.inner_radius, p.texture_size);
+  for (std::size_t j = 0; j <= r; ++j) {
+    const double angle =
+        2.0 * std::numbers::pi * static_cast<double>(j % r) / static_cast<double>(r);
+    profile.cos[j] = static_cast<float>(std::cos(angle));
+    profile.sin[j] = static_cast<float>(std::sin(angle));
+    const double fraction = static_cast<double>(j) / static_cast<double>(r);
+    profile.v_outer[j] = static_cast<float>(outer_repeats * fraction);
+    profile.v_inner[j] = static_cast<float>(inner_repeats * fraction);
+  }
+  return profile;
+}
+
+class Sweeper {
+ public:
+  Sweeper(const Curve& c, const SweepParams& p, const Layout& l, SweepResult& out)
+      : curve_(c),
+        layout_(l),
+        profile_(make_profile(l.resolution, p)),
+        tube_(out.tube),
+        tunnel_(out.tunnel),
+        outer_radius_(p.outer_radius),
+        inner_radius_(p.inner_radius),
+        texture_size_(p.texture_size) {}
+
+  void ring(std::size_t i) const {
+    const std::size_t r = layout_.resolution;
+    const glm::mat3 frame = glm::mat3_cast(curve_.rotations[i]);
+    const glm::vec3 normal = frame[0];
+    const glm::vec3 binormal = frame[1];
+    const glm::vec3 tangent = frame[2];
+    const glm::vec3 centre = curve_.positions[i];
+    const double scale = curve_.scales[i];
+    const auto outer = static_cast<float>(outer_radius_ * scale);
+    const auto inner = static_cast<float>(inner_radius_ * scale);
+    const auto u = static_cast<float>(curve_.arc_lengths[i] / texture_size_);
+
+    const std::size_t o = i * layout_.ring;
+    const std::size_t in = layout_.tube_inner + o;
+    for (std::size_t j = 0; j < r; ++j) {
+      const glm::vec3 d = profile_.cos[j] * normal + profile_.sin[j] * binormal;
+      const glm::vec3 inner_position = centre + inner * d;
+      tube_.positions[o + j] = centre + outer * d;
+      tube_.normals[o + j] = d;
+      tube_.uvs[o + j] = glm::vec2(u, profile_.v_outer[j]);
+      tube_.positions[in + j] = inner_position;
+      tube_.normals[in + j] = -d;
+      tube_.uvs[in + j] = glm::vec2(u, profile_.v_inner[j]);
+      tunnel_.positions[o + j] = inner_position;
+      tunnel_.normals[o + j] = d;
+      tunnel_.uvs[o + j] = glm::vec2(u, profile_.v_inner[j]);
+    }
+    // Seam: the j = R copies take j = 0's position and normal bit for bit, only v differs.
+    tube_.positions[o + r] = tube_.positions[o];
+    tube_.normals[o + r] = tube_.normals[o];
+    tube_.uvs[o + r] = glm::vec2(u, profile_.v_outer[r]);
+    tube_.positions[in + r] = tube_.positions[in];
+    tube_.normals[in + r] = tube_.normals[in];
+    tube_.uvs[in + r] = glm::vec2(u, profile_.v_inner[r]);
+    tunnel_.positions[o + r] = tunnel_.positions[o];
+    tunnel_.normals[o + r] = tunnel_.normals[o];
+    tunnel_.uvs[o + r] = glm::vec2(u, profile_.v_inner[r]);
+
+    if (i == 0) caps(i, -tangent, outer, inner, true);
+    if (i + 1 == layout_.samples) caps(i, tangent, outer, inner, false);
+    if (i + 1 < layout_.samples) walls(i);
+  }
+
+ private:
+  // Quads between ring i and ring i + 1. The outer wall and the tunnel wall wind
+  // counter-clockwise seen from outside (d x tangent faces out); the inner wall is reversed.
+  void walls(std::size_t i) const {
+    const std::size_t r = layout_.resolution;
+    const std::size_t a0 = i * layout_.ring;
+    const std::size_t b0 = a0 + layout_.ring;
+    std::uint32_t* outer = tube_.indices.data() + i * r * 6;
+    std::uint32_t* inner = tube_.indices.data() + layout_.tube_inner_indices + i * r * 6;
+    std::uint32_t* tunnel = tunnel_.indices.data() + i * r * 6;
+    const auto in = static_cast<std::uint32_t>(layout_.tube_inner);
+    for (std::size_t j = 0; j < r; ++j) {
+      const auto a = static_cast<std::uint32_t>(a0 + j);
+      const auto b = static_cast<std::uint32_t>(b0 + j);
+      const std::uint32_t quad[6] = {a, a + 1, b + 1, a, b + 1, b};
+      const std::uint32_t reversed[6] = {a, b + 1, a + 1, a, b, b + 1};
+      for (int k = 0; k < 6; ++k) {
+        outer[6 * j + k] = quad[k];
+        tunnel[6 * j + k] = quad[k];
+        inner[6 * j + k] = reversed[k] + in;
+      }
+    }
+  }
+
+  // The annular tube cap and the tunnel disc at sample i, facing `facing` (-T at the start, +T
+  // at the end). Cap vertices copy the ring positions; their UVs are planar in the end frame.
+  void caps(std::size_t i, const glm::vec3& facing, float outer, float inner, bool is_start) const {
+    const std::size_t r = layout_.resolution;
+    const std::size_t ring_outer = i * layout_.ring;
+    const std::size_t ring_inner = layout_.tube_inner + ring_outer;
+    const std::size_t cap = is_start ? layout_.tube_start_cap : layout_.tube_end_cap;
+    const std::size_t disc = is_start ? layout_.tunnel_start_disc : layout_.tunnel_end_disc;
+    const auto texel = static_cast<float>(1.0 / texture_size_);
+    for (std::size_t j = 0; j < r; ++j) {
+      const glm::vec2 planar(profile_.cos[j] * texel, profile_.sin[j] * texel);
+      tube_.positions[cap + j] = tube_.positions[ring_outer + j];
+      tube_.normals[cap + j] = facing;
+      tube_.uvs[cap + j] = outer * planar;
+      tube_.positions[cap + r + j] = tube_.positions[ring_inner + j];
+      tube_.normals[cap + r + j] = facing;
+      tube_.uvs[cap + r + j] = inner * planar;
+      tunnel_.positions[disc + 1 + j] = tunnel_.positions[ring_outer + j];
+      tunnel_.normals[disc + 1 + j] = facing;
+      tunnel_.uvs[disc + 1 + j] = inner * planar;
+    }
+    tunnel_.positions[disc] = curve_.positions[i];
+    tunnel_.normals[disc] = facing;
+    tunnel_.uvs[disc] = glm::vec2(0.0f);
+
+    std::uint32_t* tube_out = tube_.indices.data() + (is_start ? layout_.tube_start_cap_indices
+                                                               : layout_.tube_end_cap_indices);
+    std::uint32_t* disc_out = tunnel_.indices.data() + (is_start ? layout_.tunnel_start_disc_indices
+                                                                 : layout_.tunnel_end_disc_indices);
+    const auto c = static_cast<std::uint32_t>(cap);
+    const auto centre = static_cast<std::uint32_t>(disc);
+    for (std::size_t j = 0; j < r; ++j) {
+      const auto j0 = static_cast<std::uint32_t>(j);
+      const auto j1 = static_cast<std::uint32_t>((j + 1) % r);
+      const auto ro = static_cast<std::uint32_t>(r);
+      // Seen from `facing`, the profile angle runs clockwise at the start and counter-clockwise
+      // at the end, so the two caps use mirrored windings.
+      const std::uint32_t start[9] = {c + j0,      c + ro + j0,     c + j1,
+                                      c + ro + j0, c + ro + j1,     c + j1,
+                                      centre,      centre + 1 + j1, centre + 1 + j0};
+      const std::uint32_t end[9] = {c + j0,      c + j1, c + ro + j0,     c + ro + j0,    c + j1,
+                                    c + ro + j1, centre, centre + 1 + j0, centre + 1 + j1};
+      const std::uint32_t* tri = is_start ? start : end;
+      for (int k = 0; k < 6; ++k) tube_out[6 * j + k] = tri[k];
+      for (int k = 0; k < 3; ++k) disc_out[3 * j + k] = tri[6 + k];
+    }
+  }
+
+  const Curve& curve_;
+  const Layout& layout_;
+  const Profile profile_;
+  Mesh& tube_;
+  Mesh& tunnel_;
+  const double outer_radius_, inner_radius_, texture_size_;
+};
+
+void allocate(Mesh& mesh, std::size_t vertices, std::size_t indices) {
+  mesh.positions.resize(vertices);
+  mesh.normals.resize(vertices);
+  mesh.uvs.resize(vertices);
+  mesh.indices.resize(indices);
+}
+
+}  // namespace
+
+KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams& params) {
+  if (auto error = check_sweep_params(params)) return *error;
+  if (auto error = validate_samples(samples, params)) return *error;
+
+  const std::size_t s = samples.positions.size();
+  const auto r = static_cast<std::size_t>(params.resolution);
+  // The tube is the larger mesh: 2 S (R + 1) + 4 R vertices against (S + 2)(R + 1).
+  const std::size_t limit =
+      std::min<std::size_t>(params.max_vertex_count, std::numeric_limits<std::uint32_t>::max());
+  if (exceeds(s, 2 * (r + 1), 4 * r, limit)) {
+    return too_large("resolution",
+                     "A resolution of " + std::to_string(r) + " over " + std::to_string(s) +
+                         " samples needs more than " + std::to_string(limit) +
+                         " vertices; lower the resolution or the spline subdivisions.");
+  }
+
+  const Layout layout(s, r);
+  SweepResult out;
+  allocate(out.tube, layout.tube_vertices, layout.tube_indices);
+  allocate(out.tunnel, layout.tunnel_vertices, layout.tunnel_indices);
+  const Sweeper sweeper(samples, params, layout, out);
+  // Rings are independent and each is written by exactly one task, so the output does not
+  // depend on the thread count or the partition.
+  if (s * layout.ring >= kParallelRingVertices) {
+    const std::size_t grain = std::max<std::size_t>(1, 4096 / layout.ring);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s, grain),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) sweeper.ring(i);
+                      });
+  } else {
+    for (std::size_t i = 0; i < s; ++i) sweeper.ring(i);
+  }
+  return out;
+}
+
+}  // namespace grotto::kernels
