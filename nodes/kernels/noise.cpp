@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -19,7 +18,6 @@ namespace {
 constexpr std::size_t kParallelCount = std::size_t{1} << 14;
 constexpr std::size_t kGrain = 4096;
 constexpr int kMaxOctaves = 8;
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // Same-position vertices whose current normals are closer than 60 degrees are one smooth
 // surface (a UV seam); further apart they meet at a crease (a cap rim) and stay separate.
 constexpr float kSmoothCos = 0.5f;
@@ -150,56 +148,63 @@ bool normalise(const glm::vec3& v, glm::vec3& out) {
   return true;
 }
 
-std::vector<glm::vec3> recompute_normals(const Mesh& mesh, const Weld& weld, const Groups& groups) {
-  const std::size_t n = mesh.positions.size();
-  const bool has_normals = mesh.normals.size() == n;
-  std::vector<glm::vec3> face_sums(n, glm::vec3(0.0f));
-  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-    const glm::vec3& pa = mesh.positions[a];
+// Area-weighted normals of the triangles over `positions`, with creases told apart by the
+// `current` normals (when there are none, every same-position group is one smooth sheet).
+std::vector<glm::vec3> area_weighted_normals(const std::vector<glm::vec3>& positions,
+                                             const std::vector<std::uint32_t>& indices,
+                                             const std::vector<glm::vec3>& current,
+                                             const Groups& groups) {
+  const std::size_t n = positions.size();
+  const bool has_normals = current.size() == n;
+  std::vector<glm::vec3> sums(n, glm::vec3(0.0f));  // face sums, normalised in place below
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const std::uint32_t a = indices[t], b = indices[t + 1], c = indices[t + 2];
     // Unnormalised, so each face weighs by twice its area.
-    const glm::vec3 face = glm::cross(mesh.positions[b] - pa, mesh.positions[c] - pa);
+    const glm::vec3 face = glm::cross(positions[b] - positions[a], positions[c] - positions[a]);
     if (!is_finite(face)) continue;
-    face_sums[a] += face;
-    face_sums[b] += face;
-    face_sums[c] += face;
+    sums[a] += face;
+    sums[b] += face;
+    sums[c] += face;
   }
+  const auto finish = [&](std::uint32_t v, const glm::vec3& sum) {
+    if (!normalise(sum, sums[v])) sums[v] = has_normals ? current[v] : glm::vec3(0.0f);
+  };
 
   // Each member joins the smooth sheet of the first sheet leader it agrees with, or leads a new
-  // one. Sheet sums gather in the leader's slot in vertex order, so seam copies share their
-  // normal bit for bit. Unit normals admit at most 12 leaders 60 degrees or more apart.
-  constexpr int kMaxLeaders = 16;
-  std::vector<std::uint32_t> sheet(n);
-  std::vector<glm::vec3> normals(n);
-  for_each_index(weld.group_count, [&](std::size_t g) {
+  // one. Sheets sum their members in vertex order and every member takes the one result, so
+  // seam copies share their normal bit for bit. Unit normals admit at most 12 leaders 60
+  // degrees or more apart; a member without a usable normal stays on its own.
+  constexpr int kMaxSheets = 16;
+  constexpr std::uint8_t kAlone = 0xff;
+  for_each_index(groups.offsets.size() - 1, [&](std::size_t g) {
     const std::uint32_t* first = groups.members.data() + groups.offsets[g];
-    const std::uint32_t* last = groups.members.data() + groups.offsets[g + 1];
-    std::uint32_t leaders[kMaxLeaders];
-    int leader_count = 0;
-    for (const std::uint32_t* m = first; m != last; ++m) {
-      sheet[*m] = *m;
-      if (!has_normals) {
-        sheet[*m] = *first;
-      } else {
-        for (int l = 0; l < leader_count; ++l) {
-          if (agree(mesh.normals[leaders[l]], mesh.normals[*m])) {
-            sheet[*m] = leaders[l];
-            break;
-          }
-        }
-        if (sheet[*m] == *m && leader_count < kMaxLeaders && is_usable(mesh.normals[*m])) {
-          leaders[leader_count++] = *m;
-        }
+    const std::size_t count = groups.offsets[g + 1] - groups.offsets[g];
+    if (count == 1) return finish(*first, sums[*first]);
+    std::uint32_t leader[kMaxSheets];
+    glm::vec3 sheet_sum[kMaxSheets];
+    int sheet_count = 0;
+    std::uint8_t small_sheet_of[64];
+    std::vector<std::uint8_t> large_sheet_of(count > 64 ? count : 0);
+    std::uint8_t* sheet_of = count > 64 ? large_sheet_of.data() : small_sheet_of;
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t m = first[k];
+      int sheet = -1;
+      for (int l = 0; l < sheet_count && sheet < 0; ++l) {
+        if (!has_normals || agree(current[leader[l]], current[m])) sheet = l;
       }
-      if (sheet[*m] != *m) face_sums[sheet[*m]] += face_sums[*m];
+      if (sheet < 0 && sheet_count < kMaxSheets && (!has_normals || is_usable(current[m]))) {
+        sheet = sheet_count++;
+        leader[sheet] = m;
+        sheet_sum[sheet] = glm::vec3(0.0f);
+      }
+      sheet_of[k] = sheet < 0 ? kAlone : static_cast<std::uint8_t>(sheet);
+      if (sheet >= 0) sheet_sum[sheet] += sums[m];
     }
-    for (const std::uint32_t* m = first; m != last; ++m) {
-      if (!normalise(face_sums[sheet[*m]], normals[*m])) {
-        normals[*m] = has_normals ? mesh.normals[*m] : glm::vec3(0.0f);
-      }
+    for (std::size_t k = 0; k < count; ++k) {
+      finish(first[k], sheet_of[k] == kAlone ? sums[first[k]] : sheet_sum[sheet_of[k]]);
     }
   });
-  return normals;
+  return sums;
 }
 
 }  // namespace
@@ -298,16 +303,15 @@ KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params) {
   for_each_index(mesh.positions.size(),
                  [&](std::size_t v) { out.positions[v] = moved[weld.group[v]]; });
 
-  out.normals = mesh.normals;  // the creases are detected on the input's normals
+  out.normals = area_weighted_normals(out.positions, mesh.indices, mesh.normals, groups);
   out.uvs = mesh.uvs;
   out.indices = mesh.indices;
-  out.normals = recompute_normals(out, weld, groups);
   return out;
 }
 
 std::vector<glm::vec3> recompute_normals(const Mesh& mesh) {
-  const Weld weld = weld_identical_positions(mesh.positions);
-  return recompute_normals(mesh, weld, group_members(weld));
+  return area_weighted_normals(mesh.positions, mesh.indices, mesh.normals,
+                               group_members(weld_identical_positions(mesh.positions)));
 }
 
 }  // namespace grotto::kernels

@@ -186,7 +186,7 @@ KernelResult<Curve> sample_spline(const SplineParams& params) {
   const std::vector<SegmentTangents> tangents = segment_tangents(points, params.tangent_mode);
 
   std::vector<glm::dvec3> positions(sample_count);
-  std::vector<glm::dvec3> derivatives(sample_count);
+  std::vector<glm::dvec3> unit_tangents(sample_count);  // the raw derivative until normalised
   Curve curve;
   curve.scales.resize(sample_count);
   for (std::size_t i = 0; i < sample_count; ++i) {
@@ -197,17 +197,16 @@ KernelResult<Curve> sample_spline(const SplineParams& params) {
     const ControlPoint& b = points[k + 1];
     const SegmentTangents& tk = tangents[k];
     positions[i] = hermite_point(a.position, tk.start, b.position, tk.end, t);
-    derivatives[i] = hermite_derivative(a.position, tk.start, b.position, tk.end, t);
+    unit_tangents[i] = hermite_derivative(a.position, tk.start, b.position, tk.end, t);
     const HermiteBasis h = hermite_basis(t);
     curve.scales[i] = static_cast<float>(h.h00 * a.radius_scale + h.h01 * b.radius_scale);
   }
 
-  std::vector<glm::dvec3> unit_tangents(sample_count);
   for (std::size_t i = 0; i < sample_count; ++i) {
     const std::size_t k = std::min(i / subdivisions, segment_count - 1);
     const glm::dvec3 segment_chord = points[k + 1].position - points[k].position;
     const double chord_length = glm::length(segment_chord);
-    glm::dvec3 direction = derivatives[i];
+    glm::dvec3 direction = unit_tangents[i];
     if (glm::length(direction) <= kCuspRelative * chord_length) {
       direction = positions[std::min(i + 1, sample_count - 1)] - positions[i > 0 ? i - 1 : 0];
       if (glm::length(direction) <= kCuspRelative * chord_length) direction = segment_chord;

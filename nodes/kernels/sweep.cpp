@@ -83,6 +83,14 @@ std::optional<KernelError> check_sweep_params(const SweepParams& p) {
     return invalid_input("texture_size", "Texture size is " + std::to_string(p.texture_size) +
                                              " cm; it must be a finite number above 0.");
   }
+  // v must stay a whole number in float at the seam: at most 2^24 repeats around.
+  if (2.0 * std::numbers::pi * p.outer_radius / p.texture_size > 16777216.0) {
+    return invalid_input("texture_size", "Texture size " + std::to_string(p.texture_size) +
+                                             " cm is too small for an outer radius of " +
+                                             std::to_string(p.outer_radius) +
+                                             " cm (over 16 million repeats around); use a "
+                                             "larger texture size.");
+  }
   return std::nullopt;
 }
 

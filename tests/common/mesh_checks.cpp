@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -17,7 +19,9 @@ bool is_finite(const glm::vec3& v) {
 }
 
 std::string describe(const glm::vec3& v) {
-  return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+  std::ostringstream out;
+  out << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+  return out.str();
 }
 
 std::uint64_t edge_key(std::uint32_t from, std::uint32_t to) {
@@ -68,8 +72,10 @@ std::uint64_t edge_key(std::uint32_t from, std::uint32_t to) {
   const auto where = [&](std::uint32_t from, std::uint32_t to) {
     std::size_t vertex = 0;
     while (weld.group[vertex] != from) ++vertex;
-    return "the edge from welded vertex " + std::to_string(from) + " at " +
-           describe(mesh.positions[vertex]) + " to welded vertex " + std::to_string(to);
+    std::ostringstream out;
+    out << "the edge from welded vertex " << from << " at " << describe(mesh.positions[vertex])
+        << " to welded vertex " << to;
+    return out.str();
   };
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const auto from = static_cast<std::uint32_t>(edges[e] >> 32);

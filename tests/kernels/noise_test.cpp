@@ -345,13 +345,37 @@ TEST(Weld, GroupsIdenticalPositionsWithSignedZerosEqual) {
   EXPECT_EQ(w.group, (std::vector<std::uint32_t>{0, 0, 1, 0, 2, 1, 3}));
 }
 
-TEST(Weld, EmptyAndLargeInputs) {
+TEST(Weld, EmptyInputHasNoGroups) {
   EXPECT_EQ(grotto::kernels::weld_identical_positions({}).group_count, 0u);
-  // 100k vertices on 1000 distinct positions, interleaved: exercises probing and growth.
-  std::vector<glm::vec3> positions;
-  for (int i = 0; i < 100000; ++i)
-    positions.emplace_back(static_cast<float>(i % 1000), 0.5f, -2.0f);
-  const auto w = grotto::kernels::weld_identical_positions(positions);
-  EXPECT_EQ(w.group_count, 1000u);
-  for (int i = 0; i < 100000; ++i) ASSERT_EQ(w.group[i], static_cast<std::uint32_t>(i % 1000));
+}
+
+TEST(Weld, LargeInputsAreNumberedInFirstSeenOrder) {
+  // 5003 distinct positions, interleaved so the table probes across its whole length, half of
+  // them written with -0 the second time they appear.
+  for (int n : {5003, 400000}) {
+    std::vector<glm::vec3> positions;
+    for (int i = 0; i < n; ++i) {
+      const int k = i % 5003;
+      const float zero = (i / 5003) % 2 == 1 && k % 2 == 0 ? -0.0f : 0.0f;
+      positions.emplace_back(static_cast<float>(k), zero, -2.0f);
+    }
+    const auto w = grotto::kernels::weld_identical_positions(positions);
+    EXPECT_EQ(w.group_count, 5003u) << n;
+    for (int i = 0; i < n; ++i) ASSERT_EQ(w.group[i], static_cast<std::uint32_t>(i % 5003)) << n;
+  }
+}
+
+TEST(Weld, SweptTubeWeldsExactlyItsSeamAndCapCopies) {
+  // A 2049-ring sweep (over 200k vertices): every seam and cap vertex welds with a wall vertex
+  // and no two wall vertices weld, so the group count is known in closed form.
+  grotto::kernels::SplineParams spline;
+  spline.points = {{{0, 0, 0}, std::nullopt, 1.0}, {{5000, 0, 0}, std::nullopt, 1.0}};
+  spline.subdivisions = 2048;
+  const auto curve = grotto::kernels::sample_spline(spline).value();
+  const auto tube = grotto::kernels::sweep_annulus(curve, {}).value().tube;
+  const auto w = grotto::kernels::weld_identical_positions(tube.positions);
+  EXPECT_EQ(w.group_count, 2u * 2049 * 32);  // the seam and cap copies add no positions
+  for (std::size_t ring = 0; ring < 2049; ++ring) {
+    ASSERT_EQ(w.group[ring * 33 + 32], w.group[ring * 33]) << ring;
+  }
 }

@@ -286,6 +286,8 @@ TEST(Sweep, BadParamsNameTheField) {
   add("zero texture size", "texture_size", [](SweepParams& p, Curve&) { p.texture_size = 0; });
   add("negative texture size", "texture_size",
       [](SweepParams& p, Curve&) { p.texture_size = -200; });
+  add("texture size too small for whole-number seams", "texture_size",
+      [](SweepParams& p, Curve&) { p.texture_size = 1e-5; });
   add("one sample", "samples", [](SweepParams&, Curve& c) {
     c.positions.resize(1);
     c.rotations.resize(1);
