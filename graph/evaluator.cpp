@@ -31,6 +31,7 @@ std::vector<PortSummary> summarize(const NodeDecl& decl, const CachedOutputs& ou
   std::vector<PortSummary> out;
   for (std::size_t i = 0; i < decl.outputs.size(); ++i) {
     const Value& v = outputs.outputs[i];
+    if (!v) continue;  // an optional output left empty (its input was not connected)
     PortSummary s{decl.outputs[i].name, decl.outputs[i].type, {}};
     if (v && v.type && v.type->summarize) s.counts = v.type->summarize(v.data.get());
     out.push_back(std::move(s));

@@ -9,7 +9,10 @@ namespace {
 
 using nlohmann::json;
 
+// Whole numbers print without an exponent (1e8 reads as 100000000), others shortest round-trip.
 std::string number_text(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15)
+    return std::to_string(static_cast<long long>(v));
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return ec == std::errc() ? std::string(buf, end) : std::string("?");

@@ -8,7 +8,12 @@ target_link_libraries(grotto_test_common PUBLIC grotto_kernels GTest::gtest PRIV
 
 function(grotto_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE grotto_test_common GTest::gtest_main grotto_warnings)
+  target_link_libraries(${name} PRIVATE grotto_test_common GTest::gtest_main grotto_warnings
+                                        nlohmann_json::nlohmann_json)
+  # GCC 12 at -O3 reports false -Wrestrict positives inside std::string (GCC bug 105329).
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  # Test discovery runs the binary without the ENVIRONMENT below, so the path is compiled in too.
+  target_compile_definitions(${name} PRIVATE GROTTO_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "GROTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

@@ -92,7 +92,7 @@ TEST_F(SerializeTest, WrongParamTypesAndRangesNameTheParam) {
   EXPECT_EQ(load_error(with_nodes(R"({"a": {"type": "Const", "params": {"value": "big"}}})")),
             "node \"a\", param \"value\": expects a number, got string");
   EXPECT_EQ(load_error(with_nodes(R"({"a": {"type": "Const", "params": {"value": 1e9}}})")),
-            "node \"a\", param \"value\": 1e+09 is above max 1000");
+            "node \"a\", param \"value\": 1000000000 is above max 1000");
   EXPECT_NE(load_error(with_nodes(R"({"a": {"type": "Const", "params": {"value": 1e999}}})"))
                 .find("number is too large"),
             std::string::npos);

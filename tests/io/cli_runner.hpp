@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/common/paths.hpp"
+
 namespace grotto::tests {
 
 struct CliRun {
@@ -36,7 +38,7 @@ inline CliRun run_grotto(const std::string& args) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto out = dir / ("grotto_out_" + tag), err = dir / ("grotto_err_" + tag);
-  const std::string source = std::getenv("GROTTO_SOURCE_DIR") ? std::getenv("GROTTO_SOURCE_DIR") : ".";
+  const std::string source = source_dir();
   const std::string cmd = "cd '" + source + "' && '" + std::string(GROTTO_CLI_PATH) + "' " + args + " >'" +
                           out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());

@@ -20,7 +20,7 @@ struct Case {
 
 std::vector<Case> load_cases() {
   std::vector<Case> cases;
-  std::ifstream in("tests/io/corpus/expected.tsv");
+  std::ifstream in(tests::source_dir() + "/tests/io/corpus/expected.tsv");
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
@@ -35,9 +35,8 @@ class Corpus : public ::testing::TestWithParam<Case> {};
 }  // namespace
 
 TEST(CorpusManifest, ListsEveryFile) {
-  std::filesystem::current_path(std::getenv("GROTTO_SOURCE_DIR") ? std::getenv("GROTTO_SOURCE_DIR") : ".");
   std::size_t files = 0;
-  for (const auto& e : std::filesystem::directory_iterator("tests/io/corpus")) files += e.path().extension() == ".json";
+  for (const auto& e : std::filesystem::directory_iterator(tests::source_dir() + "/tests/io/corpus")) files += e.path().extension() == ".json";
   EXPECT_EQ(load_cases().size(), files);
   EXPECT_GE(files, 25u);
 }
@@ -59,14 +58,9 @@ TEST_P(Corpus, ValidateAndEvalRejectWithANamedMessage) {
   std::filesystem::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(BrokenGraphs, Corpus, ::testing::ValuesIn([] {
-                           std::filesystem::current_path(std::getenv("GROTTO_SOURCE_DIR")
-                                                             ? std::getenv("GROTTO_SOURCE_DIR")
-                                                             : ".");
-                           return load_cases();
-                         }()),
-                         [](const ::testing::TestParamInfo<Case>& info) {
-                           std::string name = info.param.file.substr(0, info.param.file.size() - 5);
+INSTANTIATE_TEST_SUITE_P(BrokenGraphs, Corpus, ::testing::ValuesIn(load_cases()),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           std::string name = param_info.param.file.substr(0, param_info.param.file.size() - 5);
                            for (char& ch : name)
                              if (ch == '-') ch = '_';
                            return name;

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "tests/common/paths.hpp"
+
 #include "graph/evaluator.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/port_types.hpp"
@@ -39,10 +41,5 @@ inline std::string pipeline_json(const std::string& spline_params, const std::st
 inline const char* kThreePoints =
     R"({"points": [{"position": [0, 0, 0]}, {"position": [1000, 0, 0]}, {"position": [2000, 500, 800]}],
         "subdivisions": 8})";
-
-inline std::string source_dir() {
-  const char* dir = std::getenv("GROTTO_SOURCE_DIR");
-  return dir ? dir : ".";
-}
 
 }  // namespace grotto::tests
