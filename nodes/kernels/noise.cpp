@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -270,11 +271,9 @@ glm::dvec3 displacement_at(const PerlinNoise& noise, const NoiseParams& params,
   return amount * unit_normal;
 }
 
-KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params) {
-  if (auto error = check_noise_params(params)) return *error;
-  if (auto error = check_mesh(mesh)) return *error;
-  if (params.amplitude == 0.0 || params.scale == 0.0) return mesh;
+namespace {
 
+Mesh displace_checked(const Mesh& mesh, const NoiseParams& params) {
   const Weld weld = weld_identical_positions(mesh.positions);
   const Groups groups = group_members(weld);
   const PerlinNoise noise(params.seed);
@@ -307,6 +306,21 @@ KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params) {
   out.uvs = mesh.uvs;
   out.indices = mesh.indices;
   return out;
+}
+
+}  // namespace
+
+KernelResult<Mesh> displace_mesh(const Mesh& mesh, const NoiseParams& params) {
+  if (auto error = check_noise_params(params)) return *error;
+  if (auto error = check_mesh(mesh)) return *error;
+  try {
+    if (params.amplitude == 0.0 || params.scale == 0.0) return mesh;
+    return displace_checked(mesh, params);
+  } catch (const std::bad_alloc&) {
+    return too_large("mesh", "Not enough memory to displace " +
+                                 std::to_string(mesh.vertex_count()) +
+                                 " vertices; lower the sweep resolution or subdivisions.");
+  }
 }
 
 std::vector<glm::vec3> recompute_normals(const Mesh& mesh) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <new>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -176,9 +177,9 @@ std::vector<SegmentTangents> segment_tangents(const std::vector<ControlPoint>& p
   return out;
 }
 
-KernelResult<Curve> sample_spline(const SplineParams& params) {
-  if (auto error = check_spline_params(params)) return *error;
+namespace {
 
+Curve sample_checked(const SplineParams& params) {
   const auto& points = params.points;
   const std::size_t segment_count = points.size() - 1;
   const auto subdivisions = static_cast<std::size_t>(params.subdivisions);
@@ -224,6 +225,19 @@ KernelResult<Curve> sample_spline(const SplineParams& params) {
     curve.arc_lengths[i] = static_cast<float>(arc_length);
   }
   return curve;
+}
+
+}  // namespace
+
+KernelResult<Curve> sample_spline(const SplineParams& params) {
+  if (auto error = check_spline_params(params)) return *error;
+  try {
+    return sample_checked(params);
+  } catch (const std::bad_alloc&) {
+    return too_large("subdivisions",
+                     "Not enough memory for the samples; lower the "
+                     "subdivisions or use fewer control points.");
+  }
 }
 
 }  // namespace grotto::kernels

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -322,8 +323,14 @@ KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams&
 
   const Layout layout(s, r);
   SweepResult out;
-  allocate(out.tube, layout.tube_vertices, layout.tube_indices);
-  allocate(out.tunnel, layout.tunnel_vertices, layout.tunnel_indices);
+  try {
+    allocate(out.tube, layout.tube_vertices, layout.tube_indices);
+    allocate(out.tunnel, layout.tunnel_vertices, layout.tunnel_indices);
+  } catch (const std::bad_alloc&) {
+    return too_large("resolution", "Not enough memory for " + std::to_string(layout.tube_vertices) +
+                                       " tube vertices; lower the resolution or the spline "
+                                       "subdivisions.");
+  }
   const Sweeper sweeper(samples, params, layout, out);
   // Rings are independent and each is written by exactly one task, so the output does not
   // depend on the thread count or the partition.

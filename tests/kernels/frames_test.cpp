@@ -93,6 +93,7 @@ Polyline helix(int n, double turns, double radius, double rise_per_radian) {
 }  // namespace
 
 TEST(Frames, FirstNormalIsTheInitialNormalMadeOrthogonal) {
+  // The initial normal leans 45 degrees into the tangent: it must be projected, not used.
   const Polyline p{{{0, 0, 0}, {1, 0, 0}}, {{1, 0, 0}, {1, 0, 0}}};
   const auto frames = rotation_minimising_frames(p.positions, p.tangents, {1, -1, 0});
   ASSERT_EQ(frames.size(), 2u);
@@ -177,6 +178,7 @@ TEST(Frames, CoincidentPositionsKeepThePreviousFrame) {
 }
 
 TEST(Frames, ConsecutiveQuaternionsShareAHemisphere) {
+  // Three helix turns: quat_cast picks signs freely, so some frames would flip sign.
   const Polyline p = helix(100, 3.0, 100.0, 10.0);
   const auto frames = rotation_minimising_frames(p.positions, p.tangents, {0, -1, 0});
   for (std::size_t i = 1; i < frames.size(); ++i) {

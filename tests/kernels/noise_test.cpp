@@ -73,6 +73,7 @@ Mesh displaced(const Mesh& mesh, const NoiseParams& p) {
 }  // namespace
 
 TEST(PerlinNoise, IsZeroAtLatticePoints) {
+  // Negative cells, cells past the 256 period and the origin, where index wrapping breaks.
   const PerlinNoise noise(7);
   for (int x = -300; x <= 300; x += 37) {
     for (int y = -5; y <= 5; ++y) {
@@ -84,6 +85,7 @@ TEST(PerlinNoise, IsZeroAtLatticePoints) {
 }
 
 TEST(PerlinNoise, StaysInTheUnitRangeAndUsesIt) {
+  // Random points across many periods, including negative cells.
   const PerlinNoise noise(99);
   Lcg rng{42};
   double lo = 0.0, hi = 0.0;
@@ -99,6 +101,7 @@ TEST(PerlinNoise, StaysInTheUnitRangeAndUsesIt) {
 }
 
 TEST(PerlinNoise, SameSeedGivesSameValuesAndOtherSeedsDiffer) {
+  // Seed 2024 against its neighbour 2025 and against 0: a PRNG that ignores the seed fails.
   const PerlinNoise a(2024), b(2024), c(2025), d(0);
   Lcg rng{1};
   int a_vs_c = 0, a_vs_d = 0;
@@ -121,7 +124,14 @@ TEST(PerlinNoise, MatchesAnIndependentReference) {
   EXPECT_NEAR(PerlinNoise(1234).at({-7.3, 2.2, 0.9}), -0.4559056452261887, 1e-12);
 }
 
+TEST(PerlinNoise, RarePeaksBeyondOneAreClamped) {
+  // Found by hill-climbing: the reference formula gives -1.0272 here (the independent Python
+  // transcription agrees), just outside the documented range.
+  EXPECT_EQ(PerlinNoise(0).at({157.6474141893282, 13.514899497169617, 190.50374108350718}), -1.0);
+}
+
 TEST(PerlinNoise, RepeatsEvery256Units) {
+  // Shifts by +256, -512 and +2560 on different axes.
   const PerlinNoise noise(5);
   Lcg rng{3};
   for (int i = 0; i < 100; ++i) {
@@ -141,6 +151,7 @@ TEST(PerlinNoise, IsContinuousAcrossCellBoundaries) {
 }
 
 TEST(PerlinNoise, HugeAndNonFiniteInputsStayInRange) {
+  // Beyond int range a plain floor-to-int conversion is undefined behaviour.
   const PerlinNoise noise(1);
   for (double big : {1e9, -3e12, 1e300}) {
     const double v = noise.at({big, 0.5, 0.25});
@@ -151,6 +162,7 @@ TEST(PerlinNoise, HugeAndNonFiniteInputsStayInRange) {
 }
 
 TEST(DisplacementField, DependsOnlyOnTheNormalsLine) {
+  // Random positions and normals, compared bit for bit, with 4 octaves of clamped fBm.
   const PerlinNoise noise(3);
   const NoiseParams params = strong_noise();
   Lcg rng{9};
@@ -165,6 +177,7 @@ TEST(DisplacementField, DependsOnlyOnTheNormalsLine) {
 }
 
 TEST(DisplacementField, ZeroScaleOrAmplitudeGivesNoDisplacement) {
+  // With scale 0 every channel reads one constant point: not zero, so it needs its own rule.
   const PerlinNoise noise(3);
   NoiseParams p = strong_noise();
   p.scale = 0.0;  // D(p) would be a constant, non-zero vector without the special case
@@ -175,6 +188,7 @@ TEST(DisplacementField, ZeroScaleOrAmplitudeGivesNoDisplacement) {
 }
 
 TEST(Displace, NoVertexMovesFartherThanTheAmplitude) {
+  // A real swept tube, 4 octaves, amplitude just under the wall thickness.
   const Mesh tube = swept_cave().tube;
   const NoiseParams p = strong_noise();
   const Mesh out = displaced(tube, p);
@@ -192,6 +206,7 @@ TEST(Displace, NoVertexMovesFartherThanTheAmplitude) {
 }
 
 TEST(Displace, SameInputGivesBitIdenticalOutput) {
+  // Large enough to run in parallel, where scheduling could leak into the result.
   const Mesh tube = swept_cave().tube;
   const Mesh a = displaced(tube, strong_noise());
   const Mesh b = displaced(tube, strong_noise());
@@ -217,6 +232,8 @@ TEST(Displace, TubeInnerWallAndTunnelStayBitIdentical) {
 }
 
 TEST(Displace, ClosedTubeStaysClosedAtHighAmplitude) {
+  // Seam copies and cap copies sit at one position with different normals; moving them
+  // apart by even one ulp opens the mesh.
   const auto cave = swept_cave(16);
   NoiseParams p = strong_noise();
   p.amplitude = 200.0;  // four times the wall thickness: the walls may cross, seams must not open
@@ -229,6 +246,7 @@ TEST(Displace, ClosedTubeStaysClosedAtHighAmplitude) {
 }
 
 TEST(Displace, SeamCopiesShareTheirRecomputedNormal) {
+  // Seam copies have different UVs but one position: a lit seam shows if their normals differ.
   const Mesh tube = swept_cave(12).tube;
   const Mesh out = displaced(tube, strong_noise());
   // Ring i of the outer wall: j = 0 and its seam copy j = 12.
@@ -238,6 +256,7 @@ TEST(Displace, SeamCopiesShareTheirRecomputedNormal) {
 }
 
 TEST(Displace, ZeroAmplitudeOrScaleKeepsPositions) {
+  // The cheap path must still return a full, valid copy.
   const Mesh tube = swept_cave(8).tube;
   for (auto edit :
        {+[](NoiseParams& p) { p.amplitude = 0.0; }, +[](NoiseParams& p) { p.scale = 0.0; }}) {
@@ -251,6 +270,7 @@ TEST(Displace, ZeroAmplitudeOrScaleKeepsPositions) {
 }
 
 TEST(Displace, BadParamsNameTheField) {
+  // Both octave bounds, NaN and infinity, and broken meshes.
   const Mesh tube = swept_cave(4).tube;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   struct Bad {
@@ -326,6 +346,7 @@ TEST(RecomputeNormals, WeighsFacesByArea) {
 }
 
 TEST(RecomputeNormals, IsolatedAndDegenerateVerticesKeepTheirNormal) {
+  // A zero-area triangle and a vertex no triangle uses: both have no face normal at all.
   Mesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {5, 5, 5}};  // a collinear triangle
   m.normals = {{0, 1, 0}, {0, 1, 0}, {1, 0, 0}, {0, 0, -1}};
@@ -346,6 +367,7 @@ TEST(Weld, GroupsIdenticalPositionsWithSignedZerosEqual) {
 }
 
 TEST(Weld, EmptyInputHasNoGroups) {
+  // The table must not be probed at all.
   EXPECT_EQ(grotto::kernels::weld_identical_positions({}).group_count, 0u);
 }
 

@@ -41,11 +41,14 @@ glm::dvec3 rotated(const glm::quat& q, const glm::vec3& local) { return glm::dve
 }  // namespace
 
 TEST(HermiteBasis, InterpolatesTheEndpoints) {
+  // Non-zero tangents pull the curve away from the chord: only exact basis values at the
+  // ends still land on the points.
   EXPECT_EQ(grotto::kernels::hermite_point(kP0, kT0, kP1, kT1, 0.0), kP0);
   EXPECT_EQ(grotto::kernels::hermite_point(kP0, kT0, kP1, kT1, 1.0), kP1);
 }
 
 TEST(HermiteBasis, DerivativeAtTheEndsIsTheTangent) {
+  // Tangents of different lengths and directions at each end, none along the chord.
   EXPECT_EQ(grotto::kernels::hermite_derivative(kP0, kT0, kP1, kT1, 0.0), kT0);
   EXPECT_EQ(grotto::kernels::hermite_derivative(kP0, kT0, kP1, kT1, 1.0), kT1);
 }
@@ -64,6 +67,7 @@ TEST(HermiteBasis, MidpointMatchesHandComputedWeights) {
 }
 
 TEST(HermiteBasis, PositionWeightsAreAPartitionOfUnity) {
+  // Checked on a fine grid including both ends, where rounding in h00 and h01 is worst.
   for (int i = 0; i <= 64; ++i) {
     const double t = i / 64.0;
     const auto h = grotto::kernels::hermite_basis(t);
@@ -76,6 +80,7 @@ TEST(HermiteBasis, PositionWeightsAreAPartitionOfUnity) {
 }
 
 TEST(HermiteBasis, DerivativeMatchesFiniteDifferences) {
+  // Interior t only (central differences), including the midpoint where h10' and h11' cross.
   const double h = 1e-6;
   for (double t : {0.1, 0.37, 0.5, 0.83}) {
     const glm::dvec3 numeric = (grotto::kernels::hermite_point(kP0, kT0, kP1, kT1, t + h) -
@@ -126,6 +131,8 @@ TEST(SplineTangents, ExplicitTangentIsUsedOnBothSegments) {
 }
 
 TEST(Spline, SampleCountIsSegmentsTimesSubdivisionsPlusOne) {
+  // Three segments of different lengths that turn in all three axes: the sample index to
+  // segment mapping and the final t = 1 sample are where off-by-ones hide.
   SplineParams params;
   params.points = points_at({{0, 0, 0}, {100, 0, 0}, {200, 50, 0}, {250, 50, 80}});
   params.subdivisions = 5;
@@ -149,6 +156,7 @@ TEST(Spline, SampleCountIsSegmentsTimesSubdivisionsPlusOne) {
 }
 
 TEST(Spline, SubdivisionOneGivesOneSamplePerControlPoint) {
+  // The smallest spline: every sample is a segment start or the final point.
   SplineParams params;
   params.points = points_at({{0, 0, 0}, {10, 0, 0}});
   params.subdivisions = 1;
@@ -160,6 +168,7 @@ TEST(Spline, SubdivisionOneGivesOneSamplePerControlPoint) {
 }
 
 TEST(Spline, RadiusScaleInterpolatesWithSmoothstep) {
+  // The scale rises then falls below its start, so a linear or one-sided blend shows.
   SplineParams params;
   params.points = points_at({{0, 0, 0}, {100, 0, 0}, {200, 0, 0}});
   params.points[0].radius_scale = 1.0;
@@ -179,6 +188,7 @@ TEST(Spline, RadiusScaleInterpolatesWithSmoothstep) {
 }
 
 TEST(Spline, SampleFramesFollowTheAnalyticTangent) {
+  // Uneven, non-planar segments: chord directions differ from the true tangent.
   SplineParams params;
   params.points = points_at({{0, 0, 0}, {300, 100, 0}, {500, 400, 200}});
   params.subdivisions = 8;
@@ -295,6 +305,7 @@ std::vector<BadSpline> bad_splines() {
 }  // namespace
 
 TEST(Spline, EveryBadInputNamesItsField) {
+  // One case per rule, each breaking a different point or field of an otherwise valid spline.
   for (const BadSpline& bad : bad_splines()) {
     const auto result = grotto::kernels::sample_spline(bad.params);
     ASSERT_FALSE(result.ok()) << bad.why;
@@ -308,6 +319,7 @@ TEST(Spline, EveryBadInputNamesItsField) {
 }
 
 TEST(Spline, CoincidentPointsMessageNamesBothPoints) {
+  // The designer has to find both points: the message must name them, 0-based.
   SplineParams p = three_points();
   p.points[2].position = p.points[1].position;
   const auto result = grotto::kernels::sample_spline(p);
@@ -317,6 +329,7 @@ TEST(Spline, CoincidentPointsMessageNamesBothPoints) {
 }
 
 TEST(Spline, ExactSampleLimitIsAccepted) {
+  // The budget boundary itself: 2 segments x 4 + 1 = 9 samples against a limit of 9.
   SplineParams p = three_points();
   p.max_sample_count = 9;
   const auto result = grotto::kernels::sample_spline(p);

@@ -93,6 +93,7 @@ TEST(Sweep, SmallestTubeHasExactCounts) {
 }
 
 TEST(Sweep, LargerTubeHasExactCounts) {
+  // More than 2 rings and a non-prime resolution, so interior wall quads are counted too.
   SweepParams p;
   p.resolution = 8;
   const SweepResult r = sweep(straight_curve(5, 400.0f), p);
@@ -103,6 +104,8 @@ TEST(Sweep, LargerTubeHasExactCounts) {
 }
 
 TEST(Sweep, WallsSitAtTheScaledRadii) {
+  // Rings tilt with the curve and scale between 0.7 and 1.6: a ring built in world axes or
+  // with the nominal radius misses.
   const Curve c = curved_curve();
   SweepParams p;
   p.resolution = 12;
@@ -122,6 +125,8 @@ TEST(Sweep, WallsSitAtTheScaledRadii) {
 }
 
 TEST(Sweep, StraightTubeIsClosedWithTheAnnulusVolume) {
+  // The exact volume of a polygonal annulus: a wrong winding gives a negative value, a missing
+  // cap or an inverted inner wall gives the wrong magnitude.
   SweepParams p;
   p.resolution = 16;
   const float length = 1000.0f;
@@ -145,6 +150,7 @@ TEST(Sweep, TunnelIsClosedWithThePolygonVolume) {
 }
 
 TEST(Sweep, CurvedTubeAndTunnelAreClosedAndClean) {
+  // Tight turns and radius changes at the paper's resolution: the whole pipeline on one curve.
   const SweepResult r = sweep(curved_curve(), SweepParams{});
   for (const Mesh* m : {&r.tube, &r.tunnel}) {
     EXPECT_TRUE(is_closed_manifold(*m));
@@ -156,6 +162,7 @@ TEST(Sweep, CurvedTubeAndTunnelAreClosedAndClean) {
 }
 
 TEST(Sweep, InnerWallFacesThePassage) {
+  // Every ring of a curved, scaled tube, so a frame or winding mix-up on any ring shows.
   const Curve c = curved_curve();
   const SweepResult r = sweep(c, SweepParams{});
   const std::size_t ring = 33, s = c.positions.size();
@@ -170,6 +177,7 @@ TEST(Sweep, InnerWallFacesThePassage) {
 }
 
 TEST(Sweep, TunnelWallIsTheInnerWallBitForBitWithNegatedNormals) {
+  // Bit equality, not closeness: Boolean relies on the two surfaces being exactly one.
   const Curve c = curved_curve();
   const SweepResult r = sweep(c, SweepParams{});
   const std::size_t wall = c.positions.size() * 33;
@@ -180,6 +188,7 @@ TEST(Sweep, TunnelWallIsTheInnerWallBitForBitWithNegatedNormals) {
 }
 
 TEST(Sweep, CapsFaceOutOfTheEnds) {
+  // The end tangents of a curved spline point in unrelated directions.
   const Curve c = curved_curve();
   SweepParams p;
   p.resolution = 10;
@@ -216,6 +225,7 @@ TEST(Sweep, SeamCopiesMeetAtAWholeNumberOfRepeats) {
 }
 
 TEST(Sweep, SmallProfileStillGetsOneRepeat) {
+  // Rounding the repeats to the nearest whole number would give 0 here.
   SweepParams p;
   p.inner_radius = 1.0;
   p.outer_radius = 2.0;  // circumference 12.6 cm against a 200 cm texture
@@ -225,6 +235,7 @@ TEST(Sweep, SmallProfileStillGetsOneRepeat) {
 }
 
 TEST(Sweep, UGrowsWithArcLength) {
+  // Unevenly spaced samples: u must follow arc length, not the sample index.
   const Curve c = curved_curve();
   SweepParams p;
   const SweepResult r = sweep(c, p);
@@ -259,6 +270,7 @@ TEST(Sweep, ParallelRingsMatchSerialRings) {
 }
 
 TEST(Sweep, BadParamsNameTheField) {
+  // One case per rule; the NaN and below-float cases pass a naive "<= 0" check.
   const Curve good = straight_curve(3, 100.0f);
   struct Bad {
     const char* why;
@@ -331,6 +343,7 @@ TEST(Sweep, HugeMeshIsRefusedBeforeAllocating) {
 }
 
 TEST(Sweep, VertexBudgetIsExact) {
+  // The budget boundary: exactly the tube's vertex count passes, one less is refused.
   SweepParams p;
   p.resolution = 8;
   p.max_vertex_count = 122;  // the tube of 5 samples, see LargerTubeHasExactCounts
