@@ -6,6 +6,7 @@
 #include <string>
 
 #include "graph/evaluator.hpp"
+#include "graph/memory.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/kernels/gltf.hpp"
 #include "nodes/kernels/noise.hpp"
@@ -130,4 +131,13 @@ BENCHMARK_CAPTURE(stage_noise, long_cave_128, "long-cave-128.json")
 BENCHMARK_CAPTURE(stage_export, paper_default, "paper-default.json")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage_export, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // As the CLI and the editor do: freed buffers stay in the process for the next evaluation.
+  // Without it every iteration also measures this VM's page faults (docs/benchmarks.md).
+  if (!std::getenv("GROTTO_BENCH_DEFAULT_MALLOC")) grotto::graph::keep_freed_memory_for_reuse();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

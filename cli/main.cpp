@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "graph/evaluator.hpp"
+#include "graph/memory.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
@@ -233,6 +234,7 @@ int run_nodes(bool is_json) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  graph::keep_freed_memory_for_reuse();
   CLI::App app{"Grotto: procedural 3D caves from node graphs"};
   app.set_version_flag("--version", std::string(GROTTO_VERSION));
   app.require_subcommand(1);

@@ -5,6 +5,7 @@ add_library(grotto_graph STATIC
   evaluator.cpp
   graph.cpp
   hash.cpp
+  memory.cpp
   node_decl.cpp
   param.cpp
   registry.cpp

@@ -25,8 +25,8 @@ graph::NodeDecl declaration() {
 
 // ---- Execute -----------------------------------------------------------------------------
 void execute(graph::ExecContext& ctx) {
-  kernels::GltfScene scene;
-  scene.meshes.push_back({ctx.params().get_string("mesh_name"), *input_as<kernels::Mesh>(ctx, "mesh")});
+  kernels::GltfExport scene;
+  scene.meshes.push_back({ctx.params().get_string("mesh_name"), input_as<kernels::Mesh>(ctx, "mesh")});
   auto glb = kernels::encode_glb(scene);
   if (!glb.ok()) {
     kernels::KernelError e = glb.error();

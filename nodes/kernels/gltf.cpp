@@ -10,6 +10,9 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -229,37 +232,16 @@ bool json_depth_within(std::span<const std::uint8_t> text, int max_depth) {
 // ---------------------------------------------------------------------------------------------
 // Encoding
 
-// Appends whatever tinygltf writes to a byte vector, without an intermediate string.
-class ByteSink : public std::streambuf {
- public:
-  explicit ByteSink(std::vector<std::uint8_t>& out) : out_(out) {}
-
- protected:
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    const auto* p = reinterpret_cast<const std::uint8_t*>(s);
-    out_.insert(out_.end(), p, p + n);
-    return n;
-  }
-  int_type overflow(int_type c) override {
-    if (!traits_type::eq_int_type(c, traits_type::eof())) {
-      out_.push_back(static_cast<std::uint8_t>(traits_type::to_char_type(c)));
-    }
-    return traits_type::not_eof(c);
-  }
-
- private:
-  std::vector<std::uint8_t>& out_;
-};
-
-std::string mesh_label(const GltfMeshEntry& entry, std::size_t i) {
+std::string mesh_label(const GltfMeshRef& entry, std::size_t i) {
   if (entry.name.empty() || !is_valid_utf8(entry.name)) return "Mesh " + std::to_string(i);
   return "Mesh \"" + entry.name + "\"";
 }
 
-std::optional<KernelError> check_entry(const GltfMeshEntry& entry, std::size_t i) {
+std::optional<KernelError> check_entry(const GltfMeshRef& entry, std::size_t i) {
   const std::string field = "meshes[" + std::to_string(i) + "]";
   const std::string label = mesh_label(entry, i);
-  const Mesh& mesh = entry.mesh;
+  if (!entry.mesh) return invalid_input(field, label + " is missing.");
+  const Mesh& mesh = *entry.mesh;
   const std::size_t vertex_count = mesh.positions.size();
   if (!is_valid_utf8(entry.name)) {
     return invalid_input(field + ".name", label +
@@ -337,12 +319,12 @@ struct BufferPlan {
   std::uint64_t byte_count = 0;  // a multiple of 4
 };
 
-BufferPlan plan_buffer(const GltfScene& scene) {
+BufferPlan plan_buffer(const GltfExport& scene) {
   BufferPlan plan;
   plan.meshes.reserve(scene.meshes.size());
   std::uint64_t offset = 0;
-  for (const GltfMeshEntry& entry : scene.meshes) {
-    const Mesh& mesh = entry.mesh;
+  for (const GltfMeshRef& entry : scene.meshes) {
+    const Mesh& mesh = *entry.mesh;
     const std::uint64_t n = mesh.positions.size();
     MeshLayout layout;
     layout.is_short_indexed = n <= kMaxShortIndexedVertexCount;
@@ -405,15 +387,24 @@ int add_accessor(tinygltf::Model& model, int view, int component_type, int type,
   return static_cast<int>(model.accessors.size() - 1);
 }
 
-void add_mesh(tinygltf::Model& model, const GltfMeshEntry& entry, const MeshLayout& layout) {
-  const Mesh& mesh = entry.mesh;
+// Writes the mesh's attributes and indices into the BIN chunk data at `buffer`.
+void write_mesh_data(const GltfMeshRef& entry, const MeshLayout& layout, std::uint8_t* buffer) {
+  const Mesh& mesh = *entry.mesh;
   const std::size_t n = mesh.positions.size();
-  std::uint8_t* buffer = model.buffers[0].data.data();
+  std::memcpy(buffer + layout.positions_offset, mesh.positions.data(), n * sizeof(glm::vec3));
+  if (!mesh.normals.empty()) write_normals(mesh.normals, buffer + layout.normals_offset);
+  if (!mesh.uvs.empty()) std::memcpy(buffer + layout.uvs_offset, mesh.uvs.data(), n * sizeof(glm::vec2));
+  write_indices(mesh, layout, buffer + layout.indices_offset);
+}
+
+// Adds the mesh's buffer views, accessors, mesh and node to the model (no data).
+void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout& layout) {
+  const Mesh& mesh = *entry.mesh;
+  const std::size_t n = mesh.positions.size();
   tinygltf::Primitive primitive;
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
   primitive.material = 0;
 
-  std::memcpy(buffer + layout.positions_offset, mesh.positions.data(), n * sizeof(glm::vec3));
   const int positions_view = add_buffer_view(model, layout.positions_offset, n * sizeof(glm::vec3),
                                              TINYGLTF_TARGET_ARRAY_BUFFER);
   const int positions =
@@ -430,21 +421,18 @@ void add_mesh(tinygltf::Model& model, const GltfMeshEntry& entry, const MeshLayo
   primitive.attributes["POSITION"] = positions;
 
   if (!mesh.normals.empty()) {
-    write_normals(mesh.normals, buffer + layout.normals_offset);
     const int view = add_buffer_view(model, layout.normals_offset, n * sizeof(glm::vec3),
                                      TINYGLTF_TARGET_ARRAY_BUFFER);
     primitive.attributes["NORMAL"] =
         add_accessor(model, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
   }
   if (!mesh.uvs.empty()) {
-    std::memcpy(buffer + layout.uvs_offset, mesh.uvs.data(), n * sizeof(glm::vec2));
     const int view = add_buffer_view(model, layout.uvs_offset, n * sizeof(glm::vec2),
                                      TINYGLTF_TARGET_ARRAY_BUFFER);
     primitive.attributes["TEXCOORD_0"] =
         add_accessor(model, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
   }
 
-  write_indices(mesh, layout, buffer + layout.indices_offset);
   const int indices_view = add_buffer_view(model, layout.indices_offset, layout.indices_bytes,
                                            TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   primitive.indices = add_accessor(model, indices_view,
@@ -464,7 +452,22 @@ void add_mesh(tinygltf::Model& model, const GltfMeshEntry& entry, const MeshLayo
   model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
 }
 
-KernelResult<GlbDocument> encode_checked(const GltfScene& scene) {
+// The model's JSON as tinygltf writes it, with buffer 0 made the GLB-stored buffer of
+// `buffer_bytes` (tinygltf only knows a buffer's length from data it holds, which it would copy
+// twice more).
+std::string model_json(const tinygltf::Model& model, std::uint64_t buffer_bytes) {
+  std::ostringstream text;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, text, /*prettyPrint=*/false, /*writeBinary=*/false))
+    return {};
+  nlohmann::json doc = nlohmann::json::parse(text.str());
+  doc["buffers"] = nlohmann::json::array({{{"byteLength", buffer_bytes}}});
+  return doc.dump();
+}
+
+void put_u32(std::uint8_t* out, std::uint32_t v) { std::memcpy(out, &v, sizeof v); }
+
+KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
   if (scene.meshes.empty()) {
     return invalid_input("meshes", "The scene has no meshes to export; connect at least one mesh.");
   }
@@ -480,7 +483,7 @@ KernelResult<GlbDocument> encode_checked(const GltfScene& scene) {
   const BufferPlan plan = plan_buffer(scene);
   const std::uint64_t buffer_bytes = plan.byte_count;
   std::uint64_t json_bytes = kJsonReserveBytes + scene.generator.size() * kJsonBytesPerNameByte;
-  for (const GltfMeshEntry& entry : scene.meshes) {
+  for (const GltfMeshRef& entry : scene.meshes) {
     json_bytes += kJsonBytesPerMesh + entry.name.size() * kJsonBytesPerNameByte;
   }
   if (buffer_bytes + json_bytes > kMaxGlbBytes) {
@@ -492,8 +495,7 @@ KernelResult<GlbDocument> encode_checked(const GltfScene& scene) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = scene.generator;
-  model.buffers.emplace_back();
-  model.buffers[0].data.resize(static_cast<std::size_t>(buffer_bytes));  // zeroed padding
+  model.buffers.emplace_back();  // its data goes straight into the BIN chunk below
   model.scenes.emplace_back();
   model.defaultScene = 0;
 
@@ -505,19 +507,31 @@ KernelResult<GlbDocument> encode_checked(const GltfScene& scene) {
   material.pbrMetallicRoughness.roughnessFactor = kRockRoughness;
   model.materials.push_back(std::move(material));
 
-  for (std::size_t i = 0; i < scene.meshes.size(); ++i)
-    add_mesh(model, scene.meshes[i], plan.meshes[i]);
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) add_mesh(model, scene.meshes[i], plan.meshes[i]);
+
+  std::string json = model_json(model, buffer_bytes);
+  if (json.empty())
+    return KernelError{KernelErrc::kFailed, "", "Writing the .glb failed inside tinygltf."};
+  json.resize(align4(json.size()), ' ');  // the JSON chunk is padded with spaces
 
   GlbDocument document;
-  document.bytes.reserve(static_cast<std::size_t>(buffer_bytes) + (std::size_t{64} << 10));
-  ByteSink sink(document.bytes);
-  std::ostream stream(&sink);
-  tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/false,
-                                     /*writeBinary=*/true) ||
-      !stream) {
-    return KernelError{KernelErrc::kFailed, "", "Writing the .glb failed inside tinygltf."};
-  }
+  const std::size_t bin_bytes = static_cast<std::size_t>(buffer_bytes);
+  const std::size_t total = kGlbHeaderBytes + kChunkHeaderBytes + json.size() + kChunkHeaderBytes +
+                            bin_bytes;
+  document.bytes.resize(total);  // zeroed, so the BIN chunk's alignment padding is zeros
+  std::uint8_t* out = document.bytes.data();
+  put_u32(out, kGlbMagic);
+  put_u32(out + 4, kGlbVersion);
+  put_u32(out + 8, static_cast<std::uint32_t>(total));
+  out += kGlbHeaderBytes;
+  put_u32(out, static_cast<std::uint32_t>(json.size()));
+  put_u32(out + 4, kChunkJson);
+  std::memcpy(out + kChunkHeaderBytes, json.data(), json.size());
+  out += kChunkHeaderBytes + json.size();
+  put_u32(out, static_cast<std::uint32_t>(bin_bytes));
+  put_u32(out + 4, kChunkBin);
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i)
+    write_mesh_data(scene.meshes[i], plan.meshes[i], out + kChunkHeaderBytes);
   if (auto layout = read_glb_layout(document.bytes); !layout.ok()) {
     return KernelError{
         KernelErrc::kFailed, "",
@@ -976,6 +990,13 @@ KernelResult<GltfScene> decode_checked(const std::vector<std::uint8_t>& bytes) {
 }  // namespace
 
 KernelResult<GlbDocument> encode_glb(const GltfScene& scene) {
+  GltfExport refs;
+  refs.generator = scene.generator;
+  for (const GltfMeshEntry& entry : scene.meshes) refs.meshes.push_back({entry.name, &entry.mesh});
+  return encode_glb(refs);
+}
+
+KernelResult<GlbDocument> encode_glb(const GltfExport& scene) {
   try {
     return encode_checked(scene);
   } catch (const std::exception& e) {
