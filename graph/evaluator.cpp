@@ -182,6 +182,11 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     ExecContext ctx(node.id, decl, params, std::move(inputs), options.cancel);
     const Registry& registry = graph.registry();
     ctx.resolve_type = [&registry](std::string_view name) { return registry.find_port_type(name); };
+    if (options.on_progress)
+      ctx.on_progress = [&options, &callback_mutex, &id = node.id](double fraction) {
+        std::lock_guard lock(callback_mutex);
+        options.on_progress(id, fraction);
+      };
     const auto t0 = Clock::now();
     try {
       decl.execute(ctx);

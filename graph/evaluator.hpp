@@ -47,6 +47,8 @@ struct EvalOptions {
   std::function<void(const NodeReport&)> on_node_done;
   // Called once per node just before it starts executing (not for cache hits).
   std::function<void(const std::string& id, const std::string& type)> on_node_start;
+  // Called when an executing node reports progress (0..1), possibly from worker threads.
+  std::function<void(const std::string& id, double fraction)> on_progress;
 };
 
 struct EvalResult {

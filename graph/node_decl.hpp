@@ -122,6 +122,13 @@ class ExecContext {
   // An input value is unusable (an evaluation failure).
   void fail_input(std::string port, std::string message);
   bool is_cancelled() const { return cancel_ != nullptr && cancel_->load(); }
+  // Long nodes (Boolean, rendering) report how far they are, 0..1, for progress bars. Cheap;
+  // call it from any thread of the node, as often as is natural.
+  void report_progress(double fraction) const {
+    if (on_progress) on_progress(fraction);
+  }
+  // Set by the evaluator before execute.
+  std::function<void(double)> on_progress;
 
   const std::optional<Failure>& failure() const { return failure_; }
   std::vector<Value>& outputs() { return outputs_; }

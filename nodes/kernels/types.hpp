@@ -3,9 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -32,6 +35,15 @@ struct Mesh {
 
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+// Placed copies of asset meshes (paper §3.4): what Scatter emits; exported as glTF nodes that
+// share one mesh per asset. The per-instance arrays have one entry per instance.
+struct Instances {
+  std::vector<std::shared_ptr<const Mesh>> assets;  // the instanced meshes, shared read-only
+  std::vector<std::string> asset_names;             // one per asset, for glTF mesh names
+  std::vector<std::uint32_t> asset_index;           // per instance: index into assets
+  std::vector<glm::mat4> transforms;                // per instance: asset space -> world, cm
 };
 
 // An encoded glTF 2.0 binary (.glb) file, ready to be written to disk as-is.

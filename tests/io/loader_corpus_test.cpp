@@ -30,6 +30,8 @@ std::vector<Case> load_cases() {
   return cases;
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }
+
 class Corpus : public ::testing::TestWithParam<Case> {};
 
 }  // namespace
