@@ -7,6 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libglm-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev libstb-dev libtbb-dev
   libgtest-dev libbenchmark-dev
+  libglfw3-dev libimgui-dev libgl-dev xvfb xauth libgl1-mesa-dri
 )
 
 missing=()

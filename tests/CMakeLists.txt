@@ -19,6 +19,7 @@ function(grotto_test name)
 endfunction()
 
 grotto_test(grotto_kernel_tests
+  kernels/boolean_test.cpp
   kernels/frames_test.cpp
   kernels/gltf_test.cpp
   kernels/noise_test.cpp
@@ -50,3 +51,10 @@ grotto_test(grotto_io_tests
 target_link_libraries(grotto_io_tests PRIVATE grotto_nodes TinyGLTF::TinyGLTF)
 target_compile_definitions(grotto_io_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
 add_dependencies(grotto_io_tests grotto)
+
+if(GROTTO_BUILD_EDITOR)
+  grotto_test(grotto_editor_tests
+    editor/model_test.cpp
+  )
+  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_model grotto_nodes)
+endif()

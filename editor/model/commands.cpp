@@ -1,0 +1,159 @@
+#include "editor/model/commands.hpp"
+
+#include <cassert>
+#include <cctype>
+#include <map>
+
+#include "graph/serialize.hpp"
+
+namespace grotto::editor {
+
+std::string id_base_for_type(const std::string& type_id) {
+  std::string out;
+  for (std::size_t i = 0; i < type_id.size(); ++i) {
+    const auto c = static_cast<unsigned char>(type_id[i]);
+    if (std::isupper(c) && i > 0 && !std::isupper(static_cast<unsigned char>(type_id[i - 1])))
+      out += '_';
+    out += static_cast<char>(std::tolower(c));
+  }
+  return out;
+}
+
+std::string unique_node_id(const graph::Graph& graph, const std::string& base) {
+  std::string clean;
+  for (char c : base)
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') clean += c;
+  if (clean.empty()) clean = "node";
+  if (clean.size() > 48) clean.resize(48);
+  if (!graph.find_node(clean)) return clean;
+  // Strip an existing "_N" suffix so copies of "noise_2" become "noise_3", not "noise_2_2".
+  std::string stem = clean;
+  if (const auto u = stem.rfind('_'); u != std::string::npos && u + 1 < stem.size() &&
+                                     stem.find_first_not_of("0123456789", u + 1) == std::string::npos)
+    stem.resize(u);
+  for (int n = 2;; ++n) {
+    std::string id = stem + "_" + std::to_string(n);
+    if (!graph.find_node(id)) return id;
+  }
+}
+
+graph::Expected<std::string> add_node(Document& doc, const std::string& type, double x,
+                                      double y) {
+  const std::string id = unique_node_id(doc.graph(), id_base_for_type(type));
+  auto s = doc.apply("Add " + type, [&](graph::Graph& g) -> graph::Status {
+    if (auto st = g.add_node(id, type); !st) return st;
+    return g.set_ui(id, {x, y});
+  });
+  if (!s) return s.error();
+  return id;
+}
+
+graph::Status remove_nodes(Document& doc, const std::vector<std::string>& ids) {
+  if (ids.empty()) return graph::ok_status();
+  return doc.apply(ids.size() == 1 ? "Delete " + ids[0] : "Delete nodes", [&](graph::Graph& g) {
+    for (const auto& id : ids)
+      if (g.find_node(id))
+        if (auto st = g.remove_node(id); !st) return st;
+    return graph::ok_status();
+  });
+}
+
+graph::Status connect(Document& doc, const graph::Link& link) {
+  return doc.apply("Connect " + link.from.to_string() + " -> " + link.to.to_string(),
+                   [&](graph::Graph& g) { return g.connect(link); });
+}
+
+graph::Status disconnect(Document& doc, const graph::Link& link) {
+  return doc.apply("Disconnect " + link.to.to_string(),
+                   [&](graph::Graph& g) { return g.disconnect(link); });
+}
+
+std::string coalesce_key_for(const std::string& node, const std::string& param) {
+  return "set:" + node + "." + param;
+}
+
+graph::Status set_param(Document& doc, const std::string& node, const std::string& param,
+                        graph::ParamValue value, const std::string& coalesce_key) {
+  if (const auto* n = doc.graph().find_node(node)) {
+    const auto it = n->params.find(param);
+    if (it != n->params.end() && it->second == value) return graph::ok_status();  // no-op step
+  }
+  return doc.apply("Set " + node + "." + param,
+                   [&](graph::Graph& g) { return g.set_param(node, param, value); }, coalesce_key);
+}
+
+graph::Status reset_param(Document& doc, const std::string& node, const std::string& param) {
+  const auto* n = doc.graph().find_node(node);
+  if (!n) return graph::node_error(node, "is not in the graph");
+  const auto* p = doc.graph().decl(*n).find_param(param);
+  if (!p) return graph::param_error(node, param, "is not a parameter of this node");
+  return set_param(doc, node, param, p->default_value);
+}
+
+graph::Status move_nodes(Document& doc, const std::vector<std::string>& ids, double dx, double dy,
+                         const std::string& coalesce_key) {
+  return doc.apply(
+      "Move nodes",
+      [&](graph::Graph& g) {
+        for (const auto& id : ids)
+          if (const auto* n = g.find_node(id))
+            if (auto st = g.set_ui(id, {n->ui.x + dx, n->ui.y + dy}); !st) return st;
+        return graph::ok_status();
+      },
+      coalesce_key);
+}
+
+std::string copy_nodes(const graph::Graph& graph, const std::vector<std::string>& ids) {
+  graph::Graph part(graph.registry());
+  for (const auto& id : ids) {
+    const auto* n = graph.find_node(id);
+    if (!n || part.find_node(id)) continue;
+    // The source graph's values already passed these checks, so they cannot fail here.
+    [[maybe_unused]] auto a = part.add_node(id, n->type);
+    assert(a.ok() && "copy_nodes: a node of the graph must be addable");
+    for (const auto& [name, value] : n->params) (void)part.set_param(id, name, value);
+    (void)part.set_ui(id, n->ui);
+  }
+  for (const auto& l : graph.links())
+    if (part.find_node(l.from.node) && part.find_node(l.to.node)) (void)part.connect(l);
+  return graph::save_graph(part);
+}
+
+graph::Expected<std::vector<std::string>> paste_nodes(Document& doc, const std::string& text,
+                                                      double dx, double dy) {
+  auto loaded = graph::load_graph(text, doc.registry());
+  if (!loaded) return loaded.error();
+  const graph::Graph& src = loaded.value();
+  std::vector<std::string> new_ids;
+  auto s = doc.apply("Paste", [&](graph::Graph& g) -> graph::Status {
+    new_ids.clear();
+    std::map<std::string, std::string> renamed;
+    for (const auto& [id, n] : src.nodes()) {
+      const std::string new_id = unique_node_id(g, id);
+      if (auto st = g.add_node(new_id, n.type); !st) return st;
+      for (const auto& [name, value] : n.params)
+        if (auto st = g.set_param(new_id, name, value); !st) return st;
+      if (auto st = g.set_ui(new_id, {n.ui.x + dx, n.ui.y + dy}); !st) return st;
+      renamed[id] = new_id;
+      new_ids.push_back(new_id);
+    }
+    for (const auto& l : src.links())
+      if (auto st = g.connect({{renamed[l.from.node], l.from.port}, {renamed[l.to.node], l.to.port}});
+          !st)
+        return st;
+    return graph::ok_status();
+  });
+  if (!s) return s.error();
+  return new_ids;
+}
+
+graph::Status duplicate_selection(Document& doc, double dx, double dy) {
+  const std::vector<std::string> ids(doc.selection().begin(), doc.selection().end());
+  if (ids.empty()) return graph::ok_status();
+  auto pasted = paste_nodes(doc, copy_nodes(doc.graph(), ids), dx, dy);
+  if (!pasted) return pasted.error();
+  doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
+  return graph::ok_status();
+}
+
+}  // namespace grotto::editor

@@ -1,0 +1,120 @@
+#include "editor/model/document.hpp"
+
+#include <utility>
+
+#include "graph/serialize.hpp"
+
+namespace grotto::editor {
+
+Document::Document(const graph::Registry& registry)
+    : registry_(&registry), graph_(std::make_shared<const graph::Graph>(registry)) {}
+
+void Document::set_graph(std::shared_ptr<const graph::Graph> g, std::uint64_t state_id) {
+  graph_ = std::move(g);
+  state_id_ = state_id;
+  ++revision_;
+  prune_selection();
+}
+
+void Document::prune_selection() {
+  for (auto it = selection_.begin(); it != selection_.end();)
+    it = graph_->find_node(*it) ? std::next(it) : selection_.erase(it);
+}
+
+graph::Status Document::apply(const std::string& label, const EditFn& edit,
+                              const std::string& coalesce_key) {
+  auto copy = std::make_shared<graph::Graph>(*graph_);
+  if (auto s = edit(*copy); !s) return s;
+  const bool is_joining = !coalesce_key.empty() && is_coalescing_open_ && !undo_.empty() &&
+                          undo_.back().coalesce_key == coalesce_key && redo_.empty();
+  if (!is_joining) {
+    undo_.push_back({graph_, state_id_, label, coalesce_key});
+    if (undo_.size() > kMaxUndo) undo_.erase(undo_.begin());
+  }
+  redo_.clear();
+  is_coalescing_open_ = !coalesce_key.empty();
+  set_graph(std::move(copy), next_state_id_++);
+  return graph::ok_status();
+}
+
+const std::string& Document::undo_label() const {
+  static const std::string kNone;
+  return undo_.empty() ? kNone : undo_.back().label;
+}
+
+const std::string& Document::redo_label() const {
+  static const std::string kNone;
+  return redo_.empty() ? kNone : redo_.back().label;
+}
+
+bool Document::undo() {
+  if (undo_.empty()) return false;
+  Step step = std::move(undo_.back());
+  undo_.pop_back();
+  redo_.push_back({graph_, state_id_, step.label, ""});
+  is_coalescing_open_ = false;
+  set_graph(std::move(step.graph), step.state_id);
+  return true;
+}
+
+bool Document::redo() {
+  if (redo_.empty()) return false;
+  Step step = std::move(redo_.back());
+  redo_.pop_back();
+  undo_.push_back({graph_, state_id_, step.label, ""});
+  is_coalescing_open_ = false;
+  set_graph(std::move(step.graph), step.state_id);
+  return true;
+}
+
+void Document::reset() {
+  undo_.clear();
+  redo_.clear();
+  selection_.clear();
+  path_.clear();
+  is_coalescing_open_ = false;
+  const auto id = next_state_id_++;
+  set_graph(std::make_shared<const graph::Graph>(*registry_), id);
+  saved_state_id_ = id;
+}
+
+graph::Status Document::open(const std::string& path) {
+  auto loaded = graph::load_graph_file(path, *registry_);
+  if (!loaded) return loaded.error();
+  undo_.clear();
+  redo_.clear();
+  selection_.clear();
+  path_ = path;
+  is_coalescing_open_ = false;
+  const auto id = next_state_id_++;
+  set_graph(std::make_shared<const graph::Graph>(std::move(loaded).value()), id);
+  saved_state_id_ = id;
+  return graph::ok_status();
+}
+
+graph::Status Document::restore(const std::string& json_text, const std::string& path) {
+  auto loaded = graph::load_graph(json_text, *registry_);
+  if (!loaded) return loaded.error();
+  undo_.clear();
+  redo_.clear();
+  selection_.clear();
+  path_ = path;
+  is_coalescing_open_ = false;
+  set_graph(std::make_shared<const graph::Graph>(std::move(loaded).value()), next_state_id_++);
+  saved_state_id_ = 0;  // a recovered graph is unsaved work
+  return graph::ok_status();
+}
+
+graph::Status Document::save() {
+  if (path_.empty()) return graph::Error{"", "", "", "the graph has no file yet; use Save As"};
+  return save_as(path_);
+}
+
+graph::Status Document::save_as(const std::string& path) {
+  if (auto s = graph::write_file_atomic(path, graph::save_graph(*graph_)); !s) return s;
+  path_ = path;
+  saved_state_id_ = state_id_;
+  return graph::ok_status();
+}
+
+}  // namespace grotto::editor

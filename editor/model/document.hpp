@@ -1,0 +1,91 @@
+// The editing model: the graph being edited, its file, and undo/redo. Every edit runs on a copy
+// of the graph through Graph's own checks (the same as the loader's); it becomes the document's
+// graph only when every step succeeded, so a failed edit changes nothing. No ImGui, no GL.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "graph/graph.hpp"
+
+namespace grotto::editor {
+
+// Which nodes are selected. View state: never saved, never part of a cache key.
+using Selection = std::set<std::string>;
+
+using EditFn = std::function<graph::Status(graph::Graph&)>;
+
+class Document {
+ public:
+  explicit Document(const graph::Registry& registry);
+
+  const graph::Graph& graph() const { return *graph_; }
+  // Shared read-only snapshot of the current graph (for the evaluation worker). Cheap.
+  std::shared_ptr<const graph::Graph> snapshot() const { return graph_; }
+  const graph::Registry& registry() const { return *registry_; }
+
+  // Runs `edit` on a copy of the graph. On success the copy becomes the graph and one undo step
+  // named `label`; on failure nothing changes and the error is returned. When `coalesce_key` is
+  // non-empty and equals the key of the step on top of the undo stack (and end_coalescing() was
+  // not called since), the edit joins that step: a whole slider drag undoes in one go.
+  graph::Status apply(const std::string& label, const EditFn& edit,
+                      const std::string& coalesce_key = "");
+  // A continuous gesture ended (mouse released): the next edit starts a new undo step.
+  void end_coalescing() { is_coalescing_open_ = false; }
+
+  bool can_undo() const { return !undo_.empty(); }
+  bool can_redo() const { return !redo_.empty(); }
+  const std::string& undo_label() const;  // "" when nothing to undo
+  const std::string& redo_label() const;
+  bool undo();
+  bool redo();
+  std::size_t undo_count() const { return undo_.size(); }
+
+  // Increases on every change of the graph (edit, undo, redo, open, new).
+  std::uint64_t revision() const { return revision_; }
+  // The graph differs from what was last opened or saved (undoing back to it makes it clean).
+  bool is_dirty() const { return state_id_ != saved_state_id_; }
+
+  const std::string& path() const { return path_; }  // "" for an untitled document
+  // Replaces the document with an empty, untitled, clean graph; clears undo history.
+  void reset();
+  // Loads a graph file. On failure returns the loader's message (it names the node, port or
+  // param) and leaves the document, its history and its selection untouched.
+  graph::Status open(const std::string& path);
+  // Replaces the document with a graph parsed from `json_text` (e.g. a recovery file), keeping
+  // `path` as the document's file and marking it dirty. On failure nothing changes.
+  graph::Status restore(const std::string& json_text, const std::string& path);
+  // Writes the graph atomically (temp file + rename) to path() / `path`; marks it clean.
+  graph::Status save();
+  graph::Status save_as(const std::string& path);
+
+  Selection& selection() { return selection_; }
+  const Selection& selection() const { return selection_; }
+
+  // Maximum undo steps kept; older ones are dropped.
+  static constexpr std::size_t kMaxUndo = 256;
+
+ private:
+  struct Step {
+    std::shared_ptr<const graph::Graph> graph;  // the graph before (undo) or after (redo)
+    std::uint64_t state_id = 0;
+    std::string label, coalesce_key;
+  };
+  void set_graph(std::shared_ptr<const graph::Graph> g, std::uint64_t state_id);
+  void prune_selection();
+
+  const graph::Registry* registry_;
+  std::shared_ptr<const graph::Graph> graph_;
+  std::vector<Step> undo_, redo_;
+  bool is_coalescing_open_ = false;
+  std::uint64_t revision_ = 0;
+  std::uint64_t state_id_ = 0, saved_state_id_ = 0, next_state_id_ = 1;
+  std::string path_;
+  Selection selection_;
+};
+
+}  // namespace grotto::editor

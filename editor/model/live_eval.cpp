@@ -1,0 +1,116 @@
+#include "editor/model/live_eval.hpp"
+
+#include <chrono>
+
+namespace grotto::editor {
+namespace {
+
+double now_ms() {
+  using namespace std::chrono;
+  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+LiveEvaluator::LiveEvaluator(std::size_t cache_bytes)
+    : cache_(cache_bytes), worker_([this] { run(); }) {}
+
+LiveEvaluator::~LiveEvaluator() {
+  {
+    std::lock_guard lock(mutex_);
+    is_stopping_ = true;
+    pending_.reset();
+    if (running_cancel_) running_cancel_->store(true);
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+bool LiveEvaluator::submit(std::shared_ptr<const graph::Graph> graph, std::uint64_t revision,
+                           std::vector<std::string> targets) {
+  auto keys = graph::cache_keys(*graph);
+  std::lock_guard lock(mutex_);
+  if (has_submitted_ && keys == last_keys_ && targets == last_targets_) return false;
+  has_submitted_ = true;
+  last_keys_ = std::move(keys);
+  last_targets_ = targets;
+  if (pending_) ++status_.cancelled;  // superseded before it started
+  auto job = std::make_unique<Job>();
+  job->graph = std::move(graph);
+  job->revision = revision;
+  job->targets = std::move(targets);
+  job->cancel = std::make_shared<std::atomic<bool>>(false);
+  job->submit_time_ms = now_ms();
+  pending_ = std::move(job);
+  if (running_cancel_) running_cancel_->store(true);
+  status_.is_busy = true;
+  wake_.notify_all();
+  return true;
+}
+
+std::shared_ptr<const LiveResult> LiveEvaluator::latest() const {
+  std::lock_guard lock(mutex_);
+  return latest_;
+}
+
+LiveStatus LiveEvaluator::status() const {
+  std::lock_guard lock(mutex_);
+  return status_;
+}
+
+bool LiveEvaluator::wait_idle(double timeout_s) {
+  std::unique_lock lock(mutex_);
+  return idle_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                        [this] { return !pending_ && !is_running_; });
+}
+
+void LiveEvaluator::run() {
+  for (;;) {
+    std::unique_ptr<Job> job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return is_stopping_ || pending_; });
+      if (is_stopping_) return;
+      job = std::move(pending_);
+      running_cancel_ = job->cancel;
+      is_running_ = true;
+    }
+    graph::EvalOptions options;
+    options.targets = job->targets;
+    options.cancel = job->cancel.get();
+    options.on_node_start = [this](const std::string& id, const std::string&) {
+      std::lock_guard lock(mutex_);
+      status_.running_node = id;
+      status_.fraction = 0;
+    };
+    options.on_progress = [this](const std::string&, double fraction) {
+      std::lock_guard lock(mutex_);
+      status_.fraction = fraction;
+    };
+    auto result = std::make_shared<LiveResult>();
+    result->revision = job->revision;
+    result->graph = job->graph;
+    result->result = graph::evaluate(*job->graph, cache_, options);
+    bool is_cancelled = job->cancel->load();
+    for (const auto& n : result->result.nodes)
+      is_cancelled = is_cancelled || n.status == graph::NodeStatus::kCancelled;
+    result->latency_ms = now_ms() - job->submit_time_ms;
+    {
+      std::lock_guard lock(mutex_);
+      if (is_cancelled) {
+        ++status_.cancelled;
+      } else {
+        latest_ = std::move(result);
+        ++status_.evaluations;
+      }
+      running_cancel_.reset();
+      is_running_ = false;
+      status_.running_node.clear();
+      status_.fraction = 0;
+      status_.is_busy = pending_ != nullptr;
+    }
+    idle_.notify_all();
+  }
+}
+
+}  // namespace grotto::editor

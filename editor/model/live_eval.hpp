@@ -1,0 +1,80 @@
+// Live evaluation off the UI thread: one worker thread running the same evaluator and cache as
+// the CLI. The UI submits a snapshot of the graph after every edit and never waits. A newer
+// submission cancels the running evaluation (nodes poll the flag between and inside steps) and
+// only the newest waiting snapshot is run, so a burst of slider edits costs one evaluation. A
+// cancelled evaluation is discarded; the last finished one stays available for display.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "graph/evaluator.hpp"
+
+namespace grotto::editor {
+
+struct LiveResult {
+  std::uint64_t revision = 0;                  // the Document revision that was evaluated
+  std::shared_ptr<const graph::Graph> graph;   // the snapshot that was evaluated
+  graph::EvalResult result;
+  double latency_ms = 0;                       // from submit() to the result being available
+};
+
+struct LiveStatus {
+  bool is_busy = false;       // an evaluation is running or waiting
+  std::string running_node;   // the node executing now ("" if none)
+  double fraction = 0;        // its reported progress, 0..1
+  std::uint64_t evaluations = 0;  // finished (not cancelled) evaluations so far
+  std::uint64_t cancelled = 0;    // evaluations cancelled or discarded as superseded
+};
+
+class LiveEvaluator {
+ public:
+  explicit LiveEvaluator(std::size_t cache_bytes = std::size_t{1} << 30);
+  ~LiveEvaluator();  // cancels the running evaluation and joins the worker
+  LiveEvaluator(const LiveEvaluator&) = delete;
+  LiveEvaluator& operator=(const LiveEvaluator&) = delete;
+
+  // Queues `graph` for evaluation of `targets` (empty = every node). Returns false and does
+  // nothing when the graph's cache keys and targets equal the last submission's: moving nodes
+  // or selecting never re-evaluates. Never blocks on the evaluation.
+  bool submit(std::shared_ptr<const graph::Graph> graph, std::uint64_t revision,
+              std::vector<std::string> targets = {});
+  // The last finished evaluation, or null before the first one. Cheap; call every frame.
+  std::shared_ptr<const LiveResult> latest() const;
+  LiveStatus status() const;
+  // Blocks until no evaluation is running or waiting, or `timeout_s` passed. For tests and
+  // `--screenshot`; the interactive UI never calls it. Returns true when idle.
+  bool wait_idle(double timeout_s);
+
+ private:
+  struct Job {
+    std::shared_ptr<const graph::Graph> graph;
+    std::uint64_t revision = 0;
+    std::vector<std::string> targets;
+    std::shared_ptr<std::atomic<bool>> cancel;
+    double submit_time_ms = 0;
+  };
+  void run();
+
+  graph::Cache cache_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::unique_ptr<Job> pending_;
+  std::shared_ptr<std::atomic<bool>> running_cancel_;
+  bool is_running_ = false, is_stopping_ = false;
+  std::map<std::string, graph::Hash128> last_keys_;
+  std::vector<std::string> last_targets_;
+  bool has_submitted_ = false;
+  std::shared_ptr<const LiveResult> latest_;
+  LiveStatus status_;
+  std::thread worker_;
+};
+
+}  // namespace grotto::editor

@@ -1,0 +1,73 @@
+#include "editor/model/recovery.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "graph/serialize.hpp"
+
+namespace grotto::editor {
+namespace fs = std::filesystem;
+
+std::string recovery_path(const std::string& document_path) {
+  if (!document_path.empty()) return document_path + ".recovery.json";
+  fs::path dir;
+  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x)
+    dir = fs::path(x) / "grotto";
+  else if (const char* h = std::getenv("HOME"); h && *h)
+    dir = fs::path(h) / ".local" / "state" / "grotto";
+  else
+    dir = fs::temp_directory_path() / "grotto";
+  return (dir / "untitled.recovery.json").string();
+}
+
+graph::Status Autosaver::flush(const Document& doc) {
+  const std::string path = recovery_path(doc.path());
+  if (!written_path_.empty() && written_path_ != path) {
+    std::error_code ec;
+    fs::remove(written_path_, ec);  // the document was renamed (Save As)
+  }
+  written_path_ = path;
+  written_revision_ = doc.revision();
+  if (!doc.is_dirty()) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    return graph::ok_status();
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(path).parent_path(), ec);
+  return graph::write_file_atomic(path, graph::save_graph(doc.graph()));
+}
+
+graph::Status Autosaver::tick(const Document& doc, double now_s) {
+  if (doc.revision() == written_revision_ && recovery_path(doc.path()) == written_path_)
+    return graph::ok_status();
+  if (now_s - last_write_s_ < interval_s_) return graph::ok_status();
+  last_write_s_ = now_s;
+  return flush(doc);
+}
+
+void Autosaver::discard(const Document& doc) {
+  std::error_code ec;
+  fs::remove(recovery_path(doc.path()), ec);
+  written_path_.clear();
+  written_revision_ = doc.revision();
+}
+
+std::optional<std::string> find_recovery(const std::string& document_path) {
+  const std::string path = recovery_path(document_path);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  if (!document_path.empty() && fs::exists(document_path, ec) &&
+      fs::last_write_time(document_path, ec) > fs::last_write_time(path, ec))
+    return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) return std::nullopt;
+  return text.str();
+}
+
+}  // namespace grotto::editor

@@ -1,0 +1,41 @@
+// Autosave and crash recovery. While a document has unsaved changes, the editor writes it every
+// few seconds to a recovery file beside it (or in the user's state folder when untitled). A clean
+// save or a confirmed quit deletes the file; if it is still there at the next start, the last
+// session ended without saving and the editor offers to restore it.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "editor/model/document.hpp"
+
+namespace grotto::editor {
+
+// `<graph path>.recovery.json`, or `<state dir>/untitled.recovery.json` for an untitled graph,
+// where the state dir is $XDG_STATE_HOME/grotto, else $HOME/.local/state/grotto, else /tmp.
+std::string recovery_path(const std::string& document_path);
+
+class Autosaver {
+ public:
+  // Writes at most once per `interval_s` seconds, and only when the graph changed since.
+  explicit Autosaver(double interval_s = 5.0) : interval_s_(interval_s) {}
+
+  // Call every frame with a monotonic clock in seconds. Returns an error if writing failed.
+  graph::Status tick(const Document& doc, double now_s);
+  // Writes the recovery file now if the document is dirty; removes it if clean.
+  graph::Status flush(const Document& doc);
+  // Deletes the document's recovery file (after a save, or quitting without saving).
+  void discard(const Document& doc);
+
+ private:
+  double interval_s_;
+  double last_write_s_ = -1e9;
+  std::uint64_t written_revision_ = ~std::uint64_t{0};
+  std::string written_path_;
+};
+
+// The text of a recovery file left for `document_path`, if any is there and is newer than the
+// document itself (or the document does not exist).
+std::optional<std::string> find_recovery(const std::string& document_path);
+
+}  // namespace grotto::editor
