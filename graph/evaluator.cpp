@@ -1,6 +1,9 @@
 #include "graph/evaluator.hpp"
 
-#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
 
 #include <chrono>
 #include <mutex>
@@ -48,13 +51,16 @@ const char* node_status_name(NodeStatus status) {
     case NodeStatus::kFailed: return "failed";
     case NodeStatus::kUpstreamFailed: return "upstream_failed";
     case NodeStatus::kCancelled: return "cancelled";
+    case NodeStatus::kNotNeeded: return "not_needed";
   }
   return "?";
 }
 
 bool EvalResult::ok() const {
   for (const auto& n : nodes)
-    if (n.status != NodeStatus::kComputed && n.status != NodeStatus::kCached) return false;
+    if (n.status != NodeStatus::kComputed && n.status != NodeStatus::kCached &&
+        n.status != NodeStatus::kNotNeeded)
+      return false;
   return true;
 }
 
@@ -90,38 +96,62 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
       options.targets.empty() ? graph.topological_order() : graph.upstream_closure(options.targets);
   const std::map<std::string, Hash128> keys = cache_keys(graph);
 
-  // Level = longest path from a source; nodes of one level depend only on earlier levels.
-  std::map<std::string, std::size_t> index_of, level_of;
+  std::map<std::string, std::size_t> index_of;
   for (std::size_t i = 0; i < order.size(); ++i) index_of[order[i]] = i;
-  std::vector<std::vector<std::size_t>> levels;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    std::size_t level = 0;
-    for (const auto& l : graph.links())
-      if (l.to.node == order[i] && level_of.count(l.from.node))
-        level = std::max(level, level_of[l.from.node] + 1);
-    level_of[order[i]] = level;
-    if (levels.size() <= level) levels.resize(level + 1);
-    levels[level].push_back(i);
-  }
-
   EvalResult result;
   result.nodes.resize(order.size());
   std::vector<std::shared_ptr<const CachedOutputs>> produced(order.size());
+  std::vector<std::once_flag> once(order.size());
   std::mutex callback_mutex;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    result.nodes[i].id = order[i];
+    result.nodes[i].type = graph.find_node(order[i])->type;
+    result.nodes[i].key = keys.at(order[i]);
+    result.nodes[i].status = NodeStatus::kNotNeeded;
+  }
 
+  // Demand-driven: a node whose output is cached never asks for its inputs, so a cached export
+  // means nothing upstream is loaded or run. Each node runs once (call_once), its distinct
+  // inputs concurrently.
+  std::function<void(std::size_t)> ensure;
   auto run_node = [&](std::size_t i) {
     const Node& node = *graph.find_node(order[i]);
     const NodeDecl& decl = graph.decl(node);
     NodeReport& report = result.nodes[i];
-    report.id = node.id;
-    report.type = node.type;
-    report.key = keys.at(node.id);
     auto finish = [&] {
       if (options.on_node_done) {
         std::lock_guard lock(callback_mutex);
         options.on_node_done(report);
       }
     };
+    if (options.cancel && options.cancel->load()) {
+      report.status = NodeStatus::kCancelled;
+      report.error = node_error(node.id, "evaluation cancelled");
+      return finish();
+    }
+    if (auto cached = cache.find(report.key)) {
+      produced[i] = cached;
+      report.status = NodeStatus::kCached;
+      report.outputs = summarize(decl, *cached);
+      return finish();
+    }
+
+    std::vector<std::size_t> sources;
+    for (const auto& l : graph.links())
+      if (l.to.node == node.id) sources.push_back(index_of.at(l.from.node));
+    std::sort(sources.begin(), sources.end());
+    sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+    if (options.is_parallel && sources.size() > 1) {
+      // Isolation keeps this thread from picking up unrelated tasks while it waits, which could
+      // re-enter a call_once it already holds.
+      tbb::this_task_arena::isolate([&] {
+        tbb::task_group group;
+        for (std::size_t src : sources) group.run([&ensure, src] { ensure(src); });
+        group.wait();
+      });
+    } else {
+      for (std::size_t src : sources) ensure(src);
+    }
 
     // Gather inputs; any failed or missing upstream stops this node.
     std::vector<std::vector<Value>> inputs(decl.inputs.size());
@@ -155,17 +185,6 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
                                   "required input is not connected (expects " + decl.inputs[p].type + ")");
         return finish();
       }
-    }
-    if (options.cancel && options.cancel->load()) {
-      report.status = NodeStatus::kCancelled;
-      report.error = node_error(node.id, "evaluation cancelled");
-      return finish();
-    }
-    if (auto cached = cache.find(report.key)) {
-      produced[i] = cached;
-      report.status = NodeStatus::kCached;
-      report.outputs = summarize(decl, *cached);
-      return finish();
     }
     const ParamSet params(decl.params, node.params);
     if (decl.validate) {
@@ -212,12 +231,22 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     finish();
   };
 
-  for (const auto& level : levels) {
-    if (options.is_parallel && level.size() > 1) {
-      tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t k) { run_node(level[k]); });
-    } else {
-      for (std::size_t i : level) run_node(i);
-    }
+  ensure = [&](std::size_t i) { std::call_once(once[i], [&] { run_node(i); }); };
+  // Sinks of the evaluated set (nodes nothing in it consumes) drive the evaluation.
+  std::vector<bool> is_consumed(order.size(), false);
+  for (const auto& l : graph.links())
+    if (index_of.count(l.from.node) && index_of.count(l.to.node)) is_consumed[index_of.at(l.from.node)] = true;
+  std::vector<std::size_t> sinks;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (!is_consumed[i]) sinks.push_back(i);
+  if (options.is_parallel && sinks.size() > 1) {
+    tbb::this_task_arena::isolate([&] {
+      tbb::task_group group;
+      for (std::size_t i : sinks) group.run([&ensure, i] { ensure(i); });
+      group.wait();
+    });
+  } else {
+    for (std::size_t i : sinks) ensure(i);
   }
   for (std::size_t i = 0; i < order.size(); ++i)
     if (produced[i]) result.outputs[order[i]] = produced[i];

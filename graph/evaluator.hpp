@@ -1,11 +1,13 @@
-// Evaluates a graph: one evaluator for the CLI and the editor. Nodes whose cache key is known
-// are not re-run; a failure is recorded on its node, its dependents are marked as such, and
-// independent branches still finish.
+// Evaluates a graph: one evaluator for the CLI and the editor. Evaluation is demand-driven from
+// the targets: a node whose cache key is known is not re-run and does not ask for its inputs; a
+// failure is recorded on its node, its dependents are marked as such, and independent branches
+// still finish.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <map>
 #include <memory>
 #include <string>
@@ -22,6 +24,7 @@ enum class NodeStatus {
   kFailed,          // the node itself failed (see error)
   kUpstreamFailed,  // not run: an input's node failed
   kCancelled,       // not run: the evaluation was cancelled
+  kNotNeeded,       // not run or loaded: everything it feeds was already cached
 };
 const char* node_status_name(NodeStatus status);
 
@@ -52,7 +55,7 @@ struct EvalOptions {
 };
 
 struct EvalResult {
-  std::vector<NodeReport> nodes;  // in topological order
+  std::vector<NodeReport> nodes;  // every node of the evaluated set, in topological order
   std::map<std::string, std::shared_ptr<const CachedOutputs>> outputs;  // per node that produced
   double total_ms = 0;
 

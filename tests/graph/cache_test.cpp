@@ -57,7 +57,11 @@ TEST_F(EvaluatorTest, UnchangedGraphIsAllCacheHits) {
   auto r = graph::evaluate(g, cache);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(counter.runs["Const"] + counter.runs["Add"], 0);
-  for (const auto& n : r.nodes) EXPECT_EQ(n.status, graph::NodeStatus::kCached) << n.id;
+  // The sinks come from the cache; what feeds them is not even loaded.
+  EXPECT_EQ(r.report("s2")->status, graph::NodeStatus::kCached);
+  EXPECT_EQ(r.report("s3")->status, graph::NodeStatus::kCached);
+  for (const char* id : {"c1", "c2", "c3", "s1"})
+    EXPECT_EQ(r.report(id)->status, graph::NodeStatus::kNotNeeded) << id;
   EXPECT_EQ(value_of(r, g, "s2"), 11.0);
 }
 
@@ -77,8 +81,9 @@ TEST_F(EvaluatorTest, ChangingOneParamRerunsOnlyThatNodeAndDependents) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(counter.runs["Const"], 1);  // c2 only
   EXPECT_EQ(counter.runs["Add"], 2);    // s1 and s2; s3 is independent
-  EXPECT_EQ(r.report("c1")->status, graph::NodeStatus::kCached);
+  EXPECT_EQ(r.report("c1")->status, graph::NodeStatus::kCached);  // s1 re-ran and needed it
   EXPECT_EQ(r.report("s3")->status, graph::NodeStatus::kCached);
+  EXPECT_EQ(r.report("c3")->status, graph::NodeStatus::kNotNeeded);
   EXPECT_EQ(value_of(r, g, "s2"), 15.0);
 }
 
@@ -172,6 +177,20 @@ TEST_F(EvaluatorTest, MultiInputSumsInLinkOrder) {
   EXPECT_EQ(value_of(r, g, "s3"), 3.0 + 10.0 + 1.0);
 }
 
+TEST_F(EvaluatorTest, DiamondRunsTheSharedNodeOnce) {
+  // s1 feeds d over two paths: d = s1 + (s1 + 1); with parallel inputs s1 must still run once.
+  ASSERT_TRUE(g.add_node("t", "Add"));
+  ASSERT_TRUE(g.set_param("t", "bias", 1.0));  // else t and s2 are the same content: one entry
+  ASSERT_TRUE(g.add_node("d", "Add"));
+  ASSERT_TRUE(g.connect(wire("s1.out", "t.a")));
+  ASSERT_TRUE(g.connect(wire("s1.out", "d.a")));
+  ASSERT_TRUE(g.connect(wire("t.out", "d.b")));
+  auto r = graph::evaluate(g, cache);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(value_of(r, g, "d"), 23.0);
+  EXPECT_EQ(counter.runs["Add"], 5);  // s1, s2, s3, t, d
+}
+
 TEST_F(EvaluatorTest, SerialAndParallelGiveTheSameResults) {
   graph::EvalOptions serial;
   serial.is_parallel = false;
@@ -188,7 +207,8 @@ TEST_F(EvaluatorTest, CancelledEvaluationRunsNothing) {
   auto r = graph::evaluate(g, cache, options);
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(counter.runs["Const"] + counter.runs["Add"], 0);
-  for (const auto& n : r.nodes) EXPECT_EQ(n.status, graph::NodeStatus::kCancelled) << n.id;
+  EXPECT_EQ(r.report("s2")->status, graph::NodeStatus::kCancelled);
+  EXPECT_EQ(r.report("s3")->status, graph::NodeStatus::kCancelled);
 }
 
 TEST(Cache, EvictsLeastRecentlyUsedBeyondItsBudget) {
