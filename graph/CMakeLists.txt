@@ -1,6 +1,7 @@
 # The DAG core. Knows no geometry: it moves opaque typed values (STYLE.md section 1).
 add_library(grotto_graph STATIC
   cache.cpp
+  disk_cache.cpp
   error.cpp
   evaluator.cpp
   graph.cpp

@@ -1,20 +1,38 @@
 #include "graph/cache.hpp"
 
+#include "graph/disk_cache.hpp"
+
 namespace grotto::graph {
 
 std::shared_ptr<const CachedOutputs> Cache::find(const Hash128& key) {
-  std::lock_guard lock(mutex_);
-  auto it = entries_.find(key);
-  if (it == entries_.end()) {
-    ++misses_;
-    return nullptr;
+  {
+    std::lock_guard lock(mutex_);
+    auto it = entries_.find(key);
+    if (it != entries_.end()) {
+      ++hits_;
+      lru_.splice(lru_.begin(), lru_, it->second.lru);
+      return it->second.outputs;
+    }
   }
-  ++hits_;
-  lru_.splice(lru_.begin(), lru_, it->second.lru);
-  return it->second.outputs;
+  if (disk_) {
+    if (auto loaded = disk_->load(key)) {
+      insert_memory(key, loaded);
+      std::lock_guard lock(mutex_);
+      ++hits_;
+      return loaded;
+    }
+  }
+  std::lock_guard lock(mutex_);
+  ++misses_;
+  return nullptr;
 }
 
 void Cache::insert(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs) {
+  if (disk_) disk_->store(key, *outputs);
+  insert_memory(key, std::move(outputs));
+}
+
+void Cache::insert_memory(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs) {
   std::lock_guard lock(mutex_);
   if (auto it = entries_.find(key); it != entries_.end()) {
     bytes_ -= it->second.outputs->byte_size;

@@ -25,12 +25,18 @@ struct CacheStats {
   std::size_t entries = 0, bytes = 0;
 };
 
+class DiskCache;
+
 class Cache {
  public:
   explicit Cache(std::size_t max_bytes = std::size_t{2} << 30) : max_bytes_(max_bytes) {}
 
+  // Memory first, then the disk cache if one is attached (a disk hit is kept in memory too).
   std::shared_ptr<const CachedOutputs> find(const Hash128& key);  // counts a hit or a miss
+  // Keeps the outputs in memory and, if attached and serialisable, on disk.
   void insert(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs);
+  void attach_disk(std::shared_ptr<DiskCache> disk) { disk_ = std::move(disk); }
+  DiskCache* disk() const { return disk_.get(); }
   void clear();
   CacheStats stats() const;
 
@@ -40,7 +46,9 @@ class Cache {
     std::list<Hash128>::iterator lru;
   };
   void evict_locked();
+  void insert_memory(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs);
 
+  std::shared_ptr<DiskCache> disk_;
   mutable std::mutex mutex_;
   std::size_t max_bytes_;
   std::size_t bytes_ = 0;

@@ -29,6 +29,10 @@ struct PortTypeInfo {
   // For values that are files (an encoded .glb): the bytes to write, and the file extension.
   std::function<std::string_view(const void*)> file_bytes;
   std::string file_extension;  // ".glb"
+  // For the on-disk cache: a value as bytes and back. Types without them are never persisted.
+  // deserialize returns nullptr for bytes it cannot read (the entry is then recomputed).
+  std::function<std::string(const void*)> serialize;
+  std::function<std::shared_ptr<const void>(std::string_view)> deserialize;
 };
 
 // A value on a port: immutable once emitted, shared read-only by the cache and every consumer.

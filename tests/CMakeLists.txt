@@ -29,6 +29,7 @@ grotto_test(grotto_kernel_tests
 
 grotto_test(grotto_graph_tests
   graph/cache_test.cpp
+  graph/disk_cache_test.cpp
   graph/graph_test.cpp
   graph/param_test.cpp
   graph/serialize_test.cpp

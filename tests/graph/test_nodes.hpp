@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <memory>
@@ -24,14 +25,26 @@ struct ExecCounter {
 
 inline graph::Registry make_test_registry(ExecCounter& counter) {
   graph::Registry r;
-  graph::PortTypeInfo number{"Number", "a double", 0xffffffff, nullptr, nullptr, nullptr, ""};
+  graph::PortTypeInfo number;
+  number.name = "Number";
+  number.doc = "a double";
   number.summarize = [](const void* p) {
     return std::vector<std::pair<std::string, std::int64_t>>{
         {"value", static_cast<std::int64_t>(*static_cast<const double*>(p))}};
   };
   number.byte_size = [](const void*) { return sizeof(double); };
+  number.serialize = [](const void* p) { return std::string(static_cast<const char*>(p), sizeof(double)); };
+  number.deserialize = [](std::string_view bytes) -> std::shared_ptr<const void> {
+    if (bytes.size() != sizeof(double)) return nullptr;
+    double v;
+    std::memcpy(&v, bytes.data(), sizeof v);
+    return std::make_shared<const double>(v);
+  };
   r.add_port_type(number);
-  r.add_port_type(graph::PortTypeInfo{"Text", "a string", 0xffffffff, nullptr, nullptr, nullptr, ""});
+  graph::PortTypeInfo text;  // no serialize: never persisted
+  text.name = "Text";
+  text.doc = "a string";
+  r.add_port_type(text);
 
   graph::NodeDecl konst;
   konst.type_id = "Const";
