@@ -6,6 +6,7 @@ add_library(grotto_nodes STATIC
   register_all.cpp
   spline.cpp
   sweep.cpp
+  value_codec.cpp
 )
 target_include_directories(grotto_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_nodes PUBLIC grotto_graph grotto_kernels PRIVATE grotto_warnings)

@@ -1,5 +1,7 @@
 #include "nodes/port_types.hpp"
 
+#include "nodes/value_codec.hpp"
+
 namespace grotto::nodes {
 namespace {
 
@@ -27,6 +29,8 @@ void register_port_types(graph::Registry& registry) {
     return vector_bytes(c.positions) + vector_bytes(c.rotations) + vector_bytes(c.scales) +
            vector_bytes(c.arc_lengths);
   };
+  curve.serialize = encode_curve;
+  curve.deserialize = decode_curve;
   registry.add_port_type(std::move(curve));
 
   graph::PortTypeInfo mesh;
@@ -44,6 +48,8 @@ void register_port_types(graph::Registry& registry) {
     return vector_bytes(m.positions) + vector_bytes(m.normals) + vector_bytes(m.uvs) +
            vector_bytes(m.indices);
   };
+  mesh.serialize = encode_mesh;
+  mesh.deserialize = decode_mesh;
   registry.add_port_type(std::move(mesh));
 
   graph::PortTypeInfo gltf;
@@ -63,6 +69,8 @@ void register_port_types(graph::Registry& registry) {
     return std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   };
   gltf.file_extension = ".glb";
+  gltf.serialize = encode_glb;
+  gltf.deserialize = decode_glb;
   registry.add_port_type(std::move(gltf));
 }
 
