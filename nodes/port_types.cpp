@@ -2,12 +2,41 @@
 
 #include "nodes/value_codec.hpp"
 
+#include <cstring>
+#include <nlohmann/json.hpp>
+
 namespace grotto::nodes {
 namespace {
 
 template <class T>
 std::size_t vector_bytes(const std::vector<T>& v) {
   return v.size() * sizeof(T);
+}
+
+// Unique geometry in an encoded .glb (each mesh once, however many nodes use it) and its node
+// count, read from the JSON chunk so a cached file needs nothing upstream to be described.
+std::vector<std::pair<std::string, std::int64_t>> glb_counts(const std::vector<std::uint8_t>& glb) {
+  std::int64_t vertices = 0, triangles = 0, nodes = 0;
+  std::uint32_t json_size = 0;
+  if (glb.size() >= 20) std::memcpy(&json_size, glb.data() + 12, sizeof json_size);
+  if (json_size > 0 && json_size <= glb.size() - 20) {
+    const auto doc = nlohmann::json::parse(glb.begin() + 20, glb.begin() + 20 + json_size, nullptr, false);
+    if (doc.is_object()) {
+      const auto& accessors = doc.value("accessors", nlohmann::json::array());
+      auto count = [&](const nlohmann::json& index) -> std::int64_t {
+        if (!index.is_number_unsigned() || index.get<std::size_t>() >= accessors.size()) return 0;
+        return accessors[index.get<std::size_t>()].value("count", std::int64_t{0});
+      };
+      for (const auto& mesh : doc.value("meshes", nlohmann::json::array()))
+        for (const auto& prim : mesh.value("primitives", nlohmann::json::array())) {
+          if (prim.value("mode", 4) != 4) continue;  // triangles only (not debug lines)
+          vertices += count(prim["attributes"].value("POSITION", nlohmann::json()));
+          triangles += count(prim.value("indices", nlohmann::json())) / 3;
+        }
+      nodes = static_cast<std::int64_t>(doc.value("nodes", nlohmann::json::array()).size());
+    }
+  }
+  return {{"vertices", vertices}, {"triangles", triangles}, {"nodes", nodes}};
 }
 
 }  // namespace
@@ -58,8 +87,9 @@ void register_port_types(graph::Registry& registry) {
   gltf.color = 0xffd28c50;  // blue
   gltf.summarize = [](const void* p) {
     const auto& g = *static_cast<const kernels::GlbDocument*>(p);
-    return std::vector<std::pair<std::string, std::int64_t>>{
-        {"bytes", static_cast<std::int64_t>(g.bytes.size())}};
+    auto counts = glb_counts(g.bytes);
+    counts.emplace_back("bytes", static_cast<std::int64_t>(g.bytes.size()));
+    return counts;
   };
   gltf.byte_size = [](const void* p) {
     return static_cast<const kernels::GlbDocument*>(p)->bytes.size();
