@@ -11,3 +11,11 @@ add_library(grotto_editor_model STATIC
 target_include_directories(grotto_editor_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
                                           PRIVATE grotto_warnings)
+
+# Node canvas and inspector: Dear ImGui draw lists and widgets only, no GL or window.
+add_library(grotto_editor_canvas STATIC
+  canvas/canvas.cpp
+  canvas/inspector.cpp
+)
+target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI
+                                           PRIVATE grotto_warnings)

@@ -19,10 +19,12 @@ function(grotto_test name)
 endfunction()
 
 grotto_test(grotto_kernel_tests
+  kernels/assets_test.cpp
   kernels/boolean_test.cpp
   kernels/frames_test.cpp
   kernels/gltf_test.cpp
   kernels/noise_test.cpp
+  kernels/scatter_test.cpp
   kernels/spline_test.cpp
   kernels/sweep_test.cpp
 )
@@ -38,9 +40,13 @@ target_link_libraries(grotto_graph_tests PRIVATE grotto_graph)
 
 grotto_test(grotto_node_tests
   nodes/export_gltf_test.cpp
+  nodes/load_mesh_test.cpp
   nodes/noise_test.cpp
   nodes/registry_test.cpp
+  nodes/rock_test.cpp
+  nodes/scatter_test.cpp
   nodes/spline_test.cpp
+  nodes/stalactite_test.cpp
   nodes/sweep_test.cpp
 )
 target_link_libraries(grotto_node_tests PRIVATE grotto_nodes)
@@ -55,7 +61,8 @@ add_dependencies(grotto_io_tests grotto)
 
 if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
+    editor/canvas_test.cpp
     editor/model_test.cpp
   )
-  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_model grotto_nodes)
+  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_nodes)
 endif()

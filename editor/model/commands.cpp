@@ -28,8 +28,9 @@ std::string unique_node_id(const graph::Graph& graph, const std::string& base) {
   if (!graph.find_node(clean)) return clean;
   // Strip an existing "_N" suffix so copies of "noise_2" become "noise_3", not "noise_2_2".
   std::string stem = clean;
-  if (const auto u = stem.rfind('_'); u != std::string::npos && u + 1 < stem.size() &&
-                                     stem.find_first_not_of("0123456789", u + 1) == std::string::npos)
+  if (const auto u = stem.rfind('_');
+      u != std::string::npos && u + 1 < stem.size() &&
+      stem.find_first_not_of("0123456789", u + 1) == std::string::npos)
     stem.resize(u);
   for (int n = 2;; ++n) {
     std::string id = stem + "_" + std::to_string(n);
@@ -37,8 +38,7 @@ std::string unique_node_id(const graph::Graph& graph, const std::string& base) {
   }
 }
 
-graph::Expected<std::string> add_node(Document& doc, const std::string& type, double x,
-                                      double y) {
+graph::Expected<std::string> add_node(Document& doc, const std::string& type, double x, double y) {
   const std::string id = unique_node_id(doc.graph(), id_base_for_type(type));
   auto s = doc.apply("Add " + type, [&](graph::Graph& g) -> graph::Status {
     if (auto st = g.add_node(id, type); !st) return st;
@@ -78,8 +78,9 @@ graph::Status set_param(Document& doc, const std::string& node, const std::strin
     const auto it = n->params.find(param);
     if (it != n->params.end() && it->second == value) return graph::ok_status();  // no-op step
   }
-  return doc.apply("Set " + node + "." + param,
-                   [&](graph::Graph& g) { return g.set_param(node, param, value); }, coalesce_key);
+  return doc.apply(
+      "Set " + node + "." + param, [&](graph::Graph& g) { return g.set_param(node, param, value); },
+      coalesce_key);
 }
 
 graph::Status reset_param(Document& doc, const std::string& node, const std::string& param) {
@@ -138,7 +139,8 @@ graph::Expected<std::vector<std::string>> paste_nodes(Document& doc, const std::
       new_ids.push_back(new_id);
     }
     for (const auto& l : src.links())
-      if (auto st = g.connect({{renamed[l.from.node], l.from.port}, {renamed[l.to.node], l.to.port}});
+      if (auto st =
+              g.connect({{renamed[l.from.node], l.from.port}, {renamed[l.to.node], l.to.port}});
           !st)
         return st;
     return graph::ok_status();

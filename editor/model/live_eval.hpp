@@ -20,18 +20,18 @@
 namespace grotto::editor {
 
 struct LiveResult {
-  std::uint64_t revision = 0;                  // the Document revision that was evaluated
-  std::shared_ptr<const graph::Graph> graph;   // the snapshot that was evaluated
+  std::uint64_t revision = 0;  // the Document revision that was evaluated
+  std::shared_ptr<const graph::Graph> graph;  // the snapshot that was evaluated
   graph::EvalResult result;
-  double latency_ms = 0;                       // from submit() to the result being available
+  double latency_ms = 0;  // from submit() to the result being available
 };
 
 struct LiveStatus {
-  bool is_busy = false;       // an evaluation is running or waiting
-  std::string running_node;   // the node executing now ("" if none)
-  double fraction = 0;        // its reported progress, 0..1
+  bool is_busy = false;  // an evaluation is running or waiting
+  std::string running_node;  // the node executing now ("" if none)
+  double fraction = 0;  // its reported progress, 0..1
   std::uint64_t evaluations = 0;  // finished (not cancelled) evaluations so far
-  std::uint64_t cancelled = 0;    // evaluations cancelled or discarded as superseded
+  std::uint64_t cancelled = 0;  // evaluations cancelled or discarded as superseded
 };
 
 class LiveEvaluator {

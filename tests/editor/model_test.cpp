@@ -27,8 +27,8 @@ std::string source_dir() {
 std::string paper_default() { return source_dir() + "/graphs/paper-default.json"; }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("grotto_editor_" + name + "_" +
-                                                    std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("grotto_editor_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -74,7 +74,8 @@ TEST(EditorDocument, ContinuousDragCoalescesIntoOneUndoStep) {
   Document doc(nodes::builtin_registry());
   ASSERT_TRUE(doc.open(paper_default()).ok());
   const auto key = coalesce_key_for("noise", "amplitude");
-  for (int i = 1; i <= 30; ++i) ASSERT_TRUE(set_param(doc, "noise", "amplitude", i * 1.0, key).ok());
+  for (int i = 1; i <= 30; ++i)
+    ASSERT_TRUE(set_param(doc, "noise", "amplitude", i * 1.0, key).ok());
   doc.end_coalescing();
   EXPECT_EQ(doc.undo_count(), 1u);
   // The next drag of the same slider is a separate step.
@@ -112,7 +113,8 @@ TEST(EditorDocument, RefusedEditChangesNothingAndNamesTheProblem) {
 TEST(EditorDocument, BadFileKeepsCurrentWorkAndReportsTheLoaderMessage) {
   const auto dir = temp_dir("badfile");
   const auto bad = dir / "bad.json";
-  std::ofstream(bad) << R"({"format": "grotto-graph", "version": 1, "nodes": {"a": {"type": "Nope"}}, "links": []})";
+  std::ofstream(bad)
+      << R"({"format": "grotto-graph", "version": 1, "nodes": {"a": {"type": "Nope"}}, "links": []})";
   Document doc(nodes::builtin_registry());
   ASSERT_TRUE(doc.open(paper_default()).ok());
   ASSERT_TRUE(set_param(doc, "noise", "amplitude", 12.0).ok());

@@ -1,0 +1,521 @@
+#include "editor/canvas/canvas.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "editor/model/commands.hpp"
+
+namespace grotto::editor {
+namespace {
+
+constexpr ImU32 kBackground = IM_COL32(28, 30, 34, 255);
+constexpr ImU32 kGridLine = IM_COL32(48, 51, 57, 255);
+constexpr ImU32 kNodeBody = IM_COL32(52, 55, 62, 245);
+constexpr ImU32 kSelectedOutline = IM_COL32(255, 200, 60, 255);
+constexpr ImU32 kErrorColor = IM_COL32(235, 80, 70, 255);
+constexpr ImU32 kTextColor = IM_COL32(230, 230, 230, 255);
+constexpr ImU32 kDimText = IM_COL32(160, 160, 160, 255);
+
+struct PinHit {
+  std::string node, port;
+  bool is_output = false;
+};
+
+float node_height(const graph::NodeDecl& decl) {
+  const auto rows = std::max(decl.inputs.size(), decl.outputs.size());
+  return kTitleHeight + static_cast<float>(rows) * kRowHeight + kBadgeHeight + 4.0f;
+}
+
+ImU32 port_color(const graph::Graph& g, const std::string& type) {
+  const auto* info = g.registry().find_port_type(type);
+  return info ? info->color : IM_COL32(170, 170, 170, 255);
+}
+
+const graph::PortDecl* find_port(const graph::Graph& g, const std::string& node,
+                                 const std::string& port, bool is_output) {
+  const auto* n = g.find_node(node);
+  if (!n) return nullptr;
+  const auto& d = g.decl(*n);
+  return is_output ? d.find_output(port) : d.find_input(port);
+}
+
+std::optional<PinHit> pin_at(const CanvasState& s, const graph::Graph& g, ImVec2 mouse) {
+  const float r = kPinRadius * s.zoom + 4.0f;
+  for (const auto& [id, n] : g.nodes()) {
+    const auto& d = g.decl(n);
+    for (int side = 0; side < 2; ++side) {
+      const auto& ports = side ? d.outputs : d.inputs;
+      for (const auto& p : ports) {
+        const ImVec2 c = pin_position(s, g, id, p.name, side == 1);
+        const float dx = mouse.x - c.x, dy = mouse.y - c.y;
+        if (dx * dx + dy * dy <= r * r) return PinHit{id, p.name, side == 1};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::string node_at(const CanvasState& s, const graph::Graph& g, ImVec2 mouse) {
+  std::string hit;
+  for (const auto& [id, n] : g.nodes()) {
+    ImVec2 a, b;
+    node_rect(s, g, id, a, b);
+    if (mouse.x >= a.x && mouse.x <= b.x && mouse.y >= a.y && mouse.y <= b.y) hit = id;
+  }
+  return hit;  // the last drawn (topmost) wins
+}
+
+// The eye toggle in a node's title bar: the node whose output the viewport shows.
+ImVec2 display_toggle_center(const CanvasState& s, const graph::Graph& g, const std::string& id) {
+  ImVec2 a, b;
+  node_rect(s, g, id, a, b);
+  return {b.x - 12.0f * s.zoom, a.y + kTitleHeight * 0.5f * s.zoom};
+}
+
+void draw_link(ImDrawList* dl, ImVec2 a, ImVec2 b, ImU32 color, float zoom) {
+  const float dx = std::max(40.0f * zoom, std::fabs(b.x - a.x) * 0.5f);
+  dl->AddBezierCubic(a, {a.x + dx, a.y}, {b.x - dx, b.y}, b, color, 2.5f * std::max(0.6f, zoom));
+}
+
+std::string badge_text(const CanvasEval& eval, const std::string& id, ImU32& color,
+                       const graph::NodeReport*& report) {
+  report = eval.result ? eval.result->report(id) : nullptr;
+  char buf[64];
+  if (eval.running_node == id) {
+    color = IM_COL32(120, 190, 255, 255);
+    std::snprintf(buf, sizeof buf, "running %d%%", static_cast<int>(eval.fraction * 100));
+    return buf;
+  }
+  if (!report) {
+    color = kDimText;
+    return eval.is_stale ? "waiting..." : "not evaluated";
+  }
+  switch (report->status) {
+    case graph::NodeStatus::kComputed:
+      color = IM_COL32(140, 220, 140, 255);
+      std::snprintf(buf, sizeof buf, "%.1f ms", report->ms);
+      return buf;
+    case graph::NodeStatus::kCached:
+      color = IM_COL32(150, 190, 150, 255);
+      return "cached";
+    case graph::NodeStatus::kFailed:
+      color = kErrorColor;
+      return "error (hover)";
+    case graph::NodeStatus::kUpstreamFailed:
+      color = IM_COL32(220, 150, 90, 255);
+      return "upstream failed";
+    default:
+      color = kDimText;
+      return graph::node_status_name(report->status);
+  }
+}
+
+void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const std::string& id,
+               const CanvasEval& eval) {
+  const graph::Graph& g = doc.graph();
+  const auto& node = *g.find_node(id);
+  const auto& d = g.decl(node);
+  ImVec2 a, b;
+  node_rect(s, g, id, a, b);
+  const float z = s.zoom, round = 5.0f * z;
+  dl->AddRectFilled(a, b, kNodeBody, round);
+  dl->AddRectFilled(a, {b.x, a.y + kTitleHeight * z}, category_color(d.category), round,
+                    ImDrawFlags_RoundCornersTop);
+  const bool is_selected = doc.selection().count(id) > 0;
+  dl->AddRect(a, b, is_selected ? kSelectedOutline : IM_COL32(20, 20, 20, 255), round, 0,
+              is_selected ? 2.5f : 1.0f);
+  ImFont* font = ImGui::GetFont();
+  const float fs = ImGui::GetFontSize() * std::clamp(z, 0.5f, 2.0f);
+  const std::string title = id == node.type ? id : id + "  (" + node.type + ")";
+  dl->AddText(font, fs, {a.x + 8 * z, a.y + (kTitleHeight * z - fs) * 0.5f}, kTextColor,
+              title.c_str());
+  const ImVec2 eye = display_toggle_center(s, g, id);
+  const bool is_display = s.display_node == id;
+  dl->AddCircle(eye, 5.5f * z, kTextColor, 12, 1.5f);
+  if (is_display) dl->AddCircleFilled(eye, 3.0f * z, kTextColor, 12);
+
+  for (int side = 0; side < 2; ++side) {
+    const auto& ports = side ? d.outputs : d.inputs;
+    for (const auto& p : ports) {
+      const ImVec2 c = pin_position(s, g, id, p.name, side == 1);
+      const ImU32 col = port_color(g, p.type);
+      const bool is_connected =
+          side == 0 ? !g.links_into(id, p.name).empty()
+                    : std::any_of(g.links().begin(), g.links().end(), [&](const graph::Link& l) {
+                        return l.from.node == id && l.from.port == p.name;
+                      });
+      if (is_connected || (side == 0 && !p.is_required))
+        dl->AddCircleFilled(c, kPinRadius * z, col, 12);
+      else
+        dl->AddCircle(c, kPinRadius * z, col, 12, 2.0f);
+      const std::string label =
+          side == 0 && p.is_required && !is_connected ? p.name + " *" : p.name;
+      const ImVec2 ts = font->CalcTextSizeA(fs, 1e9f, 0, label.c_str());
+      const ImVec2 tp = side == 0 ? ImVec2{c.x + 10 * z, c.y - fs * 0.5f}
+                                  : ImVec2{c.x - 10 * z - ts.x, c.y - fs * 0.5f};
+      dl->AddText(font, fs, tp, kTextColor, label.c_str());
+    }
+  }
+  ImU32 badge_color = kDimText;
+  const graph::NodeReport* report = nullptr;
+  const std::string badge = badge_text(eval, id, badge_color, report);
+  const ImVec2 bp{a.x + 8 * z, b.y - kBadgeHeight * z};
+  if (eval.is_stale && eval.running_node != id)
+    badge_color = (badge_color & 0x00ffffff) | 0x90000000;
+  dl->AddText(font, fs * 0.9f, bp, badge_color, badge.c_str());
+  if (report && (report->status == graph::NodeStatus::kFailed ||
+                 report->status == graph::NodeStatus::kUpstreamFailed)) {
+    dl->AddRect(a, b, kErrorColor, round, 0, 1.5f);
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    if (m.x >= a.x && m.x <= b.x && m.y >= b.y - kBadgeHeight * z && m.y <= b.y)
+      ImGui::SetTooltip("%s", report->error.to_string().c_str());
+  }
+}
+
+bool rects_overlap(ImVec2 a0, ImVec2 a1, ImVec2 b0, ImVec2 b1) {
+  return a0.x <= b1.x && b0.x <= a1.x && a0.y <= b1.y && b0.y <= a1.y;
+}
+
+// Connects, replacing what fed a single input before: one undo step.
+void make_link(Document& doc, CanvasState& s, const graph::Link& link) {
+  if (const auto why = type_refusal(doc.graph(), link.from, link.to); !why.empty()) {
+    s.hint = s.message = why;
+    return;
+  }
+  const auto* to = find_port(doc.graph(), link.to.node, link.to.port, false);
+  auto st = doc.apply("Connect " + link.from.to_string() + " -> " + link.to.to_string(),
+                      [&](graph::Graph& g) -> graph::Status {
+                        if (to && !to->is_multi)
+                          for (const auto& old : g.links_into(link.to.node, link.to.port))
+                            if (auto r = g.disconnect(old); !r) return r;
+                        return g.connect(link);
+                      });
+  if (!st) s.hint = s.message = st.error().to_string();
+}
+
+void add_node_menu(Document& doc, CanvasState& s) {
+  if (s.is_add_menu_requested) {
+    ImGui::OpenPopup("add_node");
+    s.search[0] = '\0';
+    s.is_add_menu_requested = false;
+  }
+  if (!ImGui::BeginPopup("add_node")) return;
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  const bool is_enter = ImGui::InputTextWithHint(
+      "##search", "search nodes", s.search, sizeof s.search, ImGuiInputTextFlags_EnterReturnsTrue);
+  std::string needle = s.search;
+  std::transform(needle.begin(), needle.end(), needle.begin(), ::tolower);
+  std::string chosen;
+  for (const auto* d : doc.registry().nodes()) {
+    std::string hay = d->type_id + " " + d->category + " " + d->doc;
+    std::transform(hay.begin(), hay.end(), hay.begin(), ::tolower);
+    if (!needle.empty() && hay.find(needle) == std::string::npos) continue;
+    if (is_enter && chosen.empty()) chosen = d->type_id;
+    const std::string label = d->type_id + "  [" + d->category + "]";
+    if (ImGui::Selectable(label.c_str())) chosen = d->type_id;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d->doc.c_str());
+  }
+  if (!chosen.empty()) {
+    auto id = add_node(doc, chosen, s.add_menu_canvas_pos.x, s.add_menu_canvas_pos.y);
+    if (id) {
+      doc.selection() = {id.value()};
+      s.active_node = id.value();
+    } else {
+      s.message = id.error().to_string();
+    }
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndPopup();
+}
+
+}  // namespace
+
+ImVec2 canvas_to_screen(const CanvasState& s, ImVec2 c) {
+  return {s.origin.x + s.pan.x + c.x * s.zoom, s.origin.y + s.pan.y + c.y * s.zoom};
+}
+
+ImVec2 screen_to_canvas(const CanvasState& s, ImVec2 p) {
+  return {(p.x - s.origin.x - s.pan.x) / s.zoom, (p.y - s.origin.y - s.pan.y) / s.zoom};
+}
+
+void node_rect(const CanvasState& s, const graph::Graph& g, const std::string& id, ImVec2& min,
+               ImVec2& max) {
+  const auto* n = g.find_node(id);
+  assert(n && "node_rect: the node must be in the graph");
+  const ImVec2 tl{static_cast<float>(n->ui.x), static_cast<float>(n->ui.y)};
+  min = canvas_to_screen(s, tl);
+  max = canvas_to_screen(s, {tl.x + kNodeWidth, tl.y + node_height(g.decl(*n))});
+}
+
+ImVec2 pin_position(const CanvasState& s, const graph::Graph& g, const std::string& node,
+                    const std::string& port, bool is_output) {
+  const auto* n = g.find_node(node);
+  assert(n && "pin_position: the node must be in the graph");
+  const auto& d = g.decl(*n);
+  const auto& ports = is_output ? d.outputs : d.inputs;
+  std::size_t row = 0;
+  while (row < ports.size() && ports[row].name != port) ++row;
+  const float y =
+      static_cast<float>(n->ui.y) + kTitleHeight + (static_cast<float>(row) + 0.5f) * kRowHeight;
+  const float x = static_cast<float>(n->ui.x) + (is_output ? kNodeWidth : 0.0f);
+  return canvas_to_screen(s, {x, y});
+}
+
+void zoom_about(CanvasState& s, float factor, ImVec2 pivot) {
+  const float z = std::clamp(s.zoom * factor, 0.2f, 3.0f);
+  const ImVec2 c = screen_to_canvas(s, pivot);
+  s.zoom = z;
+  s.pan = {pivot.x - s.origin.x - c.x * z, pivot.y - s.origin.y - c.y * z};
+}
+
+void frame_nodes(CanvasState& s, const Document& doc, bool is_selection_only) {
+  const auto& g = doc.graph();
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  for (const auto& [id, n] : g.nodes()) {
+    if (is_selection_only && !doc.selection().empty() && !doc.selection().count(id)) continue;
+    x0 = std::min(x0, static_cast<float>(n.ui.x));
+    y0 = std::min(y0, static_cast<float>(n.ui.y));
+    x1 = std::max(x1, static_cast<float>(n.ui.x) + kNodeWidth);
+    y1 = std::max(y1, static_cast<float>(n.ui.y) + node_height(g.decl(n)));
+  }
+  if (x0 > x1 || s.size.x <= 0 || s.size.y <= 0) return;
+  const float margin = 40.0f;
+  s.zoom =
+      std::clamp(std::min((s.size.x - 2 * margin) / (x1 - x0), (s.size.y - 2 * margin) / (y1 - y0)),
+                 0.2f, 1.5f);
+  s.pan = {s.size.x * 0.5f - (x0 + x1) * 0.5f * s.zoom,
+           s.size.y * 0.5f - (y0 + y1) * 0.5f * s.zoom};
+}
+
+std::string type_refusal(const graph::Graph& g, const graph::Endpoint& from,
+                         const graph::Endpoint& to) {
+  const auto* out = find_port(g, from.node, from.port, true);
+  const auto* in = find_port(g, to.node, to.port, false);
+  if (!out || !in) return "connect an output pin to an input pin";
+  if (from.node == to.node) return "a node cannot feed itself";
+  if (out->type != in->type)
+    return from.to_string() + " gives " + out->type + " but " + to.to_string() + " takes " +
+           in->type;
+  return "";
+}
+
+ImU32 category_color(const std::string& category) {
+  if (category == "Curve") return IM_COL32(150, 110, 40, 255);
+  if (category == "Mesh") return IM_COL32(55, 120, 70, 255);
+  if (category == "Output") return IM_COL32(60, 90, 150, 255);
+  if (category == "Scatter" || category == "Instances") return IM_COL32(160, 95, 40, 255);
+  if (category == "Render" || category == "Image") return IM_COL32(120, 70, 140, 255);
+  std::uint32_t h = 2166136261u;
+  for (char c : category) h = (h ^ static_cast<unsigned char>(c)) * 16777619u;
+  return IM_COL32(60 + h % 100, 60 + (h >> 8) % 100, 60 + (h >> 16) % 100, 255);
+}
+
+void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
+  ImGuiIO& io = ImGui::GetIO();
+  s.origin = ImGui::GetCursorScreenPos();
+  s.size = ImGui::GetContentRegionAvail();
+  if (s.size.x < 50) s.size.x = 50;
+  if (s.size.y < 50) s.size.y = 50;
+  ImGui::InvisibleButton("canvas", s.size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const bool is_hovered = ImGui::IsItemHovered();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 end{s.origin.x + s.size.x, s.origin.y + s.size.y};
+  dl->PushClipRect(s.origin, end, true);
+  dl->AddRectFilled(s.origin, end, kBackground);
+  const float step = 32.0f * s.zoom;
+  for (float x = std::fmod(s.pan.x, step); x < s.size.x; x += step)
+    dl->AddLine({s.origin.x + x, s.origin.y}, {s.origin.x + x, end.y}, kGridLine);
+  for (float y = std::fmod(s.pan.y, step); y < s.size.y; y += step)
+    dl->AddLine({s.origin.x, s.origin.y + y}, {end.x, s.origin.y + y}, kGridLine);
+
+  const graph::Graph& g = doc.graph();
+  const ImVec2 mouse = io.MousePos;
+
+  // --- input -------------------------------------------------------------------------------
+  if (is_hovered && io.MouseWheel != 0) zoom_about(s, std::pow(1.15f, io.MouseWheel), mouse);
+
+  if (is_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    s.hint.clear();
+    s.drag_start = mouse;
+    const std::string under = node_at(s, g, mouse);
+    if (auto pin = pin_at(s, g, mouse)) {
+      s.drag = CanvasState::Drag::kLink;
+      s.link_node = pin->node;
+      s.link_port = pin->port;
+      s.is_link_from_output = pin->is_output;
+      if (!pin->is_output) {
+        // Dragging a link off an input takes it off, still attached to its source.
+        const auto links = g.links_into(pin->node, pin->port);
+        if (!links.empty()) {
+          const graph::Link l = links.back();
+          if (auto st = disconnect(doc, l); st) {
+            s.link_node = l.from.node;
+            s.link_port = l.from.port;
+            s.is_link_from_output = true;
+          }
+        }
+      }
+    } else if (!under.empty()) {
+      const ImVec2 eye = display_toggle_center(s, g, under);
+      const float ex = mouse.x - eye.x, ey = mouse.y - eye.y;
+      if (ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
+        s.display_node = s.display_node == under ? "" : under;
+      } else if (io.KeyShift || io.KeyCtrl) {
+        if (!doc.selection().erase(under)) doc.selection().insert(under);
+      } else if (!doc.selection().count(under)) {
+        doc.selection() = {under};
+      }
+      s.active_node = under;
+      s.drag = CanvasState::Drag::kNodes;
+    } else {
+      if (!io.KeyShift && !io.KeyCtrl) doc.selection().clear();
+      s.drag = CanvasState::Drag::kBox;
+    }
+  }
+  if (is_hovered && (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) ||
+                     ImGui::IsMouseClicked(ImGuiMouseButton_Right))) {
+    s.drag = CanvasState::Drag::kPan;
+    s.drag_start = mouse;
+  }
+
+  switch (s.drag) {
+    case CanvasState::Drag::kNodes:
+      if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
+        const std::vector<std::string> ids(doc.selection().begin(), doc.selection().end());
+        if (auto st =
+                move_nodes(doc, ids, io.MouseDelta.x / s.zoom, io.MouseDelta.y / s.zoom, "move");
+            !st)
+          s.message = st.error().to_string();
+      }
+      if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        doc.end_coalescing();
+        s.drag = CanvasState::Drag::kNone;
+      }
+      break;
+    case CanvasState::Drag::kLink: {
+      if (!g.find_node(s.link_node)) {
+        s.drag = CanvasState::Drag::kNone;
+        break;
+      }
+      const ImVec2 a = pin_position(s, g, s.link_node, s.link_port, s.is_link_from_output);
+      const auto* port = find_port(g, s.link_node, s.link_port, s.is_link_from_output);
+      const ImU32 col = port ? port_color(g, port->type) : kTextColor;
+      if (s.is_link_from_output)
+        draw_link(dl, a, mouse, col, s.zoom);
+      else
+        draw_link(dl, mouse, a, col, s.zoom);
+      const auto target = pin_at(s, g, mouse);
+      std::optional<graph::Link> link;
+      if (target && target->is_output != s.is_link_from_output) {
+        link = s.is_link_from_output
+                   ? graph::Link{{s.link_node, s.link_port}, {target->node, target->port}}
+                   : graph::Link{{target->node, target->port}, {s.link_node, s.link_port}};
+        const std::string why = type_refusal(g, link->from, link->to);
+        if (!why.empty()) {
+          dl->AddText({mouse.x + 14, mouse.y + 4}, kErrorColor, why.c_str());
+          dl->AddCircle(pin_position(s, g, target->node, target->port, target->is_output),
+                        kPinRadius * s.zoom + 4, kErrorColor, 16, 2.0f);
+        }
+      }
+      if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        if (link) make_link(doc, s, *link);
+        s.drag = CanvasState::Drag::kNone;
+      }
+      break;
+    }
+    case CanvasState::Drag::kBox: {
+      const ImVec2 b0{std::min(s.drag_start.x, mouse.x), std::min(s.drag_start.y, mouse.y)};
+      const ImVec2 b1{std::max(s.drag_start.x, mouse.x), std::max(s.drag_start.y, mouse.y)};
+      dl->AddRectFilled(b0, b1, IM_COL32(90, 140, 220, 50));
+      dl->AddRect(b0, b1, IM_COL32(90, 140, 220, 200));
+      if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        if (b1.x - b0.x > 3 || b1.y - b0.y > 3)
+          for (const auto& [id, n] : g.nodes()) {
+            ImVec2 a, b;
+            node_rect(s, g, id, a, b);
+            if (rects_overlap(a, b, b0, b1)) doc.selection().insert(id);
+          }
+        s.drag = CanvasState::Drag::kNone;
+      }
+      break;
+    }
+    case CanvasState::Drag::kPan:
+      s.pan.x += io.MouseDelta.x;
+      s.pan.y += io.MouseDelta.y;
+      if (!ImGui::IsMouseDown(ImGuiMouseButton_Middle) &&
+          !ImGui::IsMouseDown(ImGuiMouseButton_Right)) {
+        const float dx = mouse.x - s.drag_start.x, dy = mouse.y - s.drag_start.y;
+        if (ImGui::IsMouseReleased(ImGuiMouseButton_Right) && dx * dx + dy * dy < 16) {
+          s.is_add_menu_requested = true;  // a right click without a drag: add a node here
+          s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+        }
+        s.drag = CanvasState::Drag::kNone;
+      }
+      break;
+    case CanvasState::Drag::kNone:
+      break;
+  }
+  if (is_hovered && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Tab)) && !io.WantTextInput) {
+    s.is_add_menu_requested = true;
+    s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+  }
+
+  // --- drawing -----------------------------------------------------------------------------
+  const graph::Graph& now = doc.graph();  // after this frame's edits
+  for (const auto& l : now.links()) {
+    const auto* out = find_port(now, l.from.node, l.from.port, true);
+    draw_link(dl, pin_position(s, now, l.from.node, l.from.port, true),
+              pin_position(s, now, l.to.node, l.to.port, false),
+              out ? port_color(now, out->type) : kTextColor, s.zoom);
+  }
+  for (const auto& [id, n] : now.nodes()) draw_node(dl, s, doc, id, eval);
+  if (!s.hint.empty() && s.drag == CanvasState::Drag::kNone)
+    dl->AddText({s.origin.x + 8, end.y - 22}, kErrorColor, s.hint.c_str());
+  if (now.nodes().empty())
+    dl->AddText({s.origin.x + 16, s.origin.y + 16}, kDimText,
+                "Empty graph: right-click or press Tab to add a node");
+  dl->PopClipRect();
+  add_node_menu(doc, s);
+}
+
+void handle_shortcuts(Document& doc, CanvasState& s) {
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  const bool ctrl = io.KeyCtrl || io.KeySuper;
+  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
+  const std::vector<std::string> selected(doc.selection().begin(), doc.selection().end());
+  if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Z))) {
+    if (io.KeyShift ? doc.redo() : doc.undo()) s.hint.clear();
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Y))) {
+    doc.redo();
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_C)) && !selected.empty()) {
+    ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_X)) && !selected.empty()) {
+    ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
+    (void)remove_nodes(doc, selected);
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_V))) {
+    const char* text = ImGui::GetClipboardText();
+    auto pasted = paste_nodes(doc, text ? text : "", 40, 40);
+    if (pasted)
+      doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
+    else
+      s.message = "paste: " + pasted.error().to_string();
+  } else if (ctrl && pressed('D')) {
+    if (auto st = duplicate_selection(doc, 40, 40); !st) s.message = st.error().to_string();
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_A))) {
+    for (const auto& [id, n] : doc.graph().nodes()) doc.selection().insert(id);
+  } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||
+                       pressed(ImGui::GetKeyIndex(ImGuiKey_Backspace)))) {
+    if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
+  } else if (!ctrl && pressed('F')) {
+    frame_nodes(s, doc, true);
+  } else if (!ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Home))) {
+    frame_nodes(s, doc, false);
+  }
+}
+
+}  // namespace grotto::editor

@@ -1,0 +1,86 @@
+// The node canvas and the inspector, drawn with Dear ImGui only (no GL, no window): testable by
+// driving an ImGui context with synthetic input. Each frame they draw the Document's graph by its
+// stable ids and turn what the user did into commands (editor/model/commands.hpp); they hold no
+// copy of node data. Pan, zoom, selection and the display flag are view state.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include <imgui.h>
+
+#include "editor/model/document.hpp"
+#include "graph/evaluator.hpp"
+
+namespace grotto::editor {
+
+// What the canvas shows about the last evaluation (badges).
+struct CanvasEval {
+  const graph::EvalResult* result = nullptr;  // the last finished evaluation, or null
+  bool is_stale = false;  // the graph changed since (an evaluation is pending or running)
+  std::string running_node;  // node executing now, "" if none
+  double fraction = 0;  // its progress, 0..1
+};
+
+struct CanvasState {
+  // View: screen = origin + pan + canvas * zoom, origin being the canvas area's top-left.
+  ImVec2 pan{40, 40};
+  float zoom = 1.0f;
+  ImVec2 origin{0, 0};  // set by draw_canvas every frame
+  ImVec2 size{0, 0};  // of the canvas area, set by draw_canvas
+
+  std::string display_node;  // whose output the viewport shows ("" = pick automatically)
+  std::string active_node;  // the node the inspector shows (last clicked)
+  std::string hint;  // why the last connect was refused, shown near the cursor
+  std::string message;  // last error (status bar)
+
+  // Interaction in progress.
+  enum class Drag { kNone, kNodes, kLink, kBox, kPan };
+  Drag drag = Drag::kNone;
+  std::string link_node, link_port;  // the pin a link drag started from
+  bool is_link_from_output = true;
+  ImVec2 drag_start{0, 0};
+  bool is_add_menu_requested = false;
+  ImVec2 add_menu_canvas_pos{0, 0};
+  char search[64] = {};
+};
+
+// Layout, in canvas units (scaled by zoom on screen).
+inline constexpr float kNodeWidth = 190.0f;
+inline constexpr float kTitleHeight = 24.0f;
+inline constexpr float kRowHeight = 22.0f;
+inline constexpr float kBadgeHeight = 20.0f;
+inline constexpr float kPinRadius = 6.0f;
+
+// Draws the canvas filling the current window's content region and applies the user's edits.
+void draw_canvas(Document& doc, CanvasState& state, const CanvasEval& eval);
+
+// Screen position of a pin (valid after a draw_canvas call set origin/pan/zoom).
+ImVec2 pin_position(const CanvasState& state, const graph::Graph& graph, const std::string& node,
+                    const std::string& port, bool is_output);
+// Screen rectangle of a node.
+void node_rect(const CanvasState& state, const graph::Graph& graph, const std::string& node,
+               ImVec2& min, ImVec2& max);
+ImVec2 canvas_to_screen(const CanvasState& state, ImVec2 canvas);
+ImVec2 screen_to_canvas(const CanvasState& state, ImVec2 screen);
+
+// Zooms by `factor` keeping the canvas point under `screen_pivot` fixed.
+void zoom_about(CanvasState& state, float factor, ImVec2 screen_pivot);
+// Fits the nodes (the selection, or all when empty) into the canvas area.
+void frame_nodes(CanvasState& state, const Document& doc, bool is_selection_only);
+
+// Why `from` (an output) cannot feed `to` (an input), or "" if the types match.
+std::string type_refusal(const graph::Graph& graph, const graph::Endpoint& from,
+                         const graph::Endpoint& to);
+
+// Fill colour of a node's title bar for its category.
+ImU32 category_color(const std::string& category);
+
+// The inspector: every param of state.active_node with the widget its declaration implies.
+void draw_inspector(Document& doc, CanvasState& state);
+
+// Keyboard shortcuts shared by the window (undo/redo, copy/paste, delete, duplicate, frame).
+// Call once per frame when no text field has focus.
+void handle_shortcuts(Document& doc, CanvasState& state);
+
+}  // namespace grotto::editor

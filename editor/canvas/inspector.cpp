@@ -1,0 +1,263 @@
+// The inspector: one widget per declared param, chosen from its ParamDecl (type, range, unit).
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "editor/canvas/canvas.hpp"
+#include "editor/model/commands.hpp"
+
+namespace grotto::editor {
+namespace {
+
+bool is_finite_range(double lo, double hi) {
+  return std::isfinite(lo) && std::isfinite(hi) && hi - lo <= 1e6;
+}
+
+void tooltip_for(const graph::ParamDecl& p) {
+  if (!ImGui::IsItemHovered()) return;
+  ImGui::BeginTooltip();
+  ImGui::PushTextWrapPos(ImGui::GetFontSize() * 28);
+  ImGui::TextUnformatted(p.doc.c_str());
+  ImGui::TextDisabled("%s%s%s, default %s", graph::param_type_name(p.type),
+                      p.unit.empty() ? "" : ", ", p.unit.c_str(),
+                      graph::param_to_text(p, p.default_value).c_str());
+  if (p.type == graph::ParamType::kInt || p.type == graph::ParamType::kFloat ||
+      p.type == graph::ParamType::kRange || p.type == graph::ParamType::kVec3)
+    ImGui::TextDisabled("range %g .. %g", p.min, p.max);
+  ImGui::PopTextWrapPos();
+  ImGui::EndTooltip();
+}
+
+// Sets a param, coalescing while the widget is held; refusals are reported on the state.
+void commit(Document& doc, CanvasState& s, const std::string& node, const graph::ParamDecl& p,
+            graph::ParamValue value) {
+  const std::string key = ImGui::IsItemActive() ? coalesce_key_for(node, p.name) : "";
+  if (auto st = set_param(doc, node, p.name, std::move(value), key); !st)
+    s.message = st.error().to_string();
+}
+
+double drag_speed(double lo, double hi, double value) {
+  if (is_finite_range(lo, hi)) return (hi - lo) / 400.0;
+  return std::max(0.01, std::fabs(value) * 0.01);
+}
+
+void table_widget(Document& doc, CanvasState& s, const std::string& node, const graph::ParamDecl& p,
+                  const graph::Table& table) {
+  const int cols = static_cast<int>(p.columns.size());
+  ImGui::TextDisabled("%zu rows", table.rows.size());
+  if (!ImGui::BeginTable(
+          p.name.c_str(), cols + 2,
+          ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_Resizable |
+              ImGuiTableFlags_ScrollY,
+          {0, std::min(320.0f, 30.0f + 26.0f * static_cast<float>(table.rows.size()))}))
+    return;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_WidthFixed, 24);
+  for (const auto& c : p.columns) ImGui::TableSetupColumn(c.name.c_str());
+  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 44);
+  ImGui::TableHeadersRow();
+  for (int c = 0; c < cols; ++c)
+    if (ImGui::TableGetColumnFlags(c + 1) & ImGuiTableColumnFlags_IsHovered)
+      ImGui::SetTooltip("%s (%s)", p.columns[c].doc.c_str(), p.columns[c].unit.c_str());
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    ImGui::PushID(static_cast<int>(r));
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::Text("%zu", r);
+    for (int c = 0; c < cols; ++c) {
+      ImGui::TableNextColumn();
+      ImGui::PushID(c);
+      ImGui::SetNextItemWidth(-1);
+      const auto& col = p.columns[c];
+      const graph::Cell& cell = table.rows[r][c];
+      graph::Table edited = table;
+      bool is_changed = false;
+      if (col.type == graph::ParamType::kVec3) {
+        if (std::holds_alternative<graph::Vec3>(cell)) {
+          graph::Vec3 v = std::get<graph::Vec3>(cell);
+          double xyz[3] = {v.x, v.y, v.z};
+          if (col.is_optional) {
+            if (ImGui::SmallButton("x")) {
+              edited.rows[r][c] = std::monostate{};
+              is_changed = true;
+            }
+            if (ImGui::IsItemHovered()) ImGui::SetTooltip("Clear: derive it from the neighbours");
+            ImGui::SameLine();
+            ImGui::SetNextItemWidth(-1);
+          }
+          if (ImGui::DragScalarN("##v", ImGuiDataType_Double, xyz, 3,
+                                 static_cast<float>(drag_speed(col.min, col.max, 1000.0)), &col.min,
+                                 &col.max, "%.0f")) {
+            edited.rows[r][c] = graph::Vec3{xyz[0], xyz[1], xyz[2]};
+            is_changed = true;
+          }
+        } else if (ImGui::SmallButton("derived: set")) {
+          edited.rows[r][c] = graph::Vec3{};
+          is_changed = true;
+        }
+      } else {
+        double v = std::holds_alternative<double>(cell) ? std::get<double>(cell) : 0.0;
+        if (is_finite_range(col.min, col.max)
+                ? ImGui::SliderScalar("##f", ImGuiDataType_Double, &v, &col.min, &col.max, "%.2f")
+                : ImGui::DragScalar("##f", ImGuiDataType_Double, &v, 1.0f, &col.min, &col.max,
+                                    "%.2f")) {
+          edited.rows[r][c] = v;
+          is_changed = true;
+        }
+      }
+      if (is_changed) commit(doc, s, node, p, std::move(edited));
+      ImGui::PopID();
+    }
+    ImGui::TableNextColumn();
+    if (ImGui::SmallButton("+")) {
+      graph::Table edited = table;
+      edited.rows.insert(edited.rows.begin() + static_cast<std::ptrdiff_t>(r) + 1, table.rows[r]);
+      commit(doc, s, node, p, std::move(edited));
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Insert a copy of this row after it");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("-")) {
+      graph::Table edited = table;
+      edited.rows.erase(edited.rows.begin() + static_cast<std::ptrdiff_t>(r));
+      commit(doc, s, node, p, std::move(edited));
+    }
+    ImGui::PopID();
+  }
+  ImGui::EndTable();
+}
+
+void param_widget(Document& doc, CanvasState& s, const std::string& node, const graph::ParamDecl& p,
+                  const graph::ParamValue& value) {
+  ImGui::PushID(p.name.c_str());
+  const std::string label = p.unit.empty() ? p.name : p.name + " (" + p.unit + ")";
+  const bool is_default = value == p.default_value;
+  if (ImGui::SmallButton(is_default ? " " : "R") && !is_default)
+    if (auto st = reset_param(doc, node, p.name); !st) s.message = st.error().to_string();
+  if (ImGui::IsItemHovered() && !is_default)
+    ImGui::SetTooltip("Reset to default (%s)", graph::param_to_text(p, p.default_value).c_str());
+  ImGui::SameLine();
+  switch (p.type) {
+    case graph::ParamType::kBool: {
+      bool v = std::get<bool>(value);
+      if (ImGui::Checkbox(label.c_str(), &v)) commit(doc, s, node, p, v);
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kInt: {
+      std::int64_t v = std::get<std::int64_t>(value);
+      const std::int64_t lo =
+          std::isfinite(p.min) ? static_cast<std::int64_t>(p.min) : INT64_MIN / 2;
+      const std::int64_t hi =
+          std::isfinite(p.max) ? static_cast<std::int64_t>(p.max) : INT64_MAX / 2;
+      const bool is_slider = is_finite_range(p.min, p.max) && p.max - p.min <= 4096;
+      if (is_slider ? ImGui::SliderScalar(label.c_str(), ImGuiDataType_S64, &v, &lo, &hi)
+                    : ImGui::DragScalar(label.c_str(), ImGuiDataType_S64, &v, 0.2f, &lo, &hi))
+        commit(doc, s, node, p, v);
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kFloat: {
+      double v = std::get<double>(value);
+      const bool is_log = std::isfinite(p.min) && std::isfinite(p.max) && p.min >= 0 &&
+                          p.max > 1000 * std::max(p.min, 1e-9);
+      const bool changed =
+          std::isfinite(p.min) && std::isfinite(p.max)
+              ? ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v, &p.min, &p.max, "%.4g",
+                                    is_log ? ImGuiSliderFlags_Logarithmic : 0)
+              : ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &v,
+                                  static_cast<float>(drag_speed(p.min, p.max, v)), &p.min, &p.max,
+                                  "%.4g");
+      if (changed) commit(doc, s, node, p, v);
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kVec3: {
+      const auto v = std::get<graph::Vec3>(value);
+      double xyz[3] = {v.x, v.y, v.z};
+      if (ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, xyz, 3,
+                             static_cast<float>(drag_speed(p.min, p.max, 100)), &p.min, &p.max,
+                             "%.4g"))
+        commit(doc, s, node, p, graph::Vec3{xyz[0], xyz[1], xyz[2]});
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kRange: {
+      const auto r = std::get<graph::Range>(value);
+      double mm[2] = {r.min, r.max};
+      if (ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, mm, 2,
+                             static_cast<float>(drag_speed(p.min, p.max, 1)), &p.min, &p.max,
+                             "%.3g")) {
+        if (mm[0] > mm[1]) std::swap(mm[0], mm[1]);
+        commit(doc, s, node, p, graph::Range{mm[0], mm[1]});
+      }
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kEnum: {
+      const auto& cur = std::get<std::string>(value);
+      if (ImGui::BeginCombo(label.c_str(), cur.c_str())) {
+        for (const auto& c : p.choices)
+          if (ImGui::Selectable(c.c_str(), c == cur)) commit(doc, s, node, p, c);
+        ImGui::EndCombo();
+      }
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kString: {
+      std::string text = std::get<std::string>(value);
+      if (ImGui::InputText(label.c_str(), &text, ImGuiInputTextFlags_EnterReturnsTrue))
+        commit(doc, s, node, p, text);
+      tooltip_for(p);
+      break;
+    }
+    case graph::ParamType::kTable:
+      ImGui::TextUnformatted(label.c_str());
+      tooltip_for(p);
+      table_widget(doc, s, node, p, std::get<graph::Table>(value));
+      break;
+  }
+  ImGui::PopID();
+}
+
+}  // namespace
+
+void draw_inspector(Document& doc, CanvasState& s) {
+  const graph::Node* n = doc.graph().find_node(s.active_node);
+  if (!n && doc.selection().size() == 1) {
+    s.active_node = *doc.selection().begin();
+    n = doc.graph().find_node(s.active_node);
+  }
+  if (!n) {
+    ImGui::TextDisabled("Select a node to edit its parameters.");
+    return;
+  }
+  const std::string id = n->id;  // `n` dies with the next edit
+  const auto& decl = doc.graph().decl(*n);
+  ImGui::Text("%s", id.c_str());
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s v%d, %s", decl.type_id.c_str(), decl.version, decl.category.c_str());
+  ImGui::PushTextWrapPos();
+  ImGui::TextDisabled("%s", decl.doc.c_str());
+  ImGui::PopTextWrapPos();
+  if (auto st = doc.graph().validate_node(id); !st) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(235, 120, 100, 255));
+    ImGui::PushTextWrapPos();
+    ImGui::TextUnformatted(st.error().to_string().c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::PopStyleColor();
+  }
+  ImGui::Separator();
+  for (const auto& p : decl.params) {
+    const auto* node = doc.graph().find_node(id);
+    if (!node) break;
+    const auto it = node->params.find(p.name);
+    if (it == node->params.end()) continue;
+    const graph::ParamValue value = it->second;  // copy: the edit below replaces the graph
+    param_widget(doc, s, id, p, value);
+  }
+}
+
+}  // namespace grotto::editor

@@ -1,0 +1,226 @@
+// Canvas interactions driven through a real ImGui context with synthetic mouse and keyboard
+// input: no window, no GL, no backend. Each test checks the graph edits that resulted.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "editor/canvas/canvas.hpp"
+#include "editor/model/commands.hpp"
+#include "editor/model/document.hpp"
+#include "nodes/register_all.hpp"
+
+namespace grotto::editor {
+namespace {
+
+// An ImGui context that draws the canvas in one full-size window each frame.
+class CanvasHarness : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ctx_ = ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = {1280, 800};
+    io.DeltaTime = 1.0f / 60.0f;
+    io.IniFilename = nullptr;
+    unsigned char* pixels = nullptr;
+    int w = 0, h = 0;
+    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // builds the atlas
+    for (int k = 0; k < ImGuiKey_COUNT; ++k) io.KeyMap[k] = 300 + k;
+    // A chain of its own (not an example file, whose layout may change): spline -> sweep ->
+    // noise -> export, in a row.
+    const char* types[] = {"Spline", "Sweep", "Noise", "ExportGltf"};
+    for (int i = 0; i < 4; ++i) ASSERT_TRUE(add_node(doc, types[i], 260.0 * i, 0).ok());
+    ASSERT_TRUE(connect(doc, {{"spline", "curve"}, {"sweep", "curve"}}).ok());
+    ASSERT_TRUE(connect(doc, {{"sweep", "tube"}, {"noise", "mesh"}}).ok());
+    ASSERT_TRUE(connect(doc, {{"noise", "mesh"}, {"export_gltf", "mesh"}}).ok());
+    ASSERT_TRUE(doc.save_as(path_).ok());
+    ASSERT_TRUE(doc.open(path_).ok());  // a clean history
+    frame();  // establishes origin/pan/zoom
+  }
+  void TearDown() override {
+    ImGui::DestroyContext(ctx_);
+    std::remove(path_.c_str());
+  }
+
+  void frame() {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
+    ImGui::Begin("canvas", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+    draw_canvas(doc, state, eval);
+    handle_shortcuts(doc, state);
+    ImGui::End();
+    ImGui::Render();
+    for (auto& k : ImGui::GetIO().KeysDown) k = false;
+    ImGui::GetIO().MouseWheel = 0;
+  }
+  void move(ImVec2 p) {
+    ImGui::GetIO().MousePos = p;
+    frame();
+  }
+  void press(ImVec2 p, int button = 0) {
+    move(p);
+    ImGui::GetIO().MouseDown[button] = true;
+    frame();
+  }
+  void release(ImVec2 p, int button = 0) {
+    move(p);
+    ImGui::GetIO().MouseDown[button] = false;
+    frame();
+  }
+  void drag(ImVec2 a, ImVec2 b, int button = 0) {
+    press(a, button);
+    for (int i = 1; i <= 4; ++i) move({a.x + (b.x - a.x) * i / 4.0f, a.y + (b.y - a.y) * i / 4.0f});
+    release(b, button);
+  }
+  void key(int index, bool ctrl = false) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.KeyCtrl = ctrl;
+    io.KeysDown[index] = true;
+    frame();
+    io.KeyCtrl = false;
+    frame();
+  }
+  ImVec2 pin(const std::string& node, const std::string& port, bool is_output) {
+    return pin_position(state, doc.graph(), node, port, is_output);
+  }
+  ImVec2 body(const std::string& node) {
+    ImVec2 a, b;
+    node_rect(state, doc.graph(), node, a, b);
+    return {(a.x + b.x) * 0.5f - 20, (a.y + b.y) * 0.5f};
+  }
+
+  ImGuiContext* ctx_ = nullptr;
+  std::string path_ = ::testing::TempDir() + "grotto_canvas_test.json";
+  Document doc{nodes::builtin_registry()};
+  CanvasState state;
+  CanvasEval eval;
+};
+
+TEST_F(CanvasHarness, DraggingPinToPinConnectsCompatibleTypes) {
+  auto id = add_node(doc, "Sweep", 300, 320);
+  ASSERT_TRUE(id.ok());
+  frame();
+  drag(pin("spline", "curve", true), pin(id.value(), "curve", false));
+  const auto links = doc.graph().links_into(id.value(), "curve");
+  ASSERT_EQ(links.size(), 1u);
+  EXPECT_EQ(links[0].from.node, "spline");
+  EXPECT_TRUE(state.hint.empty());
+}
+
+TEST_F(CanvasHarness, IncompatibleTypesAreRefusedWithAHint) {
+  auto id = add_node(doc, "Noise", 300, 320);
+  ASSERT_TRUE(id.ok());
+  frame();
+  const auto before = doc.graph().links();
+  drag(pin("spline", "curve", true), pin(id.value(), "mesh", false));
+  EXPECT_EQ(doc.graph().links(), before);
+  EXPECT_NE(state.hint.find("Curve"), std::string::npos) << state.hint;
+  EXPECT_NE(state.hint.find("Mesh"), std::string::npos) << state.hint;
+}
+
+TEST_F(CanvasHarness, DraggingALinkOffAnInputDisconnectsIt) {
+  ASSERT_EQ(doc.graph().links_into("sweep", "curve").size(), 1u);
+  const ImVec2 in = pin("sweep", "curve", false);
+  drag(in, {in.x - 40, in.y + 150});
+  EXPECT_TRUE(doc.graph().links_into("sweep", "curve").empty());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.graph().links_into("sweep", "curve").size(), 1u);
+}
+
+TEST_F(CanvasHarness, ClickShiftClickAndBoxSelect) {
+  press(body("noise"));
+  release(body("noise"));
+  EXPECT_EQ(doc.selection(), Selection{"noise"});
+  EXPECT_EQ(state.active_node, "noise");
+  ImGui::GetIO().KeyShift = true;
+  press(body("sweep"));
+  release(body("sweep"));
+  ImGui::GetIO().KeyShift = false;
+  EXPECT_EQ(doc.selection(), (Selection{"noise", "sweep"}));
+  // Click on empty canvas clears; a box over two nodes selects both.
+  press({20, 780});
+  release({20, 780});
+  EXPECT_TRUE(doc.selection().empty());
+  ImVec2 a0, a1, b0, b1;
+  node_rect(state, doc.graph(), "spline", a0, a1);
+  node_rect(state, doc.graph(), "sweep", b0, b1);
+  drag({a0.x - 10, a1.y + 30}, {b0.x + 10, a0.y + 5});
+  EXPECT_EQ(doc.selection(), (Selection{"spline", "sweep"}));
+}
+
+TEST_F(CanvasHarness, DraggingANodeMovesItInOneUndoStep) {
+  const double x0 = doc.graph().find_node("noise")->ui.x;
+  drag(body("noise"), {body("noise").x + 100, body("noise").y + 40});
+  EXPECT_NEAR(doc.graph().find_node("noise")->ui.x, x0 + 100 / state.zoom, 1e-3);
+  EXPECT_EQ(doc.undo_count(), 1u);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_DOUBLE_EQ(doc.graph().find_node("noise")->ui.x, x0);
+}
+
+TEST_F(CanvasHarness, WheelZoomKeepsThePointUnderTheCursor) {
+  const ImVec2 m{500, 300};
+  move(m);
+  const ImVec2 before = screen_to_canvas(state, m);
+  ImGui::GetIO().MouseWheel = 2;
+  frame();
+  EXPECT_GT(state.zoom, 1.2f);
+  const ImVec2 after = screen_to_canvas(state, m);
+  EXPECT_NEAR(after.x, before.x, 1e-3);
+  EXPECT_NEAR(after.y, before.y, 1e-3);
+}
+
+TEST_F(CanvasHarness, DeleteCopyPasteAndUndoShortcuts) {
+  press(body("noise"));
+  release(body("noise"));
+  key(ImGui::GetIO().KeyMap[ImGuiKey_C], true);
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_EQ(doc.graph().find_node("noise"), nullptr);
+  key(ImGui::GetIO().KeyMap[ImGuiKey_V], true);
+  EXPECT_NE(doc.graph().find_node("noise"), nullptr) << "pasted back from the clipboard";
+  EXPECT_EQ(doc.selection(), Selection{"noise"});
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Z], true);
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Z], true);
+  EXPECT_NE(doc.graph().find_node("noise"), nullptr) << "the delete was undone";
+  EXPECT_EQ(doc.graph().links_into("noise", "mesh").size(), 1u);
+}
+
+TEST_F(CanvasHarness, DisplayToggleAndFailedNodeBadge) {
+  ImVec2 a, b;
+  node_rect(state, doc.graph(), "sweep", a, b);
+  const ImVec2 eye{b.x - 12 * state.zoom, a.y + kTitleHeight * 0.5f * state.zoom};
+  press(eye);
+  release(eye);
+  EXPECT_EQ(state.display_node, "sweep");
+  // A failure report on a node draws without touching the graph.
+  graph::EvalResult result;
+  graph::NodeReport r;
+  r.id = "sweep";
+  r.type = "Sweep";
+  r.status = graph::NodeStatus::kFailed;
+  r.error = graph::param_error("sweep", "inner_radius", "must be less than outer_radius");
+  result.nodes.push_back(r);
+  eval.result = &result;
+  move({(a.x + b.x) / 2, b.y - 4});
+  EXPECT_EQ(doc.undo_count(), 0u);
+}
+
+TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
+  for (const auto* d : doc.registry().nodes()) {
+    auto id = add_node(doc, d->type_id, 0, 0);
+    ASSERT_TRUE(id.ok()) << d->type_id;
+    state.active_node = id.value();
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize({500, 800});
+    ImGui::Begin("inspector");
+    draw_inspector(doc, state);
+    ImGui::End();
+    ImGui::Render();
+    EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 100) << d->type_id;
+  }
+  EXPECT_TRUE(state.message.empty()) << state.message;
+}
+
+}  // namespace
+}  // namespace grotto::editor
