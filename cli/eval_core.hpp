@@ -1,0 +1,71 @@
+// What `eval`, `batch` and wedges share: load a graph with overrides, evaluate its export node,
+// write the file atomically, and describe the outcome. Talks to graph/ and the registry only.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "graph/disk_cache.hpp"
+#include "graph/evaluator.hpp"
+#include "graph/graph.hpp"
+
+namespace grotto::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitEvalFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// A `NODE.PARAM=VALUE` override, parsed.
+struct Override {
+  std::string node, param, value;
+  std::string text() const { return node + "." + param + "=" + value; }
+};
+graph::Expected<Override> parse_override(const std::string& text);
+
+// Applies overrides through the same checks as the loader.
+graph::Status apply_overrides(graph::Graph& graph, const std::vector<Override>& overrides);
+
+// Loads, applies overrides and validates. Errors name the node and param; all are bad input.
+graph::Expected<graph::Graph> load_for_eval(const std::string& path,
+                                            const std::vector<Override>& overrides);
+
+// The output port holding the file to write (e.g. ExportGltf.glb): the only one, or that of
+// `node_id`. Errors (none, several, unknown) are bad input.
+graph::Expected<graph::Endpoint> find_file_output(const graph::Graph& graph, const std::string& node_id);
+
+// Content hash of a graph as evaluated: its canonical text without editor view state.
+std::string graph_content_hash(const graph::Graph& graph);
+
+struct Outcome {
+  int exit_code = kExitOk;
+  std::vector<graph::Error> errors;  // the failing nodes' errors, or the load error
+  std::optional<graph::EvalResult> result;
+  std::string output_path;           // written file, when exit_code == 0
+  std::int64_t vertices = 0, triangles = 0, nodes = 0;  // from the written file's summary
+  std::size_t bytes = 0;
+  double ms = 0;                     // wall time of load + evaluation + write
+  std::string graph_hash;
+};
+
+struct Job {
+  std::string graph_path;
+  std::vector<Override> overrides;
+  std::string node_id;       // export node, "" = the only one
+  std::string output_path;   // parent folders are created
+  graph::Cache* cache = nullptr;  // shared across jobs of one run; required
+  graph::EvalOptions options;     // targets are set by run_job
+};
+
+// Never throws; prints nothing.
+Outcome run_job(const Job& job);
+
+// `--stats`-style JSON of one outcome.
+nlohmann::json outcome_json(const Outcome& outcome, const graph::CacheStats& cache,
+                            const graph::DiskCache* disk);
+
+}  // namespace grotto::cli
