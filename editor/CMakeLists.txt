@@ -19,3 +19,27 @@ add_library(grotto_editor_canvas STATIC
 )
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI
                                            PRIVATE grotto_warnings)
+
+# Platform: the GL function loader (through GLFW). With the viewport, the only GL code.
+add_library(grotto_editor_platform STATIC
+  platform/gl.cpp
+)
+target_include_directories(grotto_editor_platform PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto_editor_platform PUBLIC OpenGL::GL PRIVATE grotto_warnings)
+
+# Viewport: renders evaluated meshes, curves, instances and lines. It reads port values through
+# viewport/scene.cpp, which includes the plain data headers nodes/kernels/types.hpp and
+# nodes/port_types.hpp only; it links no node or kernel library.
+add_library(grotto_editor_viewport STATIC
+  viewport/camera.cpp
+  viewport/renderer.cpp
+  viewport/scene.cpp
+  viewport/viewport.cpp
+)
+target_link_libraries(grotto_editor_viewport PUBLIC grotto_editor_model grotto_editor_platform
+                                             PkgConfig::IMGUI glm::glm PRIVATE grotto_warnings)
+
+add_executable(grotto-editor main.cpp)
+target_link_libraries(grotto-editor PRIVATE grotto_editor_canvas grotto_editor_viewport
+                                            grotto_nodes glfw OpenGL::GL grotto_warnings)
+target_compile_definitions(grotto-editor PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")

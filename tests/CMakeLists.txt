@@ -65,4 +65,10 @@ if(GROTTO_BUILD_EDITOR)
     editor/model_test.cpp
   )
   target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_nodes)
+
+  grotto_test(grotto_editor_screenshot_tests editor/screenshot_test.cpp)
+  target_link_libraries(grotto_editor_screenshot_tests PRIVATE PkgConfig::IMGUI)
+  target_compile_definitions(grotto_editor_screenshot_tests
+    PRIVATE GROTTO_EDITOR_PATH="$<TARGET_FILE:grotto-editor>" STB_IMAGE_IMPLEMENTATION)
+  add_dependencies(grotto_editor_screenshot_tests grotto-editor)
 endif()

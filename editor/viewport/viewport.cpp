@@ -1,0 +1,227 @@
+#include "editor/viewport/viewport.hpp"
+
+#include <imgui.h>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "editor/model/commands.hpp"
+
+namespace grotto::editor {
+namespace {
+
+glm::vec3 to_glm(const graph::Vec3& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+
+// Hermite tangent handles are drawn at P + T/3, where a Bézier control point would be.
+constexpr float kTangentHandle = 1.0f / 3.0f;
+
+}  // namespace
+
+void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResult>& result,
+                      const std::string& display_node) {
+  (void)doc;
+  if (!result || (result == shown_ && display_node == shown_display_)) return;
+  std::vector<std::string> curve_nodes;
+  for (const auto& t : control_tables(*result->graph)) curve_nodes.push_back(t.node);
+  Scene next = build_scene(*result->graph, result->result,
+                           displayed_outputs(*result->graph, display_node), curve_nodes);
+  shown_ = result;
+  shown_display_ = display_node;
+  if (next.is_empty && !scene_.is_empty && display_node == shown_display_ && !result->result.ok())
+    return;  // keep the last good picture while the graph is broken
+  scene_ = std::move(next);
+  shown_revision_ = result->revision;
+  if (renderer_) renderer_->set_scene(scene_);
+  if (!state_.is_framed && !scene_.is_empty) {
+    state_.camera.frame(scene_.bounds_min, scene_.bounds_max);
+    state_.is_framed = true;
+  }
+}
+
+void Viewport::draw(Document& doc, const std::string& selected_node, bool is_busy) {
+  if (!renderer_) {
+    renderer_ = std::make_unique<Renderer>();
+    renderer_->set_scene(scene_);
+  }
+  ViewportState& s = state_;
+  // Toolbar.
+  int mode = static_cast<int>(s.options.shade);
+  ImGui::SetNextItemWidth(110);
+  ImGui::Combo("##shade", &mode, "shaded\0normals\0UV checker\0");
+  s.options.shade = static_cast<ShadeMode>(mode);
+  ImGui::SameLine();
+  ImGui::Checkbox("wireframe", &s.options.is_wireframe);
+  ImGui::SameLine();
+  ImGui::Checkbox("curve", &s.options.is_curve_shown);
+  ImGui::SameLine();
+  bool is_fly = s.camera.is_fly;
+  if (ImGui::Checkbox("fly (WASD)", &is_fly)) s.camera.set_fly(is_fly);
+  ImGui::SameLine();
+  if (ImGui::Button("frame") && !scene_.is_empty)
+    s.camera.frame(scene_.bounds_min, scene_.bounds_max);
+  ImGui::SameLine();
+  ImGui::TextDisabled("%zu tris, %zu inst%s", scene_.triangle_count, scene_.instance_count,
+                      is_busy ? "  | evaluating..." : "");
+
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImVec2 size = ImGui::GetContentRegionAvail();
+  size.x = std::max(size.x, 16.0f);
+  size.y = std::max(size.y, 16.0f);
+  if (!renderer_->ok()) {
+    ImGui::TextWrapped("viewport renderer failed: %s", renderer_->error().c_str());
+    return;
+  }
+  const unsigned tex =
+      renderer_->render(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options);
+  // The framebuffer's rows start at the bottom: flip v.
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), size, {0, 1},
+               {1, 0});
+  const bool is_hovered = ImGui::IsItemHovered();
+  ImGuiIO& io = ImGui::GetIO();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 m{io.MousePos.x - origin.x, io.MousePos.y - origin.y};
+
+  // Control points and tangent handles, in screen space.
+  struct Handle {
+    ControlTable table;
+    int row;
+    bool is_tangent;
+    glm::vec3 world;
+    ImVec2 screen;
+  };
+  std::vector<Handle> handles;
+  for (const auto& t : control_tables(doc.graph())) {
+    const auto& value = doc.graph().find_node(t.node)->params.at(t.param);
+    const auto& table = std::get<graph::Table>(value);
+    const bool is_selected = t.node == selected_node;
+    ImVec2 prev{};
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      const glm::vec3 p = to_glm(std::get<graph::Vec3>(table.rows[r][t.position_column]));
+      float x, y;
+      if (!project(s.camera, p, size.x, size.y, x, y)) continue;
+      const ImVec2 sp{origin.x + x, origin.y + y};
+      if (r > 0 && is_selected) dl->AddLine(prev, sp, IM_COL32(255, 200, 60, 90));
+      prev = sp;
+      handles.push_back({t, static_cast<int>(r), false, p, sp});
+      if (t.tangent_column >= 0 && is_selected &&
+          std::holds_alternative<graph::Vec3>(table.rows[r][t.tangent_column])) {
+        const glm::vec3 tp =
+            p + to_glm(std::get<graph::Vec3>(table.rows[r][t.tangent_column])) * kTangentHandle;
+        float tx, ty;
+        if (project(s.camera, tp, size.x, size.y, tx, ty)) {
+          const ImVec2 tsp{origin.x + tx, origin.y + ty};
+          dl->AddLine(sp, tsp, IM_COL32(120, 200, 255, 200), 1.5f);
+          handles.push_back({t, static_cast<int>(r), true, tp, tsp});
+        }
+      }
+    }
+  }
+  for (const auto& h : handles) {
+    const bool is_dragged =
+        h.table.node == s.drag_node && h.row == s.drag_row && h.is_tangent == s.is_drag_tangent;
+    const ImU32 col =
+        h.is_tangent ? IM_COL32(120, 200, 255, 255)
+                     : (is_dragged ? IM_COL32(255, 255, 255, 255) : IM_COL32(255, 200, 60, 255));
+    if (h.is_tangent)
+      dl->AddRectFilled({h.screen.x - 4, h.screen.y - 4}, {h.screen.x + 4, h.screen.y + 4}, col);
+    else
+      dl->AddCircleFilled(h.screen, h.table.node == selected_node ? 6.0f : 4.0f, col);
+  }
+
+  // Input: handle drags first, then the camera.
+  if (is_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    float best = 100.0f;  // 10 px
+    const Handle* hit = nullptr;
+    for (const auto& h : handles) {
+      const float dx = h.screen.x - io.MousePos.x, dy = h.screen.y - io.MousePos.y;
+      if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, hit = &h;
+    }
+    if (hit) {
+      s.drag_node = hit->table.node;
+      s.drag_param = hit->table.param;
+      s.drag_row = hit->row;
+      s.is_drag_tangent = hit->is_tangent;
+      s.drag_start_world = hit->world;
+      s.drag_plane_normal = s.camera.forward();
+      const Ray ray = pixel_ray(s.camera, m.x, m.y, size.x, size.y);
+      const float t = glm::dot(hit->world - ray.origin, s.drag_plane_normal) /
+                      glm::dot(ray.direction, s.drag_plane_normal);
+      s.drag_grab_offset = hit->world - (ray.origin + ray.direction * t);
+      s.axis = -1;
+      doc.selection() = {s.drag_node};
+    }
+  }
+  if (!s.drag_node.empty()) {
+    if (ImGui::IsKeyPressed('X', false)) s.axis = s.axis == 0 ? -1 : 0;
+    if (ImGui::IsKeyPressed('Y', false)) s.axis = s.axis == 1 ? -1 : 1;
+    if (ImGui::IsKeyPressed('Z', false) && !io.KeyCtrl) s.axis = s.axis == 2 ? -1 : 2;
+    const Ray ray = pixel_ray(s.camera, m.x, m.y, size.x, size.y);
+    const float denom = glm::dot(ray.direction, s.drag_plane_normal);
+    const auto* node = doc.graph().find_node(s.drag_node);
+    if (node && std::fabs(denom) > 1e-6f) {
+      const float t = glm::dot(s.drag_start_world - ray.origin, s.drag_plane_normal) / denom;
+      glm::vec3 target = ray.origin + ray.direction * t + s.drag_grab_offset;
+      if (s.axis >= 0) {
+        glm::vec3 axis(0);
+        axis[s.axis] = 1;
+        target = s.drag_start_world + axis * glm::dot(target - s.drag_start_world, axis);
+        const ImU32 axis_col = s.axis == 0   ? IM_COL32(230, 70, 70, 255)
+                               : s.axis == 1 ? IM_COL32(70, 230, 70, 255)
+                                             : IM_COL32(70, 120, 230, 255);
+        dl->AddText({origin.x + 8, origin.y + size.y - 20}, axis_col,
+                    s.axis == 0   ? "constrained to X"
+                    : s.axis == 1 ? "constrained to Y"
+                                  : "constrained to Z");
+      }
+      graph::Table table = std::get<graph::Table>(node->params.at(s.drag_param));
+      const auto& decl = *doc.graph().decl(*node).find_param(s.drag_param);
+      if (s.drag_row < static_cast<int>(table.rows.size())) {
+        auto& row = table.rows[s.drag_row];
+        const int pc = decl.column_index("position"), tc = decl.column_index("tangent");
+        if (s.is_drag_tangent && tc >= 0) {
+          const glm::vec3 p = to_glm(std::get<graph::Vec3>(row[pc]));
+          const glm::vec3 tan = (target - p) / kTangentHandle;
+          row[tc] = graph::Vec3{tan.x, tan.y, tan.z};
+        } else {
+          row[pc] = graph::Vec3{std::round(target.x), std::round(target.y), std::round(target.z)};
+        }
+        if (auto st = set_param(doc, s.drag_node, s.drag_param, std::move(table),
+                                coalesce_key_for(s.drag_node, s.drag_param));
+            !st)
+          s.message = st.error().to_string();
+      }
+    }
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      s.drag_node.clear();
+      doc.end_coalescing();
+    }
+    return;
+  }
+  if (!is_hovered) return;
+  if (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+      ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
+    if (s.camera.is_fly)
+      s.camera.orbit(io.MouseDelta.x * 0.25f, io.MouseDelta.y * 0.25f);
+    else
+      s.camera.orbit(io.MouseDelta.x * 0.4f, io.MouseDelta.y * 0.4f);
+  }
+  if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
+    s.camera.pan(io.MouseDelta.x, io.MouseDelta.y, size.y);
+  if (io.MouseWheel != 0) s.camera.dolly(io.MouseWheel);
+  if (s.camera.is_fly && !io.WantTextInput) {
+    const float speed = (io.KeyShift ? 2000.0f : 500.0f) * io.DeltaTime;  // cm per second
+    glm::vec3 move(0);
+    if (ImGui::IsKeyDown('W')) move.z += speed;
+    if (ImGui::IsKeyDown('S')) move.z -= speed;
+    if (ImGui::IsKeyDown('D')) move.x += speed;
+    if (ImGui::IsKeyDown('A')) move.x -= speed;
+    if (ImGui::IsKeyDown('E')) move.y += speed;
+    if (ImGui::IsKeyDown('Q')) move.y -= speed;
+    s.camera.fly(move);
+  }
+}
+
+}  // namespace grotto::editor

@@ -1,0 +1,54 @@
+// The viewport panel: the displayed output drawn by the Renderer, the cameras, and the spline
+// control points and tangent handles, draggable in 3D. A drag is Graph::set_param on the node's
+// control-point table through the command stack (one undo step per drag).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "editor/model/document.hpp"
+#include "editor/model/live_eval.hpp"
+#include "editor/viewport/camera.hpp"
+#include "editor/viewport/renderer.hpp"
+
+namespace grotto::editor {
+
+struct ViewportState {
+  Camera camera;
+  ViewOptions options;
+  bool is_framed = false;  // framed the first scene already
+  // Handle drag in progress.
+  std::string drag_node, drag_param;
+  int drag_row = -1;
+  bool is_drag_tangent = false;
+  glm::vec3 drag_start_world{0}, drag_plane_normal{0};
+  glm::vec3 drag_grab_offset{0};
+  int axis = -1;  // -1 free (view plane), 0 X, 1 Y, 2 Z
+  std::string message;
+};
+
+class Viewport {
+ public:
+  Viewport() = default;
+  // Uploads a new evaluation result when it differs from the one shown. Keeps the last good
+  // scene when the new result has nothing to draw (a failed or partial evaluation).
+  void update(const Document& doc, const std::shared_ptr<const LiveResult>& result,
+              const std::string& display_node);
+  // Draws the panel into the current ImGui window and handles its input.
+  void draw(Document& doc, const std::string& selected_node, bool is_busy);
+
+  ViewportState& state() { return state_; }
+  const Scene& scene() const { return scene_; }
+  // The revision of the result on screen (for latency measurements).
+  std::uint64_t shown_revision() const { return shown_revision_; }
+
+ private:
+  std::unique_ptr<Renderer> renderer_;
+  ViewportState state_;
+  Scene scene_;
+  std::shared_ptr<const LiveResult> shown_;
+  std::string shown_display_;
+  std::uint64_t shown_revision_ = 0;
+};
+
+}  // namespace grotto::editor
