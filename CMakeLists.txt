@@ -17,6 +17,7 @@ option(GROTTO_BUILD_EDITOR "Build grotto-editor (GLFW, Dear ImGui, OpenGL 3.3)" 
 # Every dependency is a Debian package; nothing is downloaded at configure or build time.
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)

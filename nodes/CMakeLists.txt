@@ -1,6 +1,8 @@
 # Node types: thin adapters between the graph and the kernels, one file per node type.
 add_library(grotto_nodes STATIC
+  boolean.cpp
   export_gltf.cpp
+  merge.cpp
   noise.cpp
   port_types.cpp
   register_all.cpp

@@ -6,7 +6,9 @@ namespace grotto::nodes {
 
 void register_all(graph::Registry& registry) {
   register_port_types(registry);
+  register_boolean(registry);
   register_export_gltf(registry);
+  register_merge(registry);
   register_noise(registry);
   register_spline(registry);
   register_sweep(registry);

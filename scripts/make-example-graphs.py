@@ -62,6 +62,104 @@ DEFAULT_NOISE = {"amplitude": 40.0, "scale": 0.004, "seed": 0, "octaves": 3}
 TABLE2_NOISE = {"amplitude": 1.0, "scale": 0.0, "seed": 0, "octaves": 1}
 
 
+BOOLEAN_PARAMS = {"enabled": True, "max_triangles": 4194304, "min_fragment": 10000.0}
+
+
+def carved(doc):
+    """The same cave with intersections applied: Noise also displaces the tunnel, Boolean carves."""
+    doc["nodes"]["boolean"] = {"type": "Boolean", "ui": {"x": 780.0, "y": 0.0},
+                               "params": dict(BOOLEAN_PARAMS)}
+    doc["nodes"]["export"]["ui"] = {"x": 1040.0, "y": 0.0}
+    doc["links"] = sorted([
+        {"from": "boolean.mesh", "to": "export.mesh"},
+        {"from": "noise.mesh", "to": "boolean.solid"},
+        {"from": "noise.tunnel", "to": "boolean.cut"},
+        {"from": "spline.curve", "to": "sweep.curve"},
+        {"from": "sweep.tube", "to": "noise.mesh"},
+        {"from": "sweep.tunnel", "to": "noise.tunnel"},
+    ], key=lambda l: (l["from"], l["to"]))
+    return doc
+
+
+# Three passages meeting at a junction near (3000, 0, 0): a main passage along x, a branch
+# leaving it towards +z, and one leaving it towards -z that loops back across the main passage
+# near x = 5600. The branches start inside the main passage at a smaller radius scale so their
+# end caps lie wholly inside it.
+BRANCHES = {
+    "main": [((0, 0, 0), 1.0), ((1500, 0, 100), 1.0), ((3000, 0, 0), 1.0), ((4500, 0, -100), 1.0),
+             ((6500, 0, 0), 1.0)],
+    "north": [((3000, 0, 0), 0.8), ((3000, 50, 1500), 1.0), ((2600, 100, 3200), 1.0),
+              ((3200, 150, 4800), 1.0)],
+    "south": [((3300, 0, 30), 0.8), ((3600, -50, -1500), 1.0), ((5000, -50, -2300), 1.0),
+              ((5900, 0, -800), 1.0), ((5600, 0, 900), 1.0), ((4800, 50, 2000), 1.0)],
+}
+
+
+def branching():
+    nodes, links = {}, []
+    for row, (name, points) in enumerate(sorted(BRANCHES.items())):
+        y = 220.0 * row
+        rows = [{"position": [float(c) for c in p], "radius_scale": s} for p, s in points]
+        nodes["spline_" + name] = {"type": "Spline", "ui": {"x": 0.0, "y": y},
+                                   "params": {"points": rows, "subdivisions": 16,
+                                              "tangent_mode": "catmull_rom"}}
+        nodes["sweep_" + name] = {"type": "Sweep", "ui": {"x": 260.0, "y": y},
+                                  "params": dict(TABLE2_SWEEP)}
+        nodes["noise_" + name] = {"type": "Noise", "ui": {"x": 520.0, "y": y},
+                                  "params": dict(DEFAULT_NOISE)}
+        links += [
+            {"from": "spline_%s.curve" % name, "to": "sweep_%s.curve" % name},
+            {"from": "sweep_%s.tube" % name, "to": "noise_%s.mesh" % name},
+            {"from": "sweep_%s.tunnel" % name, "to": "noise_%s.tunnel" % name},
+            {"from": "noise_%s.mesh" % name, "to": "tubes.meshes"},
+            {"from": "noise_%s.tunnel" % name, "to": "tunnels.meshes"},
+        ]
+    nodes["tubes"] = {"type": "Merge", "ui": {"x": 780.0, "y": 0.0}, "params": {}}
+    nodes["tunnels"] = {"type": "Merge", "ui": {"x": 780.0, "y": 220.0}, "params": {}}
+    nodes["boolean"] = {"type": "Boolean", "ui": {"x": 1040.0, "y": 0.0},
+                        "params": dict(BOOLEAN_PARAMS)}
+    nodes["export"] = {"type": "ExportGltf", "ui": {"x": 1300.0, "y": 0.0},
+                       "params": {"mesh_name": "cave"}}
+    links += [
+        {"from": "tubes.mesh", "to": "boolean.solid"},
+        {"from": "tunnels.mesh", "to": "boolean.cut"},
+        {"from": "boolean.mesh", "to": "export.mesh"},
+    ]
+    return {"format": "grotto-graph", "version": 1, "nodes": nodes,
+            "links": sorted(links, key=lambda l: (l["from"], l["to"]))}
+
+
+EXPORT_PARAMS = {"mesh_name": "cave", "gpu_instancing": False}
+ROCK_PARAMS = {"radius": 40.0, "subdivisions": 3, "roughness": 0.3, "feature_count": 2.0,
+               "shape": "boulder", "embed": 0.2, "seed": 0}
+STALACTITE_PARAMS = {"length": 120.0, "base_radius": 22.0, "radial_segments": 12, "rings": 10,
+                     "taper": 1.6, "roughness": 0.2, "seed": 0}
+# Paper Table 2: object spacing 200, ground and ceiling scale 0.8-1.5.
+SCATTER_PARAMS = {"spacing": 200.0, "candidates": 4, "inner_radius": 250.0, "offset_fraction": 0.8,
+                  "floor_density": 0.5, "ceiling_density": 0.5, "floor_scale": [0.8, 1.5],
+                  "ceiling_scale": [0.8, 1.5], "floor_up_blend": 0.0, "ceiling_up_blend": 1.0,
+                  "max_slope_deg": 60.0, "seed": 0}
+
+
+def scattered(doc):
+    """Adds rocks on the floor and stalactites on the ceiling of the cave that feeds the export."""
+    cave = next(l["from"] for l in doc["links"] if l["to"] == "export.mesh")
+    doc["nodes"]["rock"] = {"type": "Rock", "ui": {"x": 260.0, "y": 220.0},
+                            "params": dict(ROCK_PARAMS)}
+    doc["nodes"]["stalactite"] = {"type": "Stalactite", "ui": {"x": 260.0, "y": 440.0},
+                                  "params": dict(STALACTITE_PARAMS)}
+    doc["nodes"]["scatter"] = {"type": "Scatter", "ui": {"x": 520.0, "y": 220.0},
+                               "params": dict(SCATTER_PARAMS)}
+    doc["links"] = sorted(doc["links"] + [
+        {"from": cave, "to": "scatter.cave"},
+        {"from": "spline.curve", "to": "scatter.curve"},
+        {"from": "rock.mesh", "to": "scatter.floor_asset"},
+        {"from": "stalactite.mesh", "to": "scatter.ceiling_asset"},
+        {"from": "scatter.instances", "to": "export.instances"},
+    ], key=lambda l: (l["from"], l["to"]))
+    return doc
+
+
 def write(path, doc):
     with open(path, "w") as f:
         f.write(json.dumps(doc, indent=2, sort_keys=True) + "\n")
@@ -71,3 +169,5 @@ if __name__ == "__main__":
     write("graphs/paper-default.json", graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE))
     write("graphs/paper-table2.json", graph(PAPER_POINTS, TABLE2_SWEEP, TABLE2_NOISE))
     write("graphs/long-cave-128.json", graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE))
+    write("graphs/self-crossing.json", carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
+    write("graphs/branching.json", branching())

@@ -39,8 +39,10 @@ grotto_test(grotto_graph_tests
 target_link_libraries(grotto_graph_tests PRIVATE grotto_graph)
 
 grotto_test(grotto_node_tests
+  nodes/boolean_test.cpp
   nodes/export_gltf_test.cpp
   nodes/load_mesh_test.cpp
+  nodes/merge_test.cpp
   nodes/noise_test.cpp
   nodes/registry_test.cpp
   nodes/rock_test.cpp

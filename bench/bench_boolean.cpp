@@ -1,0 +1,70 @@
+// Boolean (CGAL self-union + difference) on the shipped caves: the self-crossing paper-default
+// cave and the 128-point cave. Inputs are the graph's tube and tunnel after the same Noise.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "graph/evaluator.hpp"
+#include "graph/serialize.hpp"
+#include "nodes/kernels/boolean.hpp"
+#include "nodes/kernels/noise.hpp"
+#include "nodes/port_types.hpp"
+#include "nodes/register_all.hpp"
+
+namespace {
+
+using namespace grotto;
+
+struct Inputs {
+  kernels::Mesh tube, tunnel;
+};
+
+Inputs inputs(const char* name) {
+  const char* dir = std::getenv("GROTTO_SOURCE_DIR");
+  const std::string path = std::string(dir ? dir : GROTTO_SOURCE_DIR_DEFAULT) + "/graphs/" + name;
+  auto loaded = graph::load_graph_file(path, nodes::builtin_registry());
+  if (!loaded) {
+    std::fprintf(stderr, "%s\n", loaded.error().to_string().c_str());
+    std::abort();
+  }
+  graph::Graph g = std::move(loaded).value();
+  graph::Cache cache;
+  graph::EvalOptions options;
+  options.targets = {"sweep"};
+  auto r = graph::evaluate(g, cache, options);
+  const auto* tube = nodes::input_as<kernels::Mesh>(r.output("sweep", "tube", g));
+  const auto* tunnel = nodes::input_as<kernels::Mesh>(r.output("sweep", "tunnel", g));
+  const auto& noise = g.nodes().at("noise").params;
+  kernels::NoiseParams np;
+  np.amplitude = std::get<double>(noise.at("amplitude"));
+  np.scale = std::get<double>(noise.at("scale"));
+  np.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(noise.at("seed")));
+  np.octaves = static_cast<int>(std::get<std::int64_t>(noise.at("octaves")));
+  return {kernels::displace_mesh(*tube, np).value(), kernels::displace_mesh(*tunnel, np).value()};
+}
+
+void carve(benchmark::State& state, const char* name) {
+  const Inputs in = inputs(name);
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    auto r = kernels::subtract_meshes(in.tube, in.tunnel, {});
+    if (!r.ok()) {
+      state.SkipWithError(r.error().message.c_str());
+      return;
+    }
+    triangles = r.value().mesh.triangle_count();
+    benchmark::DoNotOptimize(triangles);
+  }
+  state.counters["in_triangles"] = static_cast<double>(in.tube.triangle_count() + in.tunnel.triangle_count());
+  state.counters["out_triangles"] = static_cast<double>(triangles);
+  state.counters["in_tri_per_s"] = benchmark::Counter(
+      static_cast<double>(in.tube.triangle_count() + in.tunnel.triangle_count()),
+      benchmark::Counter::kIsIterationInvariantRate);
+}
+
+BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+}  // namespace

@@ -1,0 +1,101 @@
+// Boolean difference of closed meshes that may intersect themselves (paper §3.2, "Apply
+// Intersections"), plus the CGAL-predicate checks that tests and the node use on its output.
+// CGAL is used only inside boolean.cpp; this header exposes plain Mesh values.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "nodes/kernels/result.hpp"
+#include "nodes/kernels/types.hpp"
+
+namespace grotto::kernels {
+
+struct BooleanParams {
+  // Connected pieces of the result whose surface area is below this are removed, cm^2, >= 0.
+  // Area rather than volume because a cavity piece and a floating piece are both closed
+  // surfaces: area needs no orientation and is what a player sees.
+  double min_fragment = 1e4;
+  // Refuse (kTooLarge) before any work when solid + cut have more triangles than this, and fail
+  // cleanly when the refined meshes grow past 4x this.
+  std::size_t max_triangle_count = std::size_t{1} << 22;
+  // Check that rounding the double-precision result to float32 (the Mesh and glTF type) keeps it
+  // free of self-intersections; a failure is reported in BooleanStats, not as an error.
+  bool check_rounding = true;
+  // Polled between steps and inside CGAL's corefinement; returning true stops the kernel with
+  // kFailed ("cancelled"). May be empty.
+  std::function<bool()> is_cancelled;
+  // Receives the fraction done, 0..1, from the calling thread. May be empty.
+  std::function<void(double)> report_progress;
+};
+
+struct BooleanStats {
+  std::size_t cancelled_face_pairs = 0;      // cut triangles equal to a solid triangle reversed
+  std::size_t solid_self_intersections = 0;  // intersecting triangle pairs found in the solid
+  std::size_t cut_self_intersections = 0;    // ... in the cut
+  std::size_t component_count = 0;           // connected surfaces in the output
+  std::size_t removed_fragment_count = 0;    // pieces dropped by min_fragment
+  double removed_fragment_area = 0;          // their total area, cm^2
+  std::size_t rounding_self_intersections = 0;  // intersecting pairs after rounding to float32
+  std::size_t rounding_degenerate_count = 0;    // triangles made collinear by that rounding
+};
+
+struct BooleanResult {
+  Mesh mesh;  // closed, 2-manifold after welding, outward oriented, normals + UVs per vertex
+  BooleanStats stats;
+};
+
+// solid minus cut, where either may intersect itself (the normal case for a tube whose spline
+// crosses itself, or several merged tubes): each is first replaced by its self-union
+// (autorefinement, then removal of the faces inside), then the cut is subtracted. Exact
+// predicates, double-precision constructions (CGAL EPICK).
+// Faces of the result that come from the cut are reversed (they face the passage); every new
+// face keeps the normals and UVs of the input triangle it lies on, interpolated at its corners,
+// with cut normals negated. Vertices are duplicated where normals or UVs differ (seams, rims).
+// Preconditions on both inputs (checked, kInvalidInput naming "solid" or "cut"): non-empty,
+// well-formed indices, finite positions, closed and 2-manifold after welding bit-identical
+// positions, outward oriented, no degenerate triangle. Normals and UVs are optional (empty or
+// one per vertex); missing ones become face normals and zero UVs.
+// Errors: kInvalidInput (as above, or "min_fragment"); kTooLarge ("solid" for
+// max_triangle_count); kFailed when CGAL cannot repair the self-intersections, the difference
+// is empty after fragment removal, the result fails its own checks, or on cancellation.
+// Cost: about linear in triangle count for CGAL's refinement (~10 us per triangle on one core),
+// single-threaded.
+KernelResult<BooleanResult> subtract_meshes(const Mesh& solid, const Mesh& cut,
+                                            const BooleanParams& params);
+
+// Several meshes as one (the Merge node), in the given order: vertices and triangles appended,
+// indices offset. Normals and UVs are kept when every input has them; missing UVs become (0, 0).
+// Overlapping pieces are fine: subtract_meshes resolves them. Errors: kInvalidInput ("meshes")
+// for no input, or some inputs with normals and some without; kTooLarge ("meshes") past 2^32
+// vertices or max_triangle_count triangles.
+KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
+                                      std::size_t max_triangle_count = std::size_t{1} << 26);
+
+// What CGAL's own predicates say about a mesh, after welding bit-identical positions.
+struct MeshDiagnosis {
+  bool is_polygon_mesh = false;     // the triangles form an oriented 2-manifold (maybe open)
+  bool is_closed = false;           // and no border edges
+  bool is_valid = false;            // CGAL::is_valid_polygon_mesh
+  bool has_self_intersections = true;
+  bool is_outward_oriented = false;  // every component: CGAL::is_outward_oriented
+  std::size_t degenerate_face_count = 0;
+  std::size_t component_count = 0;
+  double volume = 0;  // CGAL::Polygon_mesh_processing::volume, cm^3 (only when closed)
+  double area = 0;    // cm^2
+};
+MeshDiagnosis diagnose_mesh(const Mesh& mesh);
+
+// For each point: +1 strictly inside the closed mesh, -1 strictly outside, 0 on the surface
+// (CGAL::Side_of_triangle_mesh). Precondition: diagnose_mesh(mesh).is_closed; otherwise every
+// entry is 0.
+std::vector<int> classify_points(const Mesh& mesh, const std::vector<glm::dvec3>& points);
+
+// For each segment (points[2k], points[2k+1]): whether it touches the mesh surface.
+std::vector<bool> segments_hit_surface(const Mesh& mesh, const std::vector<glm::dvec3>& points);
+
+}  // namespace grotto::kernels

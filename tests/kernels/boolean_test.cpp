@@ -1,0 +1,242 @@
+#include "nodes/kernels/boolean.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "nodes/kernels/noise.hpp"
+#include "nodes/kernels/spline.hpp"
+#include "nodes/kernels/sweep.hpp"
+#include "tests/common/mesh_checks.hpp"
+
+using grotto::kernels::BooleanParams;
+using grotto::kernels::BooleanResult;
+using grotto::kernels::KernelErrc;
+using grotto::kernels::Mesh;
+using grotto::kernels::SweepResult;
+
+namespace {
+
+SweepResult swept(const std::vector<glm::dvec3>& points, int subdivisions = 8, int resolution = 16) {
+  grotto::kernels::SplineParams sp;
+  for (const auto& p : points) sp.points.push_back({p, std::nullopt, 1.0});
+  sp.subdivisions = subdivisions;
+  auto curve = grotto::kernels::sample_spline(sp);
+  EXPECT_TRUE(curve.ok());
+  grotto::kernels::SweepParams params;
+  params.resolution = resolution;
+  auto s = grotto::kernels::sweep_annulus(curve.value(), params);
+  EXPECT_TRUE(s.ok());
+  return std::move(s).value();
+}
+
+// The passage from (1000, 37, 1500) to (1000, 37, -1500) runs back through the first segment
+// near (1000, 0, 0), at almost the same height: both tubes' walls cross each other's passages.
+// (At exactly the same height, with mirror-symmetric rings, rounding to float32 can make two
+// carved vertices touch; the kernel reports that in rounding_self_intersections.)
+const std::vector<glm::dvec3> kCrossing = {
+    {0, 0, 0}, {2000, 0, 0}, {2000, 20, 1500}, {1000, 37, 1500}, {1000, 37, -1500}};
+
+// A closed axis-aligned box, outward, 12 triangles.
+Mesh box(glm::vec3 lo, glm::vec3 hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i)
+    m.positions.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  m.indices = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+               2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+  return m;
+}
+
+void expect_guarantees(const BooleanResult& r) {
+  const auto d = grotto::kernels::diagnose_mesh(r.mesh);
+  EXPECT_TRUE(d.is_polygon_mesh);
+  EXPECT_TRUE(d.is_closed);
+  EXPECT_TRUE(d.is_valid);
+  EXPECT_FALSE(d.has_self_intersections);
+  EXPECT_TRUE(d.is_outward_oriented);
+  EXPECT_EQ(d.degenerate_face_count, 0u);
+  EXPECT_EQ(d.component_count, 1u);  // open entrances: one connected surface
+  EXPECT_GT(d.volume, 0.0);
+  EXPECT_TRUE(grotto::tests::is_closed_manifold(r.mesh));
+  EXPECT_TRUE(grotto::tests::all_finite(r.mesh));
+  EXPECT_TRUE(grotto::tests::normals_are_unit(r.mesh, 1e-3));
+  EXPECT_EQ(r.mesh.uvs.size(), r.mesh.positions.size());
+  EXPECT_EQ(r.stats.rounding_self_intersections, 0u);
+}
+
+}  // namespace
+
+TEST(Boolean, TubeWithoutCrossingsKeepsItsVolume) {
+  // Hard because the cut's wall coincides exactly with the solid's inner wall everywhere.
+  const SweepResult s = swept({{0, 0, 0}, {1500, 0, 0}, {3000, 200, 800}});
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expect_guarantees(r.value());
+  EXPECT_EQ(r.value().stats.solid_self_intersections, 0u);
+  const double v = grotto::tests::signed_volume(s.tube);
+  EXPECT_NEAR(grotto::tests::signed_volume(r.value().mesh), v, 1e-4 * v);
+}
+
+TEST(Boolean, SelfCrossingTubeIsCarvedOpenAndWalkable) {
+  const SweepResult s = swept(kCrossing);
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_GT(r.value().stats.solid_self_intersections, 0u);
+  EXPECT_GT(r.value().stats.cut_self_intersections, 0u);
+  expect_guarantees(r.value());
+  // The union of walls has less volume than the two overlapping tubes.
+  EXPECT_LT(grotto::tests::signed_volume(r.value().mesh), grotto::tests::signed_volume(s.tube));
+  // Walking along either axis through the crossing meets no wall; inside a wall is solid.
+  const std::vector<glm::dvec3> segments = {{1000, 37, 700}, {1000, 37, -700},
+                                            {300, 0, 0},     {1700, 0, 0}};
+  for (bool hit : grotto::kernels::segments_hit_surface(r.value().mesh, segments))
+    EXPECT_FALSE(hit);
+  const auto sides = grotto::kernels::classify_points(
+      r.value().mesh, {{1000, 20, 0}, {500, 275, 0}, {1000, 37, -1000}, {1000, 312, -1000}});
+  EXPECT_EQ(sides, (std::vector<int>{-1, 1, -1, 1}));
+}
+
+TEST(Boolean, HighAmplitudeNoiseKeepsTheGuarantees) {
+  // 80 cm on a 50 cm wall: the cut surfaces bulge through each other near the crossing.
+  SweepResult s = swept(kCrossing);
+  grotto::kernels::NoiseParams np;
+  np.amplitude = 80;
+  np.scale = 0.01;
+  np.octaves = 3;
+  auto tube = grotto::kernels::displace_mesh(s.tube, np);
+  auto tunnel = grotto::kernels::displace_mesh(s.tunnel, np);
+  ASSERT_TRUE(tube.ok() && tunnel.ok());
+  auto r = grotto::kernels::subtract_meshes(tube.value(), tunnel.value(), {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expect_guarantees(r.value());
+}
+
+TEST(Boolean, SmallFragmentsAreRemoved) {
+  // A 10 cm box far from the tube: a separate piece of 600 cm^2, below the 1 m^2 default.
+  const SweepResult s = swept({{0, 0, 0}, {1500, 0, 0}});
+  Mesh solid = s.tube;
+  const Mesh pebble = box({5000, 0, 0}, {5010, 10, 10});
+  const auto base = static_cast<std::uint32_t>(solid.positions.size());
+  solid.positions.insert(solid.positions.end(), pebble.positions.begin(), pebble.positions.end());
+  for (std::uint32_t i : pebble.indices) solid.indices.push_back(base + i);
+  solid.normals.clear();
+  solid.uvs.clear();
+  auto r = grotto::kernels::subtract_meshes(solid, s.tunnel, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().stats.removed_fragment_count, 1u);
+  EXPECT_NEAR(r.value().stats.removed_fragment_area, 600.0, 1e-6);
+  EXPECT_EQ(r.value().stats.component_count, 1u);
+  EXPECT_LT(grotto::tests::bounds(r.value().mesh).max.x, 4000.0);
+}
+
+TEST(Boolean, UvsAndNormalsComeFromTheSourceTriangles) {
+  // Every carved vertex keeps a UV inside the input's UV range, and faces from the cut face the
+  // passage: their normals point towards the axis of the straight tube.
+  const SweepResult s = swept({{0, 0, 0}, {1500, 0, 0}}, 4, 12);
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const Mesh& m = r.value().mesh;
+  float u_max = 0;
+  for (const auto& uv : s.tube.uvs) u_max = std::max(u_max, uv.x);
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::vec3 p = m.positions[v];
+    if (p.x < 1 || p.x > 1499) continue;  // end caps have planar UVs
+    EXPECT_GE(m.uvs[v].x, -1e-4f);
+    EXPECT_LE(m.uvs[v].x, u_max + 1e-4f);
+    const float radial = std::sqrt(p.y * p.y + p.z * p.z);
+    const bool is_inner_wall = std::abs(radial - 250.0f) < 1.0f && p.x > 1 && p.x < 1499;
+    if (is_inner_wall) {
+      EXPECT_LT(glm::dot(m.normals[v], glm::vec3(0, p.y, p.z)), 0.0f);
+    }
+  }
+}
+
+TEST(Boolean, SameInputGivesTheSameBytes) {
+  const SweepResult s = swept(kCrossing);
+  auto a = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  auto b = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a.value().mesh.positions, b.value().mesh.positions);
+  EXPECT_EQ(a.value().mesh.indices, b.value().mesh.indices);
+  EXPECT_EQ(a.value().mesh.uvs, b.value().mesh.uvs);
+}
+
+TEST(Boolean, BadInputsNameTheMeshAndNeverCrash) {
+  const Mesh cube = box({0, 0, 0}, {100, 100, 100});
+  const Mesh small = box({10, 10, 10}, {20, 20, 20});
+  auto expect_invalid = [](const Mesh& solid, const Mesh& cut, const std::string& field) {
+    auto r = grotto::kernels::subtract_meshes(solid, cut, {});
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, KernelErrc::kInvalidInput);
+    EXPECT_EQ(r.error().field, field) << r.error().message;
+    EXPECT_NE(r.error().message.find(field), std::string::npos) << r.error().message;
+  };
+  // Open: one face missing leaves three border edges.
+  Mesh open = cube;
+  open.indices.resize(open.indices.size() - 3);
+  expect_invalid(open, small, "solid");
+  // Non-manifold: a duplicated triangle puts three faces on each of its edges.
+  Mesh non_manifold = small;
+  non_manifold.indices.insert(non_manifold.indices.end(), small.indices.begin(), small.indices.begin() + 3);
+  expect_invalid(cube, non_manifold, "cut");
+  expect_invalid(Mesh{}, small, "solid");
+  // Inside out: every triangle reversed.
+  Mesh reversed = cube;
+  for (std::size_t t = 0; t < reversed.indices.size(); t += 3) std::swap(reversed.indices[t], reversed.indices[t + 1]);
+  expect_invalid(reversed, small, "solid");
+  // Out-of-range index and a NaN position.
+  Mesh bad_index = cube;
+  bad_index.indices[0] = 99;
+  expect_invalid(bad_index, small, "solid");
+  Mesh nan = small;
+  nan.positions[0].x = std::nanf("");
+  expect_invalid(cube, nan, "cut");
+  // Degenerate: a tetrahedron-like closed mesh with a collapsed triangle (two corners alike).
+  Mesh collapsed = small;
+  collapsed.indices[1] = collapsed.indices[0];
+  auto r = grotto::kernels::subtract_meshes(cube, collapsed, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().field, "cut");
+
+  BooleanParams p;
+  p.min_fragment = -1;
+  auto bad_param = grotto::kernels::subtract_meshes(cube, small, p);
+  ASSERT_FALSE(bad_param.ok());
+  EXPECT_EQ(bad_param.error().field, "min_fragment");
+}
+
+TEST(Boolean, EmptyResultIsAnError) {
+  auto r = grotto::kernels::subtract_meshes(box({10, 10, 10}, {20, 20, 20}), box({0, 0, 0}, {100, 100, 100}), {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, KernelErrc::kFailed);
+  EXPECT_NE(r.error().message.find("empty"), std::string::npos);
+}
+
+TEST(Boolean, SizeBoundAndCancellationFailCleanly) {
+  const SweepResult s = swept(kCrossing);
+  BooleanParams tight;
+  tight.max_triangle_count = 1000;
+  auto too_big = grotto::kernels::subtract_meshes(s.tube, s.tunnel, tight);
+  ASSERT_FALSE(too_big.ok());
+  EXPECT_EQ(too_big.error().code, KernelErrc::kTooLarge);
+
+  BooleanParams cancelled;
+  cancelled.is_cancelled = [] { return true; };
+  auto stopped = grotto::kernels::subtract_meshes(s.tube, s.tunnel, cancelled);
+  ASSERT_FALSE(stopped.ok());
+  EXPECT_NE(stopped.error().message.find("cancelled"), std::string::npos);
+
+  // Progress is reported, increasing, ending at 1.
+  std::vector<double> seen;
+  BooleanParams watched;
+  watched.report_progress = [&](double f) { seen.push_back(f); };
+  ASSERT_TRUE(grotto::kernels::subtract_meshes(s.tube, s.tunnel, watched).ok());
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.back(), 1.0);
+}
