@@ -45,6 +45,7 @@ struct Options {
   std::string graph_path, screenshot_path;
   int frames = 3;
   bool is_measure = false;
+  std::string select;  // a node to select at start (for documentation screenshots)
 };
 
 bool parse_args(int argc, char** argv, Options& o) {
@@ -54,12 +55,14 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.screenshot_path = argv[++i];
     } else if (a == "--frames" && i + 1 < argc) {
       o.frames = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--select" && i + 1 < argc) {
+      o.select = argv[++i];
     } else if (a == "--measure") {
       o.is_measure = true;
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') || !o.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
-                   "[--measure]]\n");
+                   "[--measure] [--select NODE]]\n");
       return false;
     } else {
       o.graph_path = a;
@@ -323,6 +326,8 @@ struct App {
     if (!ImGui::IsAnyItemActive() && !ImGui::IsMouseDown(ImGuiMouseButton_Left))
       doc.end_coalescing();
     popups();
+    // Edits made this frame start evaluating now, not a frame later.
+    live.submit(doc.snapshot(), doc.revision(), targets());
   }
 };
 
@@ -375,11 +380,15 @@ int main(int argc, char** argv) {
         app.is_recovery_popup = true;
       }
     }
+    if (app.doc.graph().find_node(opt.select)) {
+      app.doc.selection() = {opt.select};
+      app.canvas.active_node = opt.select;
+    }
     bool is_framed = false;
     int ready_frames = 0;
     const double start = now_s();
     // --measure: frame times once the cave is on screen, then edit-to-screen latencies.
-    std::vector<double> frame_ms, latency_ms;
+    std::vector<double> frame_ms, latency_ms, busy_frame_ms;
     double edit_time = 0;
     int edit_count = 0;
     double last_frame = now_s();
@@ -416,13 +425,15 @@ int main(int argc, char** argv) {
             !app.live.status().is_busy && app.viewport.shown_revision() == app.doc.revision();
         ready_frames = is_current ? ready_frames + 1 : 0;
         const bool is_timed_out = now_s() - start > 120;
-        if (opt.is_measure && ready_frames > 0) {
+        if (opt.is_measure && (ready_frames > 0 || edit_time > 0)) {
           gl::Finish();
           const double t = now_s();
           if (edit_time > 0 && is_current) {
             latency_ms.push_back((t - edit_time) * 1000);
             edit_time = 0;
-          } else if (edit_time == 0) {
+          } else if (edit_time > 0) {
+            busy_frame_ms.push_back((t - last_frame) * 1000);  // UI frames while evaluating
+          } else {
             frame_ms.push_back((t - last_frame) * 1000);
           }
           if (frame_ms.size() >= 30 && edit_time == 0 && edit_count < 10) {
@@ -464,12 +475,15 @@ int main(int argc, char** argv) {
     if (opt.is_measure && !frame_ms.empty()) {
       std::sort(frame_ms.begin(), frame_ms.end());
       std::sort(latency_ms.begin(), latency_ms.end());
+      std::sort(busy_frame_ms.begin(), busy_frame_ms.end());
+      auto median = [](const std::vector<double>& v) { return v.empty() ? 0.0 : v[v.size() / 2]; };
+      auto max_of = [](const std::vector<double>& v) { return v.empty() ? 0.0 : v.back(); };
       std::printf(
-          "{\"frame_ms_median\": %.2f, \"frame_ms_max\": %.2f, \"latency_ms_median\": %.1f, "
-          "\"latency_ms_max\": %.1f, \"edits\": %zu}\n",
-          frame_ms[frame_ms.size() / 2], frame_ms.back(),
-          latency_ms.empty() ? 0.0 : latency_ms[latency_ms.size() / 2],
-          latency_ms.empty() ? 0.0 : latency_ms.back(), latency_ms.size());
+          "{\"frame_ms_median\": %.2f, \"frame_ms_max\": %.2f, \"busy_frame_ms_median\": %.2f, "
+          "\"busy_frame_ms_max\": %.2f, \"latency_ms_median\": %.1f, \"latency_ms_max\": %.1f, "
+          "\"edits\": %zu}\n",
+          median(frame_ms), max_of(frame_ms), median(busy_frame_ms), max_of(busy_frame_ms),
+          median(latency_ms), max_of(latency_ms), latency_ms.size());
     }
     if (!app.is_screenshot && !app.doc.is_dirty()) app.autosaver.discard(app.doc);
   }

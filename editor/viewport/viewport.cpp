@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -28,12 +29,14 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
   for (const auto& t : control_tables(*result->graph)) curve_nodes.push_back(t.node);
   Scene next = build_scene(*result->graph, result->result,
                            displayed_outputs(*result->graph, display_node), curve_nodes);
+  const bool is_same_display = display_node == shown_display_;
   shown_ = result;
   shown_display_ = display_node;
-  if (next.is_empty && !scene_.is_empty && display_node == shown_display_ && !result->result.ok())
+  shown_revision_ = result->revision;
+  if (next.is_empty && !scene_.is_empty && is_same_display && !result->result.ok())
     return;  // keep the last good picture while the graph is broken
   scene_ = std::move(next);
-  shown_revision_ = result->revision;
+  ++scene_generation_;
   if (renderer_) renderer_->set_scene(scene_);
   if (!state_.is_framed && !scene_.is_empty) {
     state_.camera.frame(scene_.bounds_min, scene_.bounds_max);
@@ -74,8 +77,29 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
     ImGui::TextWrapped("viewport renderer failed: %s", renderer_->error().c_str());
     return;
   }
-  const unsigned tex =
-      renderer_->render(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options);
+  // Software GL makes a redraw costly: re-render only when the picture can have changed.
+  const std::array<float, 16> key = {s.camera.target.x,
+                                     s.camera.target.y,
+                                     s.camera.target.z,
+                                     s.camera.distance,
+                                     s.camera.yaw_deg,
+                                     s.camera.pitch_deg,
+                                     s.camera.fly_position.x,
+                                     s.camera.fly_position.y,
+                                     s.camera.fly_position.z,
+                                     s.camera.is_fly ? 1.0f : 0.0f,
+                                     static_cast<float>(s.options.shade),
+                                     s.options.is_wireframe ? 1.0f : 0.0f,
+                                     s.options.is_curve_shown ? 1.0f : 0.0f,
+                                     size.x,
+                                     size.y,
+                                     static_cast<float>(scene_generation_)};
+  if (key != drawn_key_ || texture_ == 0) {
+    texture_ =
+        renderer_->render(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options);
+    drawn_key_ = key;
+  }
+  const unsigned tex = texture_;
   // The framebuffer's rows start at the bottom: flip v.
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), size, {0, 1},
                {1, 0});

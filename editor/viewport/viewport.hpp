@@ -3,6 +3,7 @@
 // control-point table through the command stack (one undo step per drag).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -49,6 +50,9 @@ class Viewport {
   std::shared_ptr<const LiveResult> shown_;
   std::string shown_display_;
   std::uint64_t shown_revision_ = 0;
+  std::uint64_t scene_generation_ = 0;  // bumped on every uploaded scene
+  std::array<float, 16> drawn_key_{};  // camera, options, size, scene of the last render
+  unsigned texture_ = 0;
 };
 
 }  // namespace grotto::editor
