@@ -1,3 +1,7 @@
-add_executable(grotto main.cpp)
+add_executable(grotto
+  main.cpp
+  progress.cpp
+  render_command.cpp
+)
 target_link_libraries(grotto PRIVATE grotto_nodes CLI11::CLI11 TBB::tbb grotto_warnings)
 target_compile_definitions(grotto PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")

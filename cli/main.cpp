@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/progress.hpp"
+#include "cli/render_command.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/memory.hpp"
 #include "graph/serialize.hpp"
@@ -122,7 +124,8 @@ json stats_json(const graph::Graph& g, const graph::EvalResult& r, const graph::
 }
 
 int run_eval(const std::string& graph_path, const std::string& out_path,
-             const std::vector<std::string>& sets, const std::string& node_id, bool is_stats) {
+             const std::vector<std::string>& sets, const std::string& node_id, bool is_stats,
+             bool is_quiet) {
   int code = kExitOk;
   auto g = load(graph_path, sets, code);
   if (!g) return code;
@@ -143,6 +146,8 @@ int run_eval(const std::string& graph_path, const std::string& out_path,
   graph::Cache cache;
   graph::EvalOptions options;
   options.targets = {target->node};
+  cli::Progress progress(cli::Progress::should_show(is_quiet));
+  progress.attach(options);
   const graph::EvalResult result = graph::evaluate(*g, cache, options);
 
   if (!result.ok()) {
@@ -243,7 +248,7 @@ int main(int argc, char** argv) {
 
   std::string graph_path, out_path, node_id;
   std::vector<std::string> sets;
-  bool is_stats = false, is_json = false;
+  bool is_stats = false, is_json = false, is_quiet = false;
 
   auto* eval = app.add_subcommand("eval", "Evaluate a graph and write its .glb");
   eval->add_option("graph", graph_path, "Graph file (.json)")->required();
@@ -251,6 +256,10 @@ int main(int argc, char** argv) {
   eval->add_option("--set", sets, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
   eval->add_option("--node", node_id, "Export node to write, when the graph has several");
   eval->add_flag("--stats", is_stats, "Print JSON stats (per-node ms, cache hits, counts)");
+  eval->add_flag("--quiet", is_quiet, "No progress on stderr");
+
+  cli::RenderArgs render_args;
+  auto* render = cli::add_render_command(app, render_args);
 
   auto* validate = app.add_subcommand("validate", "Check a graph without evaluating it");
   validate->add_option("graph", graph_path, "Graph file (.json)")->required();
@@ -268,7 +277,8 @@ int main(int argc, char** argv) {
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   try {
-    if (*eval) return run_eval(graph_path, out_path, sets, node_id, is_stats);
+    if (*eval) return run_eval(graph_path, out_path, sets, node_id, is_stats, is_quiet);
+    if (*render) return cli::run_render(render_args, load);
     if (*validate) return run_validate(graph_path, sets);
     if (*list) return run_nodes(is_json);
   } catch (const std::exception& e) {

@@ -1,11 +1,13 @@
 # Node types: thin adapters between the graph and the kernels, one file per node type.
 add_library(grotto_nodes STATIC
   boolean.cpp
+  contact_sheet.cpp
   export_gltf.cpp
   merge.cpp
   noise.cpp
   port_types.cpp
   register_all.cpp
+  render.cpp
   spline.cpp
   sweep.cpp
   value_codec.cpp

@@ -102,6 +102,27 @@ void register_port_types(graph::Registry& registry) {
   gltf.serialize = encode_glb;
   gltf.deserialize = decode_glb;
   registry.add_port_type(std::move(gltf));
+
+  graph::PortTypeInfo image;
+  image.name = kImageType;
+  image.doc = "A rendered picture: 8-bit RGB pixels and the encoded .png file";
+  image.color = 0xffc878c8;  // violet
+  image.summarize = [](const void* p) {
+    const auto& im = *static_cast<const kernels::Image*>(p);
+    return std::vector<std::pair<std::string, std::int64_t>>{
+        {"width", im.width}, {"height", im.height},
+        {"bytes", static_cast<std::int64_t>(im.png.size())}};
+  };
+  image.byte_size = [](const void* p) {
+    const auto& im = *static_cast<const kernels::Image*>(p);
+    return vector_bytes(im.rgb) + vector_bytes(im.png);
+  };
+  image.file_bytes = [](const void* p) {
+    const auto& bytes = static_cast<const kernels::Image*>(p)->png;
+    return std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  };
+  image.file_extension = ".png";
+  registry.add_port_type(std::move(image));
 }
 
 void fail_from_kernel(graph::ExecContext& ctx, const kernels::KernelError& error) {

@@ -17,6 +17,7 @@ namespace grotto::nodes {
 inline constexpr const char* kCurveType = "Curve";
 inline constexpr const char* kMeshType = "Mesh";
 inline constexpr const char* kGltfType = "Gltf";
+inline constexpr const char* kImageType = "Image";
 
 template <class T>
 struct PortTraits;
@@ -31,6 +32,10 @@ struct PortTraits<kernels::Mesh> {
 template <>
 struct PortTraits<kernels::GlbDocument> {
   static constexpr const char* kName = kGltfType;
+};
+template <>
+struct PortTraits<kernels::Image> {
+  static constexpr const char* kName = kImageType;
 };
 
 void register_port_types(graph::Registry& registry);

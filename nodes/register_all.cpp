@@ -7,9 +7,11 @@ namespace grotto::nodes {
 void register_all(graph::Registry& registry) {
   register_port_types(registry);
   register_boolean(registry);
+  register_contact_sheet(registry);
   register_export_gltf(registry);
   register_merge(registry);
   register_noise(registry);
+  register_render(registry);
   register_spline(registry);
   register_sweep(registry);
 }

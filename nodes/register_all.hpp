@@ -7,9 +7,11 @@ namespace grotto::nodes {
 
 // One per node file, in nodes/<snake_name>.cpp.
 void register_boolean(graph::Registry& registry);
+void register_contact_sheet(graph::Registry& registry);
 void register_export_gltf(graph::Registry& registry);
 void register_merge(graph::Registry& registry);
 void register_noise(graph::Registry& registry);
+void register_render(graph::Registry& registry);
 void register_spline(graph::Registry& registry);
 void register_sweep(graph::Registry& registry);
 

@@ -24,6 +24,7 @@ grotto_test(grotto_kernel_tests
   kernels/frames_test.cpp
   kernels/gltf_test.cpp
   kernels/noise_test.cpp
+  kernels/render_test.cpp
   kernels/scatter_test.cpp
   kernels/spline_test.cpp
   kernels/sweep_test.cpp
@@ -45,6 +46,7 @@ grotto_test(grotto_node_tests
   nodes/merge_test.cpp
   nodes/noise_test.cpp
   nodes/registry_test.cpp
+  nodes/render_test.cpp
   nodes/rock_test.cpp
   nodes/scatter_test.cpp
   nodes/spline_test.cpp
@@ -56,6 +58,7 @@ target_link_libraries(grotto_node_tests PRIVATE grotto_nodes)
 grotto_test(grotto_io_tests
   io/cli_test.cpp
   io/loader_corpus_test.cpp
+  io/render_cli_test.cpp
 )
 target_link_libraries(grotto_io_tests PRIVATE grotto_nodes TinyGLTF::TinyGLTF)
 target_compile_definitions(grotto_io_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")

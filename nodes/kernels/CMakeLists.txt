@@ -4,6 +4,8 @@ add_library(grotto_kernels STATIC
   frames.cpp
   gltf.cpp
   noise.cpp
+  png.cpp
+  render.cpp
   spline.cpp
   sweep.cpp
   weld.cpp
@@ -11,6 +13,6 @@ add_library(grotto_kernels STATIC
 target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_kernels
   PUBLIC glm::glm
-  PRIVATE grotto_warnings TinyGLTF::TinyGLTF TBB::tbb CGAL::CGAL)
+  PRIVATE grotto_warnings TinyGLTF::TinyGLTF TBB::tbb embree CGAL::CGAL)
 # CGAL is included only by boolean.cpp; its self-intersection tests may use TBB.
 set_source_files_properties(boolean.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_LINKED_WITH_TBB)

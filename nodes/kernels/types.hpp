@@ -51,4 +51,11 @@ struct GlbDocument {
   std::vector<std::uint8_t> bytes;  // the whole .glb: 12-byte header, JSON chunk, BIN chunk
 };
 
+// A picture (what Render emits): 8-bit sRGB pixels and the same picture encoded as a PNG file.
+struct Image {
+  int width = 0, height = 0;       // pixels
+  std::vector<std::uint8_t> rgb;   // width * height * 3 bytes, row-major, top row first
+  std::vector<std::uint8_t> png;   // the encoded .png file, ready to write as-is; empty if not
+};
+
 }  // namespace grotto::kernels

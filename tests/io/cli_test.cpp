@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "nodes/kernels/gltf.hpp"
+#include "nodes/register_all.hpp"
 #include "tests/io/cli_runner.hpp"
 
 using namespace grotto;
@@ -126,7 +127,7 @@ TEST(Cli, NodesListsEveryTypeWithPortsAndParams) {
   const auto j = tests::run_grotto("nodes --json");
   ASSERT_EQ(j.exit_code, 0);
   const json listing = json::parse(j.out);
-  EXPECT_EQ(listing["nodes"].size(), 4u);
+  EXPECT_EQ(listing["nodes"].size(), nodes::builtin_registry().nodes().size());
 }
 
 TEST(Cli, UsageErrorsAreExit2) {

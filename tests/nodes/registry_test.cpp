@@ -37,7 +37,7 @@ TEST(Registry, EveryBuiltinDeclarationIsValid) {
 
 TEST(Registry, EveryNodeFileIsRegisteredAndEveryTypeHasAFile) {
   // STYLE.md §4: one node type per nodes/<snake_name>.cpp, each registered.
-  const std::set<std::string> not_nodes = {"port_types", "register_all"};
+  const std::set<std::string> not_nodes = {"port_types", "register_all", "value_codec"};
   std::set<std::string> files, types;
   for (const auto& e : std::filesystem::directory_iterator(tests::source_dir() + "/nodes"))
     if (e.path().extension() == ".cpp" && !not_nodes.count(e.path().stem().string()))
