@@ -68,8 +68,10 @@ if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
     editor/canvas_test.cpp
     editor/model_test.cpp
+    editor/scene_test.cpp
   )
-  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_nodes)
+  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_editor_viewport
+                                                    grotto_nodes)
 
   grotto_test(grotto_editor_screenshot_tests editor/screenshot_test.cpp)
   target_link_libraries(grotto_editor_screenshot_tests PRIVATE PkgConfig::IMGUI)

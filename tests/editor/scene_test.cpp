@@ -1,0 +1,82 @@
+// The viewport's CPU side without GL: which outputs are shown, what the scene holds after a
+// real evaluation, the control-point tables it edits, and the camera's picking math.
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include "editor/model/commands.hpp"
+#include "editor/viewport/camera.hpp"
+#include "editor/viewport/scene.hpp"
+#include "graph/evaluator.hpp"
+#include "nodes/register_all.hpp"
+
+namespace grotto::editor {
+namespace {
+
+// spline -> sweep -> noise -> export, built here so the test does not follow example files.
+Document chain() {
+  Document doc(nodes::builtin_registry());
+  const char* types[] = {"Spline", "Sweep", "Noise", "ExportGltf"};
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(add_node(doc, types[i], 260.0 * i, 0).ok());
+  EXPECT_TRUE(connect(doc, {{"spline", "curve"}, {"sweep", "curve"}}).ok());
+  EXPECT_TRUE(connect(doc, {{"sweep", "tube"}, {"noise", "mesh"}}).ok());
+  EXPECT_TRUE(connect(doc, {{"noise", "mesh"}, {"export_gltf", "mesh"}}).ok());
+  return doc;
+}
+
+TEST(EditorScene, AutomaticDisplayShowsWhatTheExportNodeWrites) {
+  Document doc = chain();
+  const auto shown = displayed_outputs(doc.graph(), "");
+  ASSERT_EQ(shown.size(), 1u);
+  EXPECT_EQ(shown[0].to_string(), "noise.mesh");
+  const auto sweep = displayed_outputs(doc.graph(), "sweep");
+  ASSERT_FALSE(sweep.empty());
+  EXPECT_EQ(sweep[0].node, "sweep");
+}
+
+TEST(EditorScene, SceneHoldsTheEvaluatedMeshAndTheGuideCurve) {
+  Document doc = chain();
+  graph::Cache cache;
+  graph::EvalOptions options;
+  options.targets = {"noise", "spline"};
+  const auto result = graph::evaluate(doc.graph(), cache, options);
+  ASSERT_TRUE(result.ok());
+  const Scene s = build_scene(doc.graph(), result, displayed_outputs(doc.graph(), ""), {"spline"});
+  ASSERT_EQ(s.meshes.size(), 1u);
+  EXPECT_GT(s.triangle_count, 100u);
+  ASSERT_EQ(s.curves.size(), 1u);
+  EXPECT_GT(s.curves[0].positions.size(), 10u);
+  EXPECT_FALSE(s.is_empty);
+  // Default spline spans 40 m in X; the tube adds its radius around it.
+  EXPECT_GT(s.bounds_max.x - s.bounds_min.x, 4000.0f);
+}
+
+TEST(EditorScene, ControlTablesFindTheSplinePoints) {
+  Document doc = chain();
+  const auto tables = control_tables(doc.graph());
+  ASSERT_EQ(tables.size(), 1u);
+  EXPECT_EQ(tables[0].node, "spline");
+  EXPECT_EQ(tables[0].param, "points");
+  EXPECT_EQ(tables[0].position_column, 0);
+  EXPECT_EQ(tables[0].tangent_column, 1);
+}
+
+TEST(EditorCamera, PixelRayPassesThroughTheProjectedPoint) {
+  Camera cam;
+  cam.frame({-1000, -200, -500}, {3000, 400, 900});
+  const glm::vec3 p(1200, 100, 300);
+  float x = 0, y = 0;
+  ASSERT_TRUE(project(cam, p, 800, 600, x, y));
+  const Ray r = pixel_ray(cam, x, y, 800, 600);
+  const glm::vec3 to_p = glm::normalize(p - r.origin);
+  EXPECT_GT(glm::dot(to_p, r.direction), 0.99999f);
+  // Switching to the fly camera keeps the eye where it was.
+  const glm::vec3 eye = cam.eye();
+  cam.set_fly(true);
+  EXPECT_LT(glm::length(cam.eye() - eye), 1e-2f);
+  cam.fly({0, 0, 100});
+  EXPECT_NEAR(glm::length(cam.eye() - eye), 100.0f, 1e-2f);
+}
+
+}  // namespace
+}  // namespace grotto::editor
