@@ -205,6 +205,19 @@ TEST_F(CanvasHarness, DisplayToggleAndFailedNodeBadge) {
   EXPECT_EQ(doc.undo_count(), 0u);
 }
 
+TEST_F(CanvasHarness, AddNodeMenuSearchesAndEnterAddsTheFirstMatch) {
+  move({600, 600});
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Tab]);
+  frame();  // the search field takes keyboard focus
+  ImGui::GetIO().AddInputCharactersUTF8("perlin");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  ASSERT_NE(doc.graph().find_node("noise_2"), nullptr) << "Noise's doc mentions Perlin";
+  EXPECT_EQ(doc.selection(), Selection{"noise_2"});
+  const ImVec2 at = screen_to_canvas(state, {600, 600});
+  EXPECT_NEAR(doc.graph().find_node("noise_2")->ui.x, at.x, 1e-3);
+}
+
 TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
   for (const auto* d : doc.registry().nodes()) {
     auto id = add_node(doc, d->type_id, 0, 0);
