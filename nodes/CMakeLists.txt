@@ -3,12 +3,16 @@ add_library(grotto_nodes STATIC
   boolean.cpp
   contact_sheet.cpp
   export_gltf.cpp
+  load_mesh.cpp
   merge.cpp
   noise.cpp
   port_types.cpp
   register_all.cpp
   render.cpp
+  rock.cpp
+  scatter.cpp
   spline.cpp
+  stalactite.cpp
   sweep.cpp
   value_codec.cpp
 )

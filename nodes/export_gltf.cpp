@@ -15,10 +15,19 @@ graph::NodeDecl declaration() {
   d.category = "Output";
   d.doc = "Encodes the cave as a glTF 2.0 binary (.glb): positions, normals, UVs, indices";
   d.version = 1;
-  d.inputs = {{"mesh", kMeshType, true, false, "The cave mesh"}};
+  d.inputs = {
+      {"mesh", kMeshType, true, false, "The cave mesh"},
+      {"instances", kInstancesType, false, true,
+       "Placed assets (e.g. Scatter's instances): one mesh per asset, one node per instance"},
+      {"debug_rays", kLinesType, false, false,
+       "Optional line geometry (e.g. Scatter's rays), written as a LINES mesh"},
+  };
   d.outputs = {{"glb", kGltfType, true, false, "The encoded .glb file"}};
   d.params = {
       graph::string_param("mesh_name", "cave", 128, "Name of the cave mesh and node in the file"),
+      graph::bool_param("gpu_instancing", false,
+                        "Write instances with EXT_mesh_gpu_instancing (one node per asset) instead "
+                        "of one node per instance"),
   };
   return d;
 }
@@ -27,10 +36,17 @@ graph::NodeDecl declaration() {
 void execute(graph::ExecContext& ctx) {
   kernels::GltfExport scene;
   scene.meshes.push_back({ctx.params().get_string("mesh_name"), input_as<kernels::Mesh>(ctx, "mesh")});
+  for (const graph::Value& v : ctx.inputs("instances")) {
+    scene.instances.push_back(input_as<kernels::Instances>(v));
+  }
+  scene.lines = input_as<kernels::Lines>(ctx, "debug_rays");
+  scene.use_gpu_instancing = ctx.params().get_bool("gpu_instancing");
   auto glb = kernels::encode_glb(scene);
   if (!glb.ok()) {
     kernels::KernelError e = glb.error();
-    e.field = "mesh";
+    e.field = e.field.starts_with("instances") ? "instances"
+              : e.field == "lines"            ? "debug_rays"
+                                              : "mesh";
     return fail_from_kernel(ctx, e);
   }
   output_as(ctx, "glb", std::move(glb).value());

@@ -123,6 +123,39 @@ void register_port_types(graph::Registry& registry) {
   };
   image.file_extension = ".png";
   registry.add_port_type(std::move(image));
+
+  graph::PortTypeInfo instances;
+  instances.name = kInstancesType;
+  instances.doc = "Placed copies of asset meshes: per-instance asset and transform";
+  instances.color = 0xff4cb4f0;  // orange
+  instances.summarize = [](const void* p) {
+    const auto& in = *static_cast<const kernels::Instances*>(p);
+    return std::vector<std::pair<std::string, std::int64_t>>{
+        {"instances", static_cast<std::int64_t>(in.transforms.size())},
+        {"assets", static_cast<std::int64_t>(in.assets.size())}};
+  };
+  instances.byte_size = [](const void* p) {
+    const auto& in = *static_cast<const kernels::Instances*>(p);
+    // The assets are shared with the nodes that made them; count only what this value adds.
+    return vector_bytes(in.asset_index) + vector_bytes(in.transforms) +
+           vector_bytes(in.categories);
+  };
+  registry.add_port_type(std::move(instances));
+
+  graph::PortTypeInfo lines;
+  lines.name = kLinesType;
+  lines.doc = "Coloured line segments, e.g. the rays Scatter cast (red hit, blue miss)";
+  lines.color = 0xff5050e6;  // red
+  lines.summarize = [](const void* p) {
+    const auto& l = *static_cast<const kernels::Lines*>(p);
+    return std::vector<std::pair<std::string, std::int64_t>>{
+        {"segments", static_cast<std::int64_t>(l.positions.size() / 2)}};
+  };
+  lines.byte_size = [](const void* p) {
+    const auto& l = *static_cast<const kernels::Lines*>(p);
+    return vector_bytes(l.positions) + vector_bytes(l.colors);
+  };
+  registry.add_port_type(std::move(lines));
 }
 
 void fail_from_kernel(graph::ExecContext& ctx, const kernels::KernelError& error) {

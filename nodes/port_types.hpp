@@ -18,6 +18,8 @@ inline constexpr const char* kCurveType = "Curve";
 inline constexpr const char* kMeshType = "Mesh";
 inline constexpr const char* kGltfType = "Gltf";
 inline constexpr const char* kImageType = "Image";
+inline constexpr const char* kInstancesType = "Instances";
+inline constexpr const char* kLinesType = "Lines";
 
 template <class T>
 struct PortTraits;
@@ -36,6 +38,14 @@ struct PortTraits<kernels::GlbDocument> {
 template <>
 struct PortTraits<kernels::Image> {
   static constexpr const char* kName = kImageType;
+};
+template <>
+struct PortTraits<kernels::Instances> {
+  static constexpr const char* kName = kInstancesType;
+};
+template <>
+struct PortTraits<kernels::Lines> {
+  static constexpr const char* kName = kLinesType;
 };
 
 void register_port_types(graph::Registry& registry);

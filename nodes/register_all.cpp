@@ -9,10 +9,14 @@ void register_all(graph::Registry& registry) {
   register_boolean(registry);
   register_contact_sheet(registry);
   register_export_gltf(registry);
+  register_load_mesh(registry);
   register_merge(registry);
   register_noise(registry);
   register_render(registry);
+  register_rock(registry);
+  register_scatter(registry);
   register_spline(registry);
+  register_stalactite(registry);
   register_sweep(registry);
 }
 

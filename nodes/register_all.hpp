@@ -9,10 +9,14 @@ namespace grotto::nodes {
 void register_boolean(graph::Registry& registry);
 void register_contact_sheet(graph::Registry& registry);
 void register_export_gltf(graph::Registry& registry);
+void register_load_mesh(graph::Registry& registry);
 void register_merge(graph::Registry& registry);
 void register_noise(graph::Registry& registry);
 void register_render(graph::Registry& registry);
+void register_rock(graph::Registry& registry);
+void register_scatter(graph::Registry& registry);
 void register_spline(graph::Registry& registry);
+void register_stalactite(graph::Registry& registry);
 void register_sweep(graph::Registry& registry);
 
 // Port types first, then every node type (alphabetical).

@@ -45,7 +45,7 @@ def graph(points, sweep, noise, subdivisions=16):
             "sweep": {"type": "Sweep", "ui": {"x": 260.0, "y": 0.0}, "params": sweep},
             "noise": {"type": "Noise", "ui": {"x": 520.0, "y": 0.0}, "params": noise},
             "export": {"type": "ExportGltf", "ui": {"x": 780.0, "y": 0.0},
-                       "params": {"mesh_name": "cave"}},
+                       "params": dict(EXPORT_PARAMS)},
         },
         "links": [
             {"from": "noise.mesh", "to": "export.mesh"},
@@ -119,7 +119,7 @@ def branching():
     nodes["boolean"] = {"type": "Boolean", "ui": {"x": 1040.0, "y": 0.0},
                         "params": dict(BOOLEAN_PARAMS)}
     nodes["export"] = {"type": "ExportGltf", "ui": {"x": 1300.0, "y": 0.0},
-                       "params": {"mesh_name": "cave"}}
+                       "params": dict(EXPORT_PARAMS)}
     links += [
         {"from": "tubes.mesh", "to": "boolean.solid"},
         {"from": "tunnels.mesh", "to": "boolean.cut"},
@@ -166,8 +166,8 @@ def write(path, doc):
 
 
 if __name__ == "__main__":
-    write("graphs/paper-default.json", graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE))
+    write("graphs/paper-default.json", scattered(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/paper-table2.json", graph(PAPER_POINTS, TABLE2_SWEEP, TABLE2_NOISE))
-    write("graphs/long-cave-128.json", graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE))
+    write("graphs/long-cave-128.json", scattered(graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/self-crossing.json", carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/branching.json", branching())

@@ -1,11 +1,13 @@
 # Geometry kernels: plain functions on plain data. No graph types, no file I/O.
 add_library(grotto_kernels STATIC
+  assets.cpp
   boolean.cpp
   frames.cpp
   gltf.cpp
   noise.cpp
   png.cpp
   render.cpp
+  scatter.cpp
   spline.cpp
   sweep.cpp
   weld.cpp

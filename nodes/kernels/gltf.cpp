@@ -55,6 +55,9 @@ constexpr std::uint64_t kJsonReserveBytes = std::uint64_t{1} << 20;
 constexpr std::uint64_t kJsonBytesPerMesh = 2048;
 // An escaped name character takes at most 6 bytes, and each name is written twice (mesh, node).
 constexpr std::uint64_t kJsonBytesPerNameByte = 12;
+// An instance node: a name, a mesh index and 16 matrix numbers of up to ~25 characters each.
+constexpr std::uint64_t kJsonBytesPerInstance = 640;
+constexpr const char* kGpuInstancing = "EXT_mesh_gpu_instancing";
 
 // The glTF schema nests about 6 levels; the rest is headroom for `extras`.
 constexpr int kMaxJsonDepth = 64;
@@ -319,11 +322,11 @@ struct BufferPlan {
   std::uint64_t byte_count = 0;  // a multiple of 4
 };
 
-BufferPlan plan_buffer(const GltfExport& scene) {
+BufferPlan plan_buffer(const std::vector<GltfMeshRef>& meshes) {
   BufferPlan plan;
-  plan.meshes.reserve(scene.meshes.size());
+  plan.meshes.reserve(meshes.size());
   std::uint64_t offset = 0;
-  for (const GltfMeshRef& entry : scene.meshes) {
+  for (const GltfMeshRef& entry : meshes) {
     const Mesh& mesh = *entry.mesh;
     const std::uint64_t n = mesh.positions.size();
     MeshLayout layout;
@@ -397,8 +400,10 @@ void write_mesh_data(const GltfMeshRef& entry, const MeshLayout& layout, std::ui
   write_indices(mesh, layout, buffer + layout.indices_offset);
 }
 
-// Adds the mesh's buffer views, accessors, mesh and node to the model (no data).
-void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout& layout) {
+// Adds the mesh's buffer views, accessors and mesh to the model (no data), and a root node at
+// the origin when `has_node`.
+void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout& layout,
+              bool has_node) {
   const Mesh& mesh = *entry.mesh;
   const std::size_t n = mesh.positions.size();
   tinygltf::Primitive primitive;
@@ -444,6 +449,7 @@ void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout
   gltf_mesh.name = entry.name;
   gltf_mesh.primitives.push_back(std::move(primitive));
   model.meshes.push_back(std::move(gltf_mesh));
+  if (!has_node) return;
 
   tinygltf::Node node;
   node.name = entry.name;
@@ -467,9 +473,128 @@ std::string model_json(const tinygltf::Model& model, std::uint64_t buffer_bytes)
 
 void put_u32(std::uint8_t* out, std::uint32_t v) { std::memcpy(out, &v, sizeof v); }
 
+std::optional<KernelError> check_instances(const Instances& in, std::size_t k) {
+  const std::string field = "instances[" + std::to_string(k) + "]";
+  const auto bad = [&](std::string message) {
+    return invalid_input(field, "Instances input " + std::to_string(k) + " " + std::move(message));
+  };
+  if (in.asset_index.size() != in.transforms.size()) {
+    return bad("has " + std::to_string(in.asset_index.size()) + " asset indices for " +
+               std::to_string(in.transforms.size()) + " transforms; it is corrupt upstream.");
+  }
+  for (std::size_t a = 0; a < in.assets.size(); ++a) {
+    if (!in.assets[a]) return bad("has a missing asset mesh " + std::to_string(a) + ".");
+  }
+  for (std::size_t i = 0; i < in.asset_index.size(); ++i) {
+    if (in.asset_index[i] >= in.assets.size()) {
+      return bad("places asset " + std::to_string(in.asset_index[i]) + " but has only " +
+                 std::to_string(in.assets.size()) + " assets; it is corrupt upstream.");
+    }
+    const glm::mat4& m = in.transforms[i];
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r) {
+        if (!std::isfinite(m[c][r])) {
+          return bad("has a transform that is not finite at instance " + std::to_string(i) + ".");
+        }
+      }
+    }
+    if (!(std::abs(glm::determinant(glm::mat3(m))) > 0.0f)) {
+      return bad("has a zero-scale transform at instance " + std::to_string(i) + ".");
+    }
+  }
+  return std::nullopt;
+}
+
+std::string asset_name(const Instances& in, std::size_t a) {
+  if (a < in.asset_names.size() && !in.asset_names[a].empty() && is_valid_utf8(in.asset_names[a])) {
+    return in.asset_names[a];
+  }
+  return "asset_" + std::to_string(a);
+}
+
+// Translation, rotation (x, y, z, w) and scale of an affine T * R * S matrix. A mirroring
+// matrix gets a negative x scale.
+struct Trs {
+  glm::vec3 translation{0.0f};
+  glm::vec4 rotation{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec3 scale{1.0f};
+};
+Trs decompose(const glm::mat4& m) {
+  const glm::dmat4 d(m);
+  glm::dvec3 columns[3] = {glm::dvec3(d[0]), glm::dvec3(d[1]), glm::dvec3(d[2])};
+  glm::dvec3 scale(glm::length(columns[0]), glm::length(columns[1]), glm::length(columns[2]));
+  if (glm::determinant(glm::dmat3(d)) < 0.0) scale.x = -scale.x;
+  for (int c = 0; c < 3; ++c) columns[c] /= scale[c];
+  const glm::dquat q = glm::normalize(glm::quat_cast(glm::dmat3(columns[0], columns[1], columns[2])));
+  Trs out;
+  out.translation = glm::vec3(d[3]);
+  out.rotation = glm::vec4(glm::vec4(static_cast<float>(q.x), static_cast<float>(q.y),
+                                     static_cast<float>(q.z), static_cast<float>(q.w)));
+  out.scale = glm::vec3(scale);
+  return out;
+}
+
+// Where the lines and the per-asset instance attributes sit in the buffer, after the meshes.
+struct ExtraLayout {
+  std::uint64_t line_positions = 0;
+  std::uint64_t line_colors = 0;
+  std::vector<std::uint64_t> trs;  // per glTF mesh: offset of T, then R and S follow
+};
+
+void add_lines(tinygltf::Model& model, const Lines& lines, const std::string& name,
+               const ExtraLayout& extra) {
+  const std::size_t n = lines.positions.size();
+  tinygltf::Primitive primitive;
+  primitive.mode = TINYGLTF_MODE_LINE;
+  const int pv = add_buffer_view(model, extra.line_positions, n * sizeof(glm::vec3),
+                                 TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int positions =
+      add_accessor(model, pv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  glm::vec3 lo = lines.positions[0], hi = lines.positions[0];
+  for (const glm::vec3& p : lines.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  model.accessors[static_cast<std::size_t>(positions)].minValues = {lo.x, lo.y, lo.z};
+  model.accessors[static_cast<std::size_t>(positions)].maxValues = {hi.x, hi.y, hi.z};
+  primitive.attributes["POSITION"] = positions;
+  const int cv = add_buffer_view(model, extra.line_colors, n * sizeof(glm::vec3),
+                                 TINYGLTF_TARGET_ARRAY_BUFFER);
+  primitive.attributes["COLOR_0"] =
+      add_accessor(model, cv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  tinygltf::Mesh mesh;
+  mesh.name = name;
+  mesh.primitives.push_back(std::move(primitive));
+  model.meshes.push_back(std::move(mesh));
+  tinygltf::Node node;
+  node.name = name;
+  node.mesh = static_cast<int>(model.meshes.size() - 1);
+  model.nodes.push_back(std::move(node));
+  model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
+}
+
+std::optional<KernelError> check_lines(const Lines& lines) {
+  if (lines.positions.empty() || lines.positions.size() % 2 != 0 ||
+      lines.colors.size() != lines.positions.size()) {
+    return invalid_input("lines", "The debug rays have " + std::to_string(lines.positions.size()) +
+                                      " points and " + std::to_string(lines.colors.size()) +
+                                      " colours; they need two points per segment and one colour "
+                                      "per point.");
+  }
+  for (std::size_t i = 0; i < lines.positions.size(); ++i) {
+    if (!is_finite(lines.positions[i]) || !is_finite(lines.colors[i])) {
+      return invalid_input("lines", "The debug rays have a point that is not a finite number.");
+    }
+  }
+  return std::nullopt;
+}
+
 KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
   if (scene.meshes.empty()) {
     return invalid_input("meshes", "The scene has no meshes to export; connect at least one mesh.");
+  }
+  if (scene.lines) {
+    if (auto error = check_lines(*scene.lines)) return std::move(*error);
   }
   if (!is_valid_utf8(scene.generator)) {
     return invalid_input("generator",
@@ -480,11 +605,58 @@ KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
     if (auto error = check_entry(scene.meshes[i], i)) return std::move(*error);
   }
 
-  const BufferPlan plan = plan_buffer(scene);
-  const std::uint64_t buffer_bytes = plan.byte_count;
-  std::uint64_t json_bytes = kJsonReserveBytes + scene.generator.size() * kJsonBytesPerNameByte;
-  for (const GltfMeshRef& entry : scene.meshes) {
+  // Every glTF mesh: the scene's meshes, then each distinct asset once.
+  std::vector<GltfMeshRef> all = scene.meshes;
+  std::vector<std::vector<std::size_t>> mesh_of_asset(scene.instances.size());
+  std::uint64_t instance_count = 0;
+  for (std::size_t k = 0; k < scene.instances.size(); ++k) {
+    const Instances& in = *scene.instances[k];
+    if (auto error = check_instances(in, k)) return std::move(*error);
+    instance_count += in.transforms.size();
+    for (std::size_t a = 0; a < in.assets.size(); ++a) {
+      std::size_t m = scene.meshes.size();
+      while (m < all.size() && all[m].mesh != in.assets[a].get()) ++m;
+      if (m == all.size()) {
+        all.push_back({asset_name(in, a), in.assets[a].get()});
+        if (auto error = check_entry(all.back(), m)) {
+          error->field = "instances[" + std::to_string(k) + "]";
+          return std::move(*error);
+        }
+      }
+      mesh_of_asset[k].push_back(m);
+    }
+  }
+  // Per glTF mesh, the transforms of its instances in input order (GPU instancing only).
+  std::vector<std::vector<const glm::mat4*>> instances_of_mesh(all.size());
+  for (std::size_t k = 0; k < scene.instances.size() && scene.use_gpu_instancing; ++k) {
+    const Instances& in = *scene.instances[k];
+    for (std::size_t i = 0; i < in.transforms.size(); ++i) {
+      instances_of_mesh[mesh_of_asset[k][in.asset_index[i]]].push_back(&in.transforms[i]);
+    }
+  }
+
+  const BufferPlan plan = plan_buffer(all);
+  ExtraLayout extra;
+  std::uint64_t buffer_bytes = plan.byte_count;
+  if (scene.lines) {
+    extra.line_positions = buffer_bytes;
+    extra.line_colors = buffer_bytes + scene.lines->positions.size() * sizeof(glm::vec3);
+    buffer_bytes = extra.line_colors + scene.lines->colors.size() * sizeof(glm::vec3);
+  }
+  extra.trs.assign(all.size(), 0);
+  for (std::size_t m = 0; m < all.size(); ++m) {
+    extra.trs[m] = buffer_bytes;
+    buffer_bytes += instances_of_mesh[m].size() * (sizeof(glm::vec3) * 2 + sizeof(glm::vec4));
+  }
+  std::uint64_t json_bytes = kJsonReserveBytes + scene.generator.size() * kJsonBytesPerNameByte +
+                             instance_count * kJsonBytesPerInstance;
+  for (const GltfMeshRef& entry : all) {
     json_bytes += kJsonBytesPerMesh + entry.name.size() * kJsonBytesPerNameByte;
+  }
+  for (const Instances* in : scene.instances) {
+    for (std::size_t i = 0; i < in->asset_index.size(); ++i) {
+      json_bytes += asset_name(*in, in->asset_index[i]).size() * kJsonBytesPerNameByte;
+    }
   }
   if (buffer_bytes + json_bytes > kMaxGlbBytes) {
     return too_large("meshes", "The scene needs " + std::to_string(buffer_bytes >> 20) +
@@ -507,7 +679,52 @@ KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
   material.pbrMetallicRoughness.roughnessFactor = kRockRoughness;
   model.materials.push_back(std::move(material));
 
-  for (std::size_t i = 0; i < scene.meshes.size(); ++i) add_mesh(model, scene.meshes[i], plan.meshes[i]);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    add_mesh(model, all[i], plan.meshes[i], i < scene.meshes.size());
+  }
+  for (std::size_t k = 0; k < scene.instances.size() && !scene.use_gpu_instancing; ++k) {
+    const Instances& in = *scene.instances[k];
+    tinygltf::Node parent;
+    parent.name = "instances_" + std::to_string(k);
+    for (std::size_t i = 0; i < in.transforms.size(); ++i) {
+      tinygltf::Node node;
+      node.name = asset_name(in, in.asset_index[i]) + "." + std::to_string(i);
+      node.mesh = static_cast<int>(mesh_of_asset[k][in.asset_index[i]]);
+      const float* m = glm::value_ptr(in.transforms[i]);
+      node.matrix.assign(m, m + 16);
+      model.nodes.push_back(std::move(node));
+      parent.children.push_back(static_cast<int>(model.nodes.size() - 1));
+    }
+    model.nodes.push_back(std::move(parent));
+    model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
+  }
+  for (std::size_t m = 0; m < all.size(); ++m) {
+    const std::size_t count = instances_of_mesh[m].size();
+    if (count == 0) continue;
+    const std::uint64_t t = extra.trs[m];
+    const std::uint64_t r = t + count * sizeof(glm::vec3);
+    const std::uint64_t s = r + count * sizeof(glm::vec4);
+    tinygltf::Value::Object attributes;
+    attributes["TRANSLATION"] = tinygltf::Value(add_accessor(
+        model, add_buffer_view(model, t, count * sizeof(glm::vec3), 0),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count));
+    attributes["ROTATION"] = tinygltf::Value(add_accessor(
+        model, add_buffer_view(model, r, count * sizeof(glm::vec4), 0),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, count));
+    attributes["SCALE"] = tinygltf::Value(add_accessor(
+        model, add_buffer_view(model, s, count * sizeof(glm::vec3), 0),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count));
+    tinygltf::Value::Object extension;
+    extension["attributes"] = tinygltf::Value(std::move(attributes));
+    tinygltf::Node node;
+    node.name = all[m].name + ".instances";
+    node.mesh = static_cast<int>(m);
+    node.extensions[kGpuInstancing] = tinygltf::Value(std::move(extension));
+    model.nodes.push_back(std::move(node));
+    model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
+  }
+  if (scene.use_gpu_instancing && instance_count > 0) model.extensionsUsed.push_back(kGpuInstancing);
+  if (scene.lines) add_lines(model, *scene.lines, scene.lines_name, extra);
 
   std::string json = model_json(model, buffer_bytes);
   if (json.empty())
@@ -530,8 +747,25 @@ KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
   out += kChunkHeaderBytes + json.size();
   put_u32(out, static_cast<std::uint32_t>(bin_bytes));
   put_u32(out + 4, kChunkBin);
-  for (std::size_t i = 0; i < scene.meshes.size(); ++i)
-    write_mesh_data(scene.meshes[i], plan.meshes[i], out + kChunkHeaderBytes);
+  std::uint8_t* bin = out + kChunkHeaderBytes;
+  for (std::size_t i = 0; i < all.size(); ++i) write_mesh_data(all[i], plan.meshes[i], bin);
+  if (scene.lines) {
+    const std::size_t n = scene.lines->positions.size();
+    std::memcpy(bin + extra.line_positions, scene.lines->positions.data(), n * sizeof(glm::vec3));
+    std::memcpy(bin + extra.line_colors, scene.lines->colors.data(), n * sizeof(glm::vec3));
+  }
+  for (std::size_t m = 0; m < all.size(); ++m) {
+    const std::vector<const glm::mat4*>& list = instances_of_mesh[m];
+    std::uint8_t* t = bin + extra.trs[m];
+    std::uint8_t* r = t + list.size() * sizeof(glm::vec3);
+    std::uint8_t* s = r + list.size() * sizeof(glm::vec4);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Trs trs = decompose(*list[i]);
+      std::memcpy(t + i * sizeof(glm::vec3), &trs.translation, sizeof(glm::vec3));
+      std::memcpy(r + i * sizeof(glm::vec4), &trs.rotation, sizeof(glm::vec4));
+      std::memcpy(s + i * sizeof(glm::vec3), &trs.scale, sizeof(glm::vec3));
+    }
+  }
   if (auto layout = read_glb_layout(document.bytes); !layout.ok()) {
     return KernelError{
         KernelErrc::kFailed, "",
@@ -671,7 +905,9 @@ template <class Vec>
 KernelResult<std::vector<Vec>> read_floats(const tinygltf::Model& model, int index,
                                            const std::string& role, DecodeBudget& budget) {
   static_assert(sizeof(Vec) == sizeof(float) * Vec::length(), "Vec must be packed floats");
-  constexpr int kType = Vec::length() == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
+  constexpr int kType = Vec::length() == 4   ? TINYGLTF_TYPE_VEC4
+                       : Vec::length() == 3 ? TINYGLTF_TYPE_VEC3
+                                            : TINYGLTF_TYPE_VEC2;
   auto span = element_span(model, index, role, kType, {TINYGLTF_COMPONENT_TYPE_FLOAT});
   if (!span.ok()) return span.error();
   const ElementSpan& s = span.value();
@@ -871,6 +1107,66 @@ std::optional<KernelError> decode_mesh(const tinygltf::Model& model, const tinyg
   return std::nullopt;
 }
 
+// The per-instance matrices of an EXT_mesh_gpu_instancing node (T * R * S; absent attributes
+// are identity), in the node's space.
+KernelResult<std::vector<glm::dmat4>> instance_matrices(const tinygltf::Model& model,
+                                                        const tinygltf::Value& extension,
+                                                        int node_index, DecodeBudget& budget) {
+  const std::string name = "node " + std::to_string(node_index) + "'s " + kGpuInstancing;
+  if (!extension.IsObject() || !extension.Get("attributes").IsObject()) {
+    return damaged(name + " has no attributes object");
+  }
+  const tinygltf::Value& attributes = extension.Get("attributes");
+  const auto index_of = [&](const char* key) -> std::optional<int> {
+    if (!attributes.Has(key)) return std::nullopt;
+    const tinygltf::Value& v = attributes.Get(key);
+    if (!v.IsInt() && !v.IsNumber()) return -1;
+    return v.GetNumberAsInt();
+  };
+  std::vector<glm::vec3> translations, scales;
+  std::vector<glm::vec4> rotations;
+  std::optional<std::size_t> count;
+  const auto agree = [&](std::size_t n) {
+    if (count && *count != n) return false;
+    count = n;
+    return true;
+  };
+  if (auto i = index_of("TRANSLATION")) {
+    auto r = read_floats<glm::vec3>(model, *i, "TRANSLATION of " + name, budget);
+    if (!r.ok()) return r.error();
+    translations = std::move(r).value();
+    if (!agree(translations.size())) return damaged(name + " attributes differ in count");
+  }
+  if (auto i = index_of("ROTATION")) {
+    auto r = read_floats<glm::vec4>(model, *i, "ROTATION of " + name, budget);
+    if (!r.ok()) return r.error();
+    rotations = std::move(r).value();
+    if (!agree(rotations.size())) return damaged(name + " attributes differ in count");
+  }
+  if (auto i = index_of("SCALE")) {
+    auto r = read_floats<glm::vec3>(model, *i, "SCALE of " + name, budget);
+    if (!r.ok()) return r.error();
+    scales = std::move(r).value();
+    if (!agree(scales.size())) return damaged(name + " attributes differ in count");
+  }
+  if (!count) return damaged(name + " has no TRANSLATION, ROTATION or SCALE");
+  if (auto error = budget.take(*count * sizeof(glm::dmat4))) return std::move(*error);
+  std::vector<glm::dmat4> out(*count, glm::dmat4(1.0));
+  for (std::size_t i = 0; i < *count; ++i) {
+    glm::dmat4& m = out[i];
+    if (!translations.empty()) m = glm::translate(m, glm::dvec3(translations[i]));
+    if (!rotations.empty()) {
+      const glm::vec4& q = rotations[i];
+      const glm::dquat dq(q.w, q.x, q.y, q.z);
+      const double length = glm::length(dq);
+      if (!(length > 0.0) || !std::isfinite(length)) return damaged(name + " has a zero rotation");
+      m = m * glm::mat4_cast(dq / length);
+    }
+    if (!scales.empty()) m = glm::scale(m, glm::dvec3(scales[i]));
+  }
+  return out;
+}
+
 // Skips image decoding: only geometry is read, and stb_image never sees untrusted bytes.
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                 const unsigned char*, int, void*) {
@@ -971,8 +1267,27 @@ KernelResult<GltfScene> decode_checked(const std::vector<std::uint8_t>& bytes) {
       return damaged("node " + std::to_string(next.node) + " has a transform that overflows");
     }
     if (node.mesh >= 0) {
-      if (auto error = decode_mesh(model, node, next.node, world, budget, scene.meshes)) {
-        return std::move(*error);
+      std::vector<glm::dmat4> worlds = {world};
+      const auto extension = node.extensions.find(kGpuInstancing);
+      const bool is_instanced = extension != node.extensions.end();
+      if (is_instanced) {
+        auto locals = instance_matrices(model, extension->second, next.node, budget);
+        if (!locals.ok()) return locals.error();
+        worlds.clear();
+        for (const glm::dmat4& m : locals.value()) worlds.push_back(world * m);
+      }
+      for (std::size_t i = 0; i < worlds.size(); ++i) {
+        if (!is_finite(worlds[i])) {
+          return damaged("node " + std::to_string(next.node) + " has a transform that overflows");
+        }
+        const std::size_t before = scene.meshes.size();
+        if (auto error = decode_mesh(model, node, next.node, worlds[i], budget, scene.meshes)) {
+          return std::move(*error);
+        }
+        if (scene.meshes.size() == before) continue;  // lines or points only
+        scene.nodes.push_back(
+            {is_instanced ? node.name + "[" + std::to_string(i) + "]" : node.name,
+             model.meshes[static_cast<std::size_t>(node.mesh)].name, glm::mat4(worlds[i])});
       }
     }
     for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) {
@@ -1003,6 +1318,29 @@ KernelResult<GlbDocument> encode_glb(const GltfExport& scene) {
     return KernelError{KernelErrc::kFailed, "",
                        std::string("Writing the .glb failed: ") + e.what()};
   }
+}
+
+KernelResult<Mesh> merge_meshes(const GltfScene& scene) {
+  if (scene.meshes.empty()) return invalid_input("glb", "The .glb has no triangle meshes.");
+  bool has_normals = true, has_uvs = true;
+  std::uint64_t vertex_count = 0;
+  for (const GltfMeshEntry& e : scene.meshes) {
+    has_normals = has_normals && !e.mesh.normals.empty();
+    has_uvs = has_uvs && !e.mesh.uvs.empty();
+    vertex_count += e.mesh.positions.size();
+  }
+  if (vertex_count > std::numeric_limits<std::uint32_t>::max()) {
+    return too_large("glb", "The .glb has more than 2^32 vertices; import a smaller file.");
+  }
+  Mesh out;
+  for (const GltfMeshEntry& e : scene.meshes) {
+    const auto base = static_cast<std::uint32_t>(out.positions.size());
+    out.positions.insert(out.positions.end(), e.mesh.positions.begin(), e.mesh.positions.end());
+    if (has_normals) out.normals.insert(out.normals.end(), e.mesh.normals.begin(), e.mesh.normals.end());
+    if (has_uvs) out.uvs.insert(out.uvs.end(), e.mesh.uvs.begin(), e.mesh.uvs.end());
+    for (const std::uint32_t i : e.mesh.indices) out.indices.push_back(base + i);
+  }
+  return out;
 }
 
 KernelResult<GltfScene> decode_glb(const std::vector<std::uint8_t>& bytes) {

@@ -15,8 +15,16 @@ struct GltfMeshEntry {
   Mesh mesh;         // positions required; normals and uvs written when present
 };
 
+// A node of the default scene that places a mesh, as decode_glb read it back.
+struct GltfNodeEntry {
+  std::string name;       // glTF node name; "name[i]" for instance i of an EXT_mesh_gpu_instancing node
+  std::string mesh_name;  // the glTF mesh it places
+  glm::mat4 world{1.0f};  // mesh space -> world (parents and instance TRS applied)
+};
+
 struct GltfScene {
   std::vector<GltfMeshEntry> meshes;  // one glTF node per entry, in order, at the origin
+  std::vector<GltfNodeEntry> nodes;   // decode_glb only: every node placing a mesh, in scene order
   std::string generator = "Grotto";   // asset.generator
 };
 
@@ -27,7 +35,17 @@ struct GltfMeshRef {
 };
 struct GltfExport {
   std::vector<GltfMeshRef> meshes;   // one glTF node per entry, in order, at the origin
-  std::string generator = "Grotto";  // asset.generator
+  // Placed assets: one glTF mesh per distinct asset (the same shared_ptr is written once), and
+  // per Instances value one parent node "instances_<k>" with one child node per instance
+  // ("<asset name>.<i>", its transform as a matrix). Not null; must outlive the call.
+  std::vector<const Instances*> instances;
+  // EXT_mesh_gpu_instancing (listed in extensionsUsed, not required): instead of one node per
+  // instance, one node per asset whose TRANSLATION/ROTATION/SCALE accessors hold its instances.
+  // Viewers without the extension show each asset once, at the origin.
+  bool use_gpu_instancing = false;
+  const Lines* lines = nullptr;        // optional: one node with a LINES primitive and COLOR_0
+  std::string lines_name = "debug_rays";  // its glTF mesh and node name
+  std::string generator = "Grotto";    // asset.generator
 };
 
 // Encodes a valid glTF 2.0 .glb (Khronos spec): one buffer, tightly packed accessors with
@@ -40,8 +58,13 @@ KernelResult<GlbDocument> encode_glb(const GltfExport& scene);
 KernelResult<GlbDocument> encode_glb(const GltfScene& scene);  // same, for an owned scene
 
 // Reads every mesh primitive of a .glb (triangles only) into plain meshes, with the node
-// transforms of the default scene applied to positions and normals.
+// transforms of the default scene applied to positions and normals, and lists the nodes that
+// place them. An EXT_mesh_gpu_instancing node gives one placed mesh and one node per instance.
 // Errors: kInvalidInput ("glb") with tinygltf's message.
 KernelResult<GltfScene> decode_glb(const std::vector<std::uint8_t>& bytes);
+
+// Every mesh of the scene in one mesh, in order: normals kept only when every mesh has them,
+// UVs likewise. Errors: kInvalidInput ("glb") for an empty scene or more than 2^32 vertices.
+KernelResult<Mesh> merge_meshes(const GltfScene& scene);
 
 }  // namespace grotto::kernels

@@ -44,6 +44,13 @@ struct Instances {
   std::vector<std::string> asset_names;             // one per asset, for glTF mesh names
   std::vector<std::uint32_t> asset_index;           // per instance: index into assets
   std::vector<glm::mat4> transforms;                // per instance: asset space -> world, cm
+  std::vector<std::uint8_t> categories;             // per instance: 0 floor, 1 ceiling (Scatter)
+};
+
+// Coloured line segments, e.g. Scatter's cast rays (paper Figure 4); exported as glTF LINES.
+struct Lines {
+  std::vector<glm::vec3> positions;  // 2 per segment (start, end), cm
+  std::vector<glm::vec3> colors;     // one per position, linear RGB in [0, 1]
 };
 
 // An encoded glTF 2.0 binary (.glb) file, ready to be written to disk as-is.

@@ -1,6 +1,7 @@
 // End to end: the `grotto` binary on the shipped graphs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -27,18 +28,24 @@ TEST(Cli, EvalWritesAGlbThatMatchesItsStats) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json stats = json::parse(r.out);
   EXPECT_TRUE(stats["ok"].get<bool>());
-  EXPECT_EQ(stats["nodes"].size(), 4u);
+  // Spline, Sweep, Noise, Rock, Stalactite, Scatter, ExportGltf.
+  EXPECT_EQ(stats["nodes"].size(), 7u);
   for (const auto& n : stats["nodes"]) {
     EXPECT_TRUE(n.contains("ms"));
     EXPECT_FALSE(n["cache_hit"].get<bool>());
   }
   auto scene = kernels::decode_glb(read_bytes(out));
   ASSERT_TRUE(scene.ok()) << scene.error().message;
+  // The stats count the cave; the scattered rocks and stalactites are instance nodes besides it.
   std::int64_t vertices = 0, triangles = 0;
   for (const auto& m : scene.value().meshes) {
+    if (m.name != "cave") continue;
     vertices += static_cast<std::int64_t>(m.mesh.vertex_count());
     triangles += static_cast<std::int64_t>(m.mesh.triangle_count());
   }
+  const auto instance_nodes = std::count_if(scene.value().nodes.begin(), scene.value().nodes.end(),
+                                            [](const auto& n) { return n.mesh_name != "cave"; });
+  EXPECT_GT(instance_nodes, 20);
   EXPECT_EQ(stats["vertices"].get<std::int64_t>(), vertices);
   EXPECT_EQ(stats["triangles"].get<std::int64_t>(), triangles);
   EXPECT_EQ(stats["bytes"].get<std::size_t>(), std::filesystem::file_size(out));
@@ -51,7 +58,7 @@ TEST(Cli, EvalPrintsAOneScreenSummary) {
   const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / "c.glb").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* id : {"spline", "sweep", "noise", "export"}) EXPECT_NE(r.out.find(id), std::string::npos);
-  EXPECT_NE(r.out.find("4 nodes evaluated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("7 nodes evaluated"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("triangles"), std::string::npos);
   EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 25);
   std::filesystem::remove_all(dir);
@@ -128,6 +135,7 @@ TEST(Cli, NodesListsEveryTypeWithPortsAndParams) {
   ASSERT_EQ(j.exit_code, 0);
   const json listing = json::parse(j.out);
   EXPECT_EQ(listing["nodes"].size(), nodes::builtin_registry().nodes().size());
+  EXPECT_GE(listing["nodes"].size(), 8u);  // the pipeline, the assets, Scatter, LoadMesh
 }
 
 TEST(Cli, UsageErrorsAreExit2) {

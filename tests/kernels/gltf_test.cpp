@@ -800,5 +800,72 @@ TEST(Gltf, DecodeNeverDecodesImages) {
   EXPECT_EQ(scene.meshes.size(), 1u);
 }
 
+// Instances: a shared asset is written once, each instance is a node with its matrix.
+TEST(GltfInstances, SharedAssetWrittenOnceAndInstancesReadBack) {
+  // One triangle as the asset; two Instances values share the same pointer.
+  auto asset = std::make_shared<const Mesh>(Mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {}, {}, {0, 1, 2}});
+  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}};
+  Instances a;
+  a.assets = {asset};
+  a.asset_names = {"pebble"};
+  a.asset_index = {0, 0};
+  a.transforms = {glm::mat4(1.0f), glm::mat4(2.0f)};
+  a.transforms[1][3] = glm::vec4(5, 6, 7, 1);
+  Instances b = a;
+  GltfExport scene;
+  scene.meshes = {{"cave", &cave}};
+  scene.instances = {&a, &b};
+  const GlbDocument glb = encode_glb(scene).value();
+  auto back = decode_glb(glb.bytes);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back.value().nodes.size(), 5u);
+  EXPECT_EQ(back.value().nodes[4].mesh_name, "pebble");
+  EXPECT_EQ(back.value().nodes[4].world, b.transforms[1]);
+  EXPECT_EQ(back.value().meshes[4].mesh.positions[1], glm::vec3(7, 6, 7));  // 2 * (1,0,0) + (5,6,7)
+  // Two glTF meshes (the cave and the one shared asset); nodes: cave, 2 parents, 4 instances.
+  std::uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.bytes.data() + 12, sizeof(json_length));
+  const auto doc = nlohmann::json::parse(glb.bytes.begin() + 20, glb.bytes.begin() + 20 + json_length);
+  EXPECT_EQ(doc["meshes"].size(), 2u);
+  EXPECT_EQ(doc["nodes"].size(), 7u);
+}
+
+TEST(GltfInstances, BadAssetIndexOrLinesNameTheInput) {
+  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}};
+  Instances bad;
+  bad.assets = {std::make_shared<const Mesh>(cave)};
+  bad.asset_index = {1};  // only asset 0 exists
+  bad.transforms = {glm::mat4(1.0f)};
+  GltfExport scene;
+  scene.meshes = {{"cave", &cave}};
+  scene.instances = {&bad};
+  EXPECT_EQ(encode_glb(scene).error().field, "instances[0]");
+  scene.instances.clear();
+  Lines odd;
+  odd.positions = {{0, 0, 0}};  // half a segment
+  odd.colors = {{1, 0, 0}};
+  scene.lines = &odd;
+  EXPECT_EQ(encode_glb(scene).error().field, "lines");
+}
+
+TEST(GltfInstances, LinesBecomeALinesPrimitiveThatDecodingSkips) {
+  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}};
+  Lines rays;
+  rays.positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, -1, 0}};
+  rays.colors = {{1, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0, 0, 1}};
+  GltfExport scene;
+  scene.meshes = {{"cave", &cave}};
+  scene.lines = &rays;
+  const GlbDocument glb = encode_glb(scene).value();
+  const std::string text(glb.bytes.begin(), glb.bytes.end());
+  EXPECT_NE(text.find("\"mode\":1"), std::string::npos);
+  EXPECT_NE(text.find("\"COLOR_0\""), std::string::npos);
+  EXPECT_NE(text.find("\"debug_rays\""), std::string::npos);
+  auto back = decode_glb(glb.bytes);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back.value().meshes.size(), 1u);  // triangles only
+  EXPECT_EQ(back.value().nodes.size(), 1u);
+}
+
 }  // namespace
 }  // namespace grotto::kernels

@@ -1,0 +1,392 @@
+// The one translation unit that includes Embree (STYLE.md §2): the cave becomes an RTCScene here
+// and nowhere else.
+#include "nodes/kernels/scatter.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace grotto::kernels {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr glm::dvec3 kUp{0.0, 1.0, 0.0};
+// Below this many candidates the rays are cast on the calling thread.
+constexpr std::size_t kParallelCandidates = 4096;
+constexpr std::size_t kGrain = 512;
+const glm::vec3 kHitColor{0.9f, 0.1f, 0.1f};
+const glm::vec3 kBackColor{0.9f, 0.8f, 0.1f};
+const glm::vec3 kMissColor{0.2f, 0.3f, 0.9f};
+
+std::string number(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
+    return std::to_string(static_cast<long long>(v));
+  }
+  std::string s = std::to_string(v);
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// A uniform double in [0, 1) from the top 53 bits.
+double uniform(std::uint64_t& state) {
+  return static_cast<double>(splitmix64(state) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+std::optional<KernelError> check_category(const ScatterCategoryParams& c, const std::string& name) {
+  if (!(c.density >= 0.0 && c.density <= 1.0)) {
+    return invalid_input(name + "_density", "The " + name + " density must be between 0 and 1.");
+  }
+  if (!(std::isfinite(c.scale_min) && std::isfinite(c.scale_max) && c.scale_min > 0.0)) {
+    return invalid_input(name + "_scale", "The " + name + " scale range must be positive numbers.");
+  }
+  if (c.scale_min > c.scale_max) {
+    return invalid_input(name + "_scale", "The " + name + " scale min " + number(c.scale_min) +
+                                              " is greater than its max " + number(c.scale_max) +
+                                              "; swap them.");
+  }
+  if (!(c.up_blend >= 0.0 && c.up_blend <= 1.0)) {
+    return invalid_input(name + "_up_blend", "The " + name + " up blend must be between 0 and 1.");
+  }
+  if (!(c.max_slope_deg >= 0.0 && c.max_slope_deg <= 90.0)) {
+    return invalid_input("max_slope_deg", "The max slope must be between 0 and 90 degrees.");
+  }
+  return std::nullopt;
+}
+
+std::optional<KernelError> check_mesh(const Mesh& mesh, const std::string& field,
+                                      const std::string& what) {
+  if (mesh.indices.size() < 3 || mesh.indices.size() % 3 != 0 || mesh.positions.empty()) {
+    return invalid_input(field, "The " + what + " has no triangles; connect a mesh with faces.");
+  }
+  for (const std::uint32_t i : mesh.indices) {
+    if (i >= mesh.positions.size()) {
+      return invalid_input(field, "The " + what + " has a triangle index past its " +
+                                      std::to_string(mesh.positions.size()) +
+                                      " vertices; the mesh is corrupt upstream.");
+    }
+  }
+  for (const glm::vec3& p : mesh.positions) {
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+      return invalid_input(field, "The " + what +
+                                      " has a vertex that is not a finite number; check the "
+                                      "params that shape it.");
+    }
+  }
+  return std::nullopt;
+}
+
+// Owns an Embree device and scene, released on every path.
+class EmbreeScene {
+ public:
+  EmbreeScene() : device_(rtcNewDevice(nullptr)) {}
+  ~EmbreeScene() {
+    if (scene_) rtcReleaseScene(scene_);
+    if (device_) rtcReleaseDevice(device_);
+  }
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Builds the BVH over the mesh's triangles; false (with error()) when Embree fails.
+  bool build(const Mesh& mesh) {
+    if (!device_) return false;
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // Embree's own buffers carry the padding its SIMD loads need past the last vertex.
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+        mesh.positions.size()));
+    auto* indices = static_cast<std::uint32_t*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(std::uint32_t), mesh.triangle_count()));
+    if (vertices && indices) {
+      std::copy_n(&mesh.positions[0].x, 3 * mesh.positions.size(), vertices);
+      std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene_, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene_);
+    return rtcGetDeviceError(device_) == RTC_ERROR_NONE && vertices && indices;
+  }
+
+  std::string error() const {
+    if (!device_) return "Embree could not start (no device)";
+    return "Embree error " + std::to_string(static_cast<int>(rtcGetDeviceError(device_)));
+  }
+
+  // Nearest hit along +t from `origin`: the distance and the triangle, or primitive -1.
+  struct Hit {
+    float t = 0.0f;
+    std::int64_t primitive = -1;
+  };
+  Hit cast(const glm::vec3& origin, const glm::vec3& direction) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh{};
+    rh.ray.org_x = origin.x;
+    rh.ray.org_y = origin.y;
+    rh.ray.org_z = origin.z;
+    rh.ray.dir_x = direction.x;
+    rh.ray.dir_y = direction.y;
+    rh.ray.dir_z = direction.z;
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
+    return {rh.ray.tfar, static_cast<std::int64_t>(rh.hit.primID)};
+  }
+
+ private:
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+};
+
+// The curve interpolated at arc length s: position, unit tangent, unit frame normal, scale.
+struct CurvePoint {
+  glm::dvec3 position{0.0};
+  glm::dvec3 tangent{0.0, 0.0, 1.0};
+  glm::dvec3 normal{1.0, 0.0, 0.0};
+  double scale = 1.0;
+};
+
+CurvePoint curve_at(const Curve& curve, double s) {
+  const std::vector<float>& arc = curve.arc_lengths;
+  std::size_t i = 0;
+  if (curve.positions.size() > 1) {
+    const auto it = std::upper_bound(arc.begin(), arc.end(), static_cast<float>(s));
+    i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - arc.begin() - 1, 0,
+                                                            static_cast<std::ptrdiff_t>(arc.size()) - 2));
+  }
+  const std::size_t j = std::min(i + 1, curve.positions.size() - 1);
+  const double length = static_cast<double>(arc[j]) - arc[i];
+  const double f = length > 0.0 ? std::clamp((s - arc[i]) / length, 0.0, 1.0) : 0.0;
+  const glm::dquat q =
+      glm::normalize(glm::slerp(glm::dquat(curve.rotations[i]), glm::dquat(curve.rotations[j]), f));
+  CurvePoint c;
+  c.position = glm::mix(glm::dvec3(curve.positions[i]), glm::dvec3(curve.positions[j]), f);
+  c.tangent = q * glm::dvec3(0.0, 0.0, 1.0);
+  c.normal = q * glm::dvec3(1.0, 0.0, 0.0);
+  c.scale = glm::mix(static_cast<double>(curve.scales[i]), static_cast<double>(curve.scales[j]), f);
+  return c;
+}
+
+// Asset space -> world: +Y along `axis`, rotated by `angle` about it, uniformly scaled.
+glm::mat4 placement(const glm::dvec3& anchor, const glm::dvec3& axis, double angle, double scale) {
+  const glm::dvec3 reference = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1);
+  const glm::dvec3 t = glm::normalize(glm::cross(axis, reference));
+  const glm::dvec3 b = glm::cross(t, axis);
+  const glm::dvec3 x = std::cos(angle) * b + std::sin(angle) * t;
+  const glm::dvec3 z = glm::cross(x, axis);
+  glm::dmat4 m(1.0);
+  m[0] = glm::dvec4(x * scale, 0.0);
+  m[1] = glm::dvec4(axis * scale, 0.0);
+  m[2] = glm::dvec4(z * scale, 0.0);
+  m[3] = glm::dvec4(anchor, 1.0);
+  return glm::mat4(m);
+}
+
+// What one candidate produced: its two rays, and up to one instance per category.
+struct CandidateOut {
+  glm::vec3 origin{0.0f};
+  glm::vec3 ends[2]{};      // down, up
+  glm::vec3 colors[2]{};
+  bool is_hit[2]{};         // front-face hit
+  bool has_instance[2]{};   // floor, ceiling
+  glm::mat4 transforms[2]{};
+};
+
+}  // namespace
+
+std::optional<KernelError> check_scatter_params(const ScatterParams& p) {
+  if (!(std::isfinite(p.spacing) && p.spacing > 0.0)) {
+    return invalid_input("spacing", "Spacing must be a positive number of cm (paper: 200).");
+  }
+  if (p.candidates < 1 || p.candidates > 64) {
+    return invalid_input("candidates", "Candidates must be between 1 and 64 per sample.");
+  }
+  if (!(std::isfinite(p.inner_radius) && p.inner_radius > 0.0)) {
+    return invalid_input("inner_radius", "The inner radius must be a positive number of cm; use "
+                                         "the Sweep's inner_radius.");
+  }
+  if (!(p.offset_fraction >= 0.0 && p.offset_fraction <= 1.0)) {
+    return invalid_input("offset_fraction", "The offset fraction must be between 0 and 1.");
+  }
+  if (auto e = check_category(p.floor, "floor")) return e;
+  if (auto e = check_category(p.ceiling, "ceiling")) return e;
+  if (!(std::isfinite(p.miss_ray_length) && p.miss_ray_length > 0.0)) {
+    return invalid_input("miss_ray_length", "The miss ray length must be a positive number of cm.");
+  }
+  return std::nullopt;
+}
+
+KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
+                                    const ScatterAssets& assets, const ScatterParams& p) {
+  if (auto e = check_scatter_params(p)) return *e;
+  if (auto e = check_mesh(cave, "cave", "cave mesh")) return *e;
+  if (curve.positions.empty() || curve.arc_lengths.size() != curve.positions.size() ||
+      curve.rotations.size() != curve.positions.size() ||
+      curve.scales.size() != curve.positions.size()) {
+    return invalid_input("curve", "The curve has no samples; connect the Spline's curve.");
+  }
+  if (assets.floor) {
+    if (auto e = check_mesh(*assets.floor, "floor_asset", "floor asset")) return *e;
+  }
+  if (assets.ceiling) {
+    if (auto e = check_mesh(*assets.ceiling, "ceiling_asset", "ceiling asset")) return *e;
+  }
+
+  // Bound the work before allocating anything (an absurdly small spacing).
+  const double length = std::max(0.0, static_cast<double>(curve.arc_lengths.back()));
+  const double sample_count_d = std::floor(length / p.spacing) + 1.0;
+  const double candidate_count_d = sample_count_d * p.candidates;
+  if (!(candidate_count_d <= static_cast<double>(p.max_candidate_count))) {
+    const double min_spacing =
+        length * p.candidates / std::max(1.0, static_cast<double>(p.max_candidate_count) - p.candidates);
+    return too_large("spacing", "Spacing " + number(p.spacing) + " cm along this " +
+                                    number(std::round(length)) + " cm cave gives " +
+                                    number(candidate_count_d) + " ray origins, more than the " +
+                                    std::to_string(p.max_candidate_count) +
+                                    " allowed; raise spacing to at least " +
+                                    number(std::ceil(min_spacing)) + " cm or lower candidates.");
+  }
+  const auto sample_count = static_cast<std::size_t>(sample_count_d);
+  const auto per_sample = static_cast<std::size_t>(p.candidates);
+  const std::size_t candidate_count = sample_count * per_sample;
+
+  EmbreeScene scene;
+  if (!scene.build(cave)) {
+    return KernelError{KernelErrc::kFailed, "cave",
+                       "Building the ray-tracing scene for the cave failed (" + scene.error() +
+                           ")."};
+  }
+
+  const ScatterCategoryParams* categories[2] = {&p.floor, &p.ceiling};
+  const bool has_asset[2] = {assets.floor != nullptr, assets.ceiling != nullptr};
+  const double slope_cos[2] = {std::cos(p.floor.max_slope_deg * kPi / 180.0),
+                               std::cos(p.ceiling.max_slope_deg * kPi / 180.0)};
+  std::vector<CandidateOut> out(candidate_count);
+  const auto run = [&](std::size_t c) {
+    const std::size_t sample = c / per_sample;
+    const std::size_t k = c % per_sample;
+    std::uint64_t state = p.seed ^ (0xA0761D6478BD642Full * (sample + 1)) ^
+                          (0xE7037ED1A0B428DBull * (k + 1));
+    splitmix64(state);
+    // Seven draws per candidate, always, so one category's params never shift the other's.
+    const double lateral_draw = uniform(state);
+    double draws[2][3];
+    for (auto& d : draws) {
+      for (double& v : d) v = uniform(state);
+    }
+
+    const CurvePoint at = curve_at(curve, static_cast<double>(sample) * p.spacing);
+    glm::dvec3 side = glm::cross(at.tangent, kUp);
+    side = glm::length(side) > 1e-6 ? glm::normalize(side) : at.normal;
+    const double bound = p.offset_fraction * p.inner_radius * at.scale;
+    const glm::dvec3 origin = at.position + side * ((2.0 * lateral_draw - 1.0) * bound);
+
+    CandidateOut& o = out[c];
+    o.origin = glm::vec3(origin);
+    glm::dvec3 hit_point[2];
+    glm::dvec3 hit_normal[2];
+    for (int r = 0; r < 2; ++r) {
+      const glm::dvec3 dir = r == 0 ? -kUp : kUp;
+      const EmbreeScene::Hit hit = scene.cast(o.origin, glm::vec3(dir));
+      if (hit.primitive < 0) {
+        o.ends[r] = glm::vec3(origin + dir * p.miss_ray_length);
+        o.colors[r] = kMissColor;
+        continue;
+      }
+      const auto t = static_cast<std::size_t>(hit.primitive) * 3;
+      const glm::dvec3 a(cave.positions[cave.indices[t]]);
+      const glm::dvec3 b(cave.positions[cave.indices[t + 1]]);
+      const glm::dvec3 cc(cave.positions[cave.indices[t + 2]]);
+      const glm::dvec3 n = glm::cross(b - a, cc - a);
+      const double n_length = glm::length(n);
+      hit_point[r] = origin + dir * static_cast<double>(hit.t);
+      o.ends[r] = glm::vec3(hit_point[r]);
+      o.is_hit[r] = n_length > 0.0 && glm::dot(n, dir) < 0.0;
+      o.colors[r] = o.is_hit[r] ? kHitColor : kBackColor;
+      if (o.is_hit[r]) hit_normal[r] = n / n_length;
+    }
+    if (!(o.is_hit[0] && o.is_hit[1])) return;  // the origin is not inside the passage
+    for (int r = 0; r < 2; ++r) {
+      const ScatterCategoryParams& cat = *categories[r];
+      if (!has_asset[r] || draws[r][0] >= cat.density) continue;
+      // Facing the origin, so a floor normal points up and a ceiling normal down.
+      const glm::dvec3& n = hit_normal[r];
+      const glm::dvec3 away = r == 0 ? kUp : -kUp;
+      if (glm::dot(n, away) < slope_cos[r] - 1e-12) continue;
+      glm::dvec3 axis = glm::mix(n, away, cat.up_blend);
+      axis = glm::length(axis) > 1e-9 ? glm::normalize(axis) : n;
+      const double scale = cat.scale_min + draws[r][1] * (cat.scale_max - cat.scale_min);
+      o.has_instance[r] = true;
+      o.transforms[r] = placement(hit_point[r], axis, draws[r][2] * 2.0 * kPi, scale);
+    }
+  };
+  if (candidate_count < kParallelCandidates) {
+    for (std::size_t c = 0; c < candidate_count; ++c) run(c);
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidate_count, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) run(c);
+                      });
+  }
+
+  ScatterResult result;
+  Instances& inst = result.instances;
+  std::uint32_t asset_of[2] = {0, 0};
+  if (assets.floor) {
+    inst.assets.push_back(assets.floor);
+    inst.asset_names.push_back(assets.floor_name);
+  }
+  if (assets.ceiling) {
+    if (assets.ceiling == assets.floor) {
+      asset_of[1] = 0;
+    } else {
+      asset_of[1] = static_cast<std::uint32_t>(inst.assets.size());
+      inst.assets.push_back(assets.ceiling);
+      inst.asset_names.push_back(assets.ceiling_name);
+    }
+  }
+  result.rays.positions.reserve(candidate_count * 4);
+  result.rays.colors.reserve(candidate_count * 4);
+  for (const CandidateOut& o : out) {
+    for (int r = 0; r < 2; ++r) {
+      result.rays.positions.push_back(o.origin);
+      result.rays.positions.push_back(o.ends[r]);
+      result.rays.colors.push_back(o.colors[r]);
+      result.rays.colors.push_back(o.colors[r]);
+      result.hit_count += o.is_hit[r] ? 1 : 0;
+      if (!o.has_instance[r]) continue;
+      inst.asset_index.push_back(asset_of[r]);
+      inst.transforms.push_back(o.transforms[r]);
+      inst.categories.push_back(r == 0 ? kFloorCategory : kCeilingCategory);
+    }
+  }
+  result.ray_count = candidate_count * 2;
+  return result;
+}
+
+}  // namespace grotto::kernels
