@@ -147,7 +147,7 @@ struct OriginVisitor : PMP::Corefinement::Default_visitor<SurfaceMesh> {
 
 std::size_t count_self_intersections(const SurfaceMesh& m) {
   std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
-  PMP::self_intersections<CGAL::Parallel_if_available_tag>(m, std::back_inserter(pairs));
+  PMP::self_intersections<CGAL::Sequential_tag>(m, std::back_inserter(pairs));
   return pairs.size();
 }
 
@@ -190,18 +190,6 @@ Attributes interpolate(const Mesh& m, std::size_t triangle, const Point& p, bool
   return out;
 }
 
-struct CornerKey {
-  std::uint32_t vertex;
-  std::array<std::uint32_t, 5> bits;
-  bool operator==(const CornerKey&) const = default;
-};
-struct CornerHash {
-  std::size_t operator()(const CornerKey& k) const {
-    std::size_t h = k.vertex * 0x9e3779b97f4a7c15ull;
-    for (std::uint32_t b : k.bits) h = (h ^ b) * 0x100000001b3ull;
-    return h;
-  }
-};
 std::uint32_t bits_of(float f) {
   if (f == 0.0f) f = 0.0f;  // +0 and -0 share a key
   std::uint32_t b;
@@ -218,7 +206,7 @@ MeshDiagnosis diagnose(SurfaceMesh& sm) {
   d.is_valid = CGAL::is_valid_polygon_mesh(sm);
   for (FaceIndex f : sm.faces())
     if (PMP::is_degenerate_triangle_face(f, sm)) ++d.degenerate_face_count;
-  d.has_self_intersections = PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(sm);
+  d.has_self_intersections = PMP::does_self_intersect<CGAL::Sequential_tag>(sm);
   auto component = sm.add_property_map<FaceIndex, std::size_t>("f:diag_cc", 0).first;
   d.component_count = PMP::connected_components(sm, component);
   d.area = PMP::area(sm);
@@ -431,7 +419,7 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
     v.state = &state;
     const bool is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(
         *mesh, PMP::parameters::visitor(v));
-    if (!is_fixed || PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(*mesh)) {
+    if (!is_fixed || PMP::does_self_intersect<CGAL::Sequential_tag>(*mesh)) {
       return unresolved(mesh == &s ? "solid" : "cut");
     }
     progress(mesh == &s ? 0.35 : 0.55);
@@ -484,12 +472,14 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   s.collect_garbage();
 
 
+  // Corners as plain values; triangles are put in a canonical order (each rotated to start at
+  // its smallest corner, then sorted) because CGAL's face order can change from run to run for
+  // the same geometry. Vertices are then numbered by first use.
+  using Corner = std::array<std::uint32_t, 8>;  // position, normal, uv bits
   const OriginMap origin = state.maps.front().second;
-  BooleanResult result;
-  Mesh& out = result.mesh;
-  std::unordered_map<CornerKey, std::uint32_t, CornerHash> corners;
-  corners.reserve(s.number_of_faces() * 2);
   const bool has_uvs = !solid.uvs.empty() || !cut.uvs.empty();
+  std::vector<std::array<Corner, 3>> triangles;
+  triangles.reserve(s.number_of_faces());
   for (FaceIndex f : s.faces()) {
     const std::int64_t o = origin[f];
     if (o == kUnknownOrigin) {
@@ -499,19 +489,35 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
     const bool is_from_cut = (o & 2) != 0;
     const Mesh& source = is_from_cut ? cut : solid;
     const auto triangle = static_cast<std::size_t>(o / 4);
+    std::array<Corner, 3> t{};
+    int k = 0;
     for (VertexIndex v : s.vertices_around_face(s.halfedge(f))) {
       const Point& p = s.point(v);
       const Attributes a = interpolate(source, triangle, p, (o & 1) != 0);
-      const CornerKey key{static_cast<std::uint32_t>(v),
-                          {bits_of(a.normal.x), bits_of(a.normal.y), bits_of(a.normal.z),
-                           bits_of(a.uv.x), bits_of(a.uv.y)}};
+      t[k++] = {bits_of(static_cast<float>(p.x())), bits_of(static_cast<float>(p.y())),
+                bits_of(static_cast<float>(p.z())), bits_of(a.normal.x), bits_of(a.normal.y),
+                bits_of(a.normal.z), bits_of(a.uv.x), bits_of(a.uv.y)};
+    }
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    triangles.push_back(t);
+  }
+  std::sort(triangles.begin(), triangles.end());
+  BooleanResult result;
+  Mesh& out = result.mesh;
+  std::map<Corner, std::uint32_t> corners;
+  auto as_float = [](std::uint32_t b) {
+    float f;
+    std::memcpy(&f, &b, sizeof f);
+    return f;
+  };
+  for (const auto& t : triangles) {
+    for (const Corner& corner : t) {
       auto [it, is_new] =
-          corners.try_emplace(key, static_cast<std::uint32_t>(out.positions.size()));
+          corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
       if (is_new) {
-        out.positions.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                   static_cast<float>(p.z()));
-        out.normals.push_back(a.normal);
-        if (has_uvs) out.uvs.push_back(a.uv);
+        out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+        out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
+        if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
       }
       out.indices.push_back(it->second);
     }
