@@ -26,6 +26,8 @@ find_package(Threads REQUIRED)
 
 add_library(grotto_warnings INTERFACE)
 target_compile_options(grotto_warnings INTERFACE -Wall -Wextra -Wshadow -Wpedantic)
+# GCC 12 at -O3 reports false -Wrestrict positives inside std::string (GCC bug 105329).
+target_compile_options(grotto_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(GROTTO_WERROR)
   target_compile_options(grotto_warnings INTERFACE -Werror)
 endif()

@@ -13,6 +13,8 @@
 
 #include "cli/progress.hpp"
 #include "cli/render_command.hpp"
+#include "cli/batch_command.hpp"
+#include "cli/wedge.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/memory.hpp"
 #include "graph/serialize.hpp"
@@ -23,61 +25,33 @@ namespace {
 using namespace grotto;
 using nlohmann::json;
 
-constexpr int kExitOk = 0;
-constexpr int kExitEvalFailed = 1;
-constexpr int kExitBadInput = 2;
+using cli::kExitBadInput;
+using cli::kExitEvalFailed;
+using cli::kExitOk;
 
 int report_error(const std::string& where, const graph::Error& e) {
   std::cerr << "error: " << where << ": " << e.to_string() << "\n";
   return kExitBadInput;
 }
 
-// Applies `NODE.PARAM=VALUE` overrides through the same checks as the loader.
-graph::Status apply_sets(graph::Graph& g, const std::vector<std::string>& sets) {
-  for (const auto& s : sets) {
-    const auto eq = s.find('=');
-    const auto dot = s.find('.');
-    if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
-      return graph::Error{"", "", "", "--set \"" + s + "\" must look like NODE.PARAM=VALUE"};
-    const std::string node = s.substr(0, dot), param = s.substr(dot + 1, eq - dot - 1);
-    const graph::Node* n = g.find_node(node);
-    if (!n) return graph::node_error(node, "--set names a node that is not in the graph");
-    const graph::ParamDecl* p = g.decl(*n).find_param(param);
-    if (!p) return g.set_param(node, param, false);  // reports the unknown param with the list
-    auto value = graph::param_from_text(*p, s.substr(eq + 1));
-    if (!value) return graph::param_error(node, param, value.error().message);
-    if (auto st = g.set_param(node, param, std::move(value).value()); !st) return st;
-  }
-  return graph::ok_status();
-}
-
+// Loads, applies `NODE.PARAM=VALUE` overrides and validates; prints the error on failure.
 std::optional<graph::Graph> load(const std::string& path, const std::vector<std::string>& sets,
                                  int& exit_code) {
-  auto g = graph::load_graph_file(path, nodes::builtin_registry());
+  std::vector<cli::Override> overrides;
+  for (const auto& text : sets) {
+    auto o = cli::parse_override(text);
+    if (!o) {
+      exit_code = report_error(path, graph::Error{"", "", "", "--set " + o.error().message});
+      return std::nullopt;
+    }
+    overrides.push_back(std::move(o).value());
+  }
+  auto g = cli::load_for_eval(path, overrides);
   if (!g) {
     exit_code = report_error(path, g.error());
     return std::nullopt;
   }
-  if (auto s = apply_sets(g.value(), sets); !s) {
-    exit_code = report_error(path, s.error());
-    return std::nullopt;
-  }
-  if (auto s = g.value().validate(); !s) {
-    exit_code = report_error(path, s.error());
-    return std::nullopt;
-  }
   return std::move(g).value();
-}
-
-// The output ports whose values are files (e.g. ExportGltf.glb), as "node.port".
-std::vector<graph::Endpoint> file_outputs(const graph::Graph& g) {
-  std::vector<graph::Endpoint> out;
-  for (const auto& [id, node] : g.nodes())
-    for (const auto& port : g.decl(node).outputs) {
-      const auto* type = g.registry().find_port_type(port.type);
-      if (type && type->file_bytes) out.push_back({id, port.name});
-    }
-  return out;
 }
 
 std::string counts_text(const graph::PortSummary& s) {
@@ -86,117 +60,55 @@ std::string counts_text(const graph::PortSummary& s) {
   return out;
 }
 
-std::int64_t count_of(const graph::NodeReport* r, const std::string& port, const std::string& name) {
-  if (!r) return 0;
-  for (const auto& s : r->outputs)
-    if (s.port == port)
-      for (const auto& [n, c] : s.counts)
-        if (n == name) return c;
-  return 0;
-}
-
-json stats_json(const graph::Graph& g, const graph::EvalResult& r, const graph::CacheStats& cache,
-                const std::string& graph_path, const std::string& out_path, std::int64_t vertices,
-                std::int64_t triangles, std::size_t bytes) {
-  json nodes = json::array();
-  for (const auto& n : r.nodes) {
-    json outputs = json::object();
-    for (const auto& s : n.outputs) {
-      json counts = json::object();
-      for (const auto& [name, c] : s.counts) counts[name] = c;
-      outputs[s.port] = std::move(counts);
-    }
-    json j = {{"id", n.id},           {"type", n.type},
-              {"status", graph::node_status_name(n.status)},
-              {"ms", n.ms},           {"cache_hit", n.status == graph::NodeStatus::kCached},
-              {"key", n.key.hex()},   {"outputs", std::move(outputs)}};
-    if (n.status == graph::NodeStatus::kFailed || n.status == graph::NodeStatus::kUpstreamFailed)
-      j["error"] = n.error.to_string();
-    nodes.push_back(std::move(j));
-  }
-  (void)g;
-  return json{{"graph", graph_path},    {"output", out_path},
-              {"ok", r.ok()},           {"total_ms", r.total_ms},
-              {"nodes", std::move(nodes)},
-              {"cache", {{"hits", cache.hits}, {"misses", cache.misses}}},
-              {"vertices", vertices},   {"triangles", triangles},
-              {"bytes", bytes}};
-}
-
 int run_eval(const std::string& graph_path, const std::string& out_path,
              const std::vector<std::string>& sets, const std::string& node_id, bool is_stats,
-             bool is_quiet) {
-  int code = kExitOk;
-  auto g = load(graph_path, sets, code);
-  if (!g) return code;
-  const auto outputs = file_outputs(*g);
-  std::optional<graph::Endpoint> target;
-  for (const auto& e : outputs)
-    if (node_id.empty() || e.node == node_id) {
-      if (target && target->node != e.node)
-        return report_error(graph_path, graph::Error{"", "", "", "the graph has several export nodes ("
-                                                     + target->node + ", " + e.node + "); choose one with --node"});
-      target = e;
-    }
-  if (!target)
-    return report_error(graph_path, graph::Error{node_id, "", "",
-                                                 node_id.empty() ? "the graph has no export node; add an ExportGltf node"
-                                                                 : "is not an export node"});
-
+             bool is_quiet, const std::string& cache_dir) {
+  cli::Job job;
+  job.graph_path = graph_path;
+  job.node_id = node_id;
+  job.output_path = out_path;
+  for (const auto& text : sets) {
+    auto o = cli::parse_override(text);
+    if (!o) return report_error("--set", o.error());
+    job.overrides.push_back(std::move(o).value());
+  }
   graph::Cache cache;
-  graph::EvalOptions options;
-  options.targets = {target->node};
+  std::shared_ptr<graph::DiskCache> disk;
+  if (!cache_dir.empty()) {
+    auto d = graph::DiskCache::open(cache_dir, nodes::builtin_registry());
+    if (!d) return report_error("--cache", d.error());
+    disk = d.value();
+    cache.attach_disk(disk);
+  }
+  job.cache = &cache;
   cli::Progress progress(cli::Progress::should_show(is_quiet));
-  progress.attach(options);
-  const graph::EvalResult result = graph::evaluate(*g, cache, options);
+  progress.attach(job.options);
+  const cli::Outcome o = cli::run_job(job);
 
-  if (!result.ok()) {
-    for (const auto& n : result.nodes)
-      if (n.status == graph::NodeStatus::kFailed)
-        std::cerr << "error: " << graph_path << ": " << n.error.to_string() << "\n";
-    for (const auto& n : result.nodes)
-      if (n.status == graph::NodeStatus::kUpstreamFailed)
-        std::cerr << "  skipped \"" << n.id << "\": an upstream node failed\n";
-    if (is_stats) std::cout << stats_json(*g, result, cache.stats(), graph_path, out_path, 0, 0, 0).dump(2) << "\n";
-    return result.has_bad_input() ? kExitBadInput : kExitEvalFailed;
+  if (is_stats) std::cout << cli::outcome_json(o, cache.stats(), disk.get()).dump(2) << "\n";
+  if (o.exit_code != kExitOk) {
+    for (const auto& e : o.errors) std::cerr << "error: " << graph_path << ": " << e.to_string() << "\n";
+    if (o.result)
+      for (const auto& n : o.result->nodes)
+        if (n.status == graph::NodeStatus::kUpstreamFailed)
+          std::cerr << "  skipped \"" << n.id << "\": an upstream node failed\n";
+    return o.exit_code;
   }
-
-  const graph::Value file = result.output(target->node, target->port, *g);
-  const std::string_view bytes = file.type->file_bytes(file.data.get());
-  std::error_code ec;
-  const auto parent = std::filesystem::path(out_path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  if (auto s = graph::write_file_atomic(out_path, bytes); !s) {
-    std::cerr << "error: " << s.error().to_string() << "\n";
-    return kExitEvalFailed;
-  }
-
-  // Mesh counts of what was exported: the sums over the export node's inputs.
-  std::int64_t vertices = 0, triangles = 0;
-  for (const auto& l : g->links())
-    if (l.to.node == target->node) {
-      vertices += count_of(result.report(l.from.node), l.from.port, "vertices");
-      triangles += count_of(result.report(l.from.node), l.from.port, "triangles");
-    }
-  if (is_stats) {
-    std::cout << stats_json(*g, result, cache.stats(), graph_path, out_path, vertices, triangles,
-                            bytes.size()).dump(2) << "\n";
-    return kExitOk;
-  }
+  if (is_stats) return kExitOk;
   std::printf("grotto eval %s -> %s\n", graph_path.c_str(), out_path.c_str());
-  std::printf("  %-16s %-12s %-9s %9s  %s\n", "node", "type", "status", "ms", "outputs");
+  std::printf("  %-16s %-12s %-10s %9s  %s\n", "node", "type", "status", "ms", "outputs");
   int computed = 0;
-  for (const auto& n : result.nodes) {
+  for (const auto& n : o.result->nodes) {
     std::string outs;
     for (const auto& s : n.outputs) outs += (outs.empty() ? "" : "; ") + counts_text(s);
     computed += n.status == graph::NodeStatus::kComputed;
-    std::printf("  %-16s %-12s %-9s %9.3f  %s\n", n.id.c_str(), n.type.c_str(),
+    std::printf("  %-16s %-12s %-10s %9.3f  %s\n", n.id.c_str(), n.type.c_str(),
                 graph::node_status_name(n.status), n.ms, outs.c_str());
   }
   std::printf("  %zu nodes evaluated (%d computed) in %.2f ms; wrote %lld vertices, %lld triangles, "
-              "%zu bytes\n",
-              result.nodes.size(), computed, result.total_ms, static_cast<long long>(vertices),
-              static_cast<long long>(triangles), bytes.size());
+              "%lld glTF nodes, %zu bytes\n",
+              o.result->nodes.size(), computed, o.ms, static_cast<long long>(o.vertices),
+              static_cast<long long>(o.triangles), static_cast<long long>(o.nodes), o.bytes);
   return kExitOk;
 }
 
@@ -257,6 +169,23 @@ int main(int argc, char** argv) {
   eval->add_option("--node", node_id, "Export node to write, when the graph has several");
   eval->add_flag("--stats", is_stats, "Print JSON stats (per-node ms, cache hits, counts)");
   eval->add_flag("--quiet", is_quiet, "No progress on stderr");
+  cli::WedgeArgs wedge_args;
+  eval->add_option("--wedge", wedge_args.wedges,
+                   "Evaluate every value: NODE.PARAM=A..B[:STEP] or =V1,V2,... (repeatable; "
+                   "the cartesian product; -o is then a template with {NODE.PARAM} or {index})");
+  eval->add_option("--shard", wedge_args.shard, "Only the I-th of N round-robin slices of the wedge: I/N");
+  eval->add_option("--metrics", wedge_args.metrics_path, "Per-variant metrics file (.csv or .json)");
+  std::string cache_dir;
+  eval->add_option("--cache", cache_dir, "Persistent cache folder shared between runs (off by default)");
+
+  cli::BatchArgs batch_args;
+  auto* batch = app.add_subcommand("batch", "Evaluate every graph of folders or files; report per graph");
+  batch->add_option("inputs", batch_args.inputs, "Folders (their *.json) and graph files")->required();
+  batch->add_option("-o,--output", batch_args.out_dir, "Output folder: one <name>.glb per graph")->required();
+  batch->add_option("--report", batch_args.report_path, "JSON report: status, error, timings, counts");
+  batch->add_option("--junit", batch_args.junit_path, "JUnit XML report, for CI systems");
+  batch->add_option("--cache", batch_args.cache_dir, "Persistent cache folder shared between runs");
+  batch->add_option("--set", batch_args.sets, "NODE.PARAM=VALUE for every graph that has NODE");
 
   cli::RenderArgs render_args;
   auto* render = cli::add_render_command(app, render_args);
@@ -277,7 +206,16 @@ int main(int argc, char** argv) {
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   try {
-    if (*eval) return run_eval(graph_path, out_path, sets, node_id, is_stats, is_quiet);
+    if (*eval && !wedge_args.wedges.empty()) {
+      wedge_args.graph_path = graph_path;
+      wedge_args.output_template = out_path;
+      wedge_args.sets = sets;
+      wedge_args.node_id = node_id;
+      wedge_args.cache_dir = cache_dir;
+      return cli::run_wedge(wedge_args);
+    }
+    if (*eval) return run_eval(graph_path, out_path, sets, node_id, is_stats, is_quiet, cache_dir);
+    if (*batch) return cli::run_batch(batch_args);
     if (*render) return cli::run_render(render_args, load);
     if (*validate) return run_validate(graph_path, sets);
     if (*list) return run_nodes(is_json);

@@ -28,6 +28,9 @@ graph::NodeDecl declaration() {
       graph::bool_param("gpu_instancing", false,
                         "Write instances with EXT_mesh_gpu_instancing (one node per asset) instead "
                         "of one node per instance"),
+      graph::string_param("asset_extras", "", 65536,
+                          "A JSON object stored in the file's asset.extras; grotto eval adds its "
+                          "provenance (graph hash, version, seeds, overrides) under \"grotto\""),
   };
   return d;
 }
@@ -41,11 +44,13 @@ void execute(graph::ExecContext& ctx) {
   }
   scene.lines = input_as<kernels::Lines>(ctx, "debug_rays");
   scene.use_gpu_instancing = ctx.params().get_bool("gpu_instancing");
+  scene.asset_extras = ctx.params().get_string("asset_extras");
   auto glb = kernels::encode_glb(scene);
   if (!glb.ok()) {
     kernels::KernelError e = glb.error();
     e.field = e.field.starts_with("instances") ? "instances"
               : e.field == "lines"            ? "debug_rays"
+              : e.field == "asset_extras"     ? "asset_extras"
                                               : "mesh";
     return fail_from_kernel(ctx, e);
   }

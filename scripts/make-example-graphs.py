@@ -129,7 +129,7 @@ def branching():
             "links": sorted(links, key=lambda l: (l["from"], l["to"]))}
 
 
-EXPORT_PARAMS = {"mesh_name": "cave", "gpu_instancing": False}
+EXPORT_PARAMS = {"asset_extras": "", "gpu_instancing": False, "mesh_name": "cave"}
 ROCK_PARAMS = {"radius": 40.0, "subdivisions": 3, "roughness": 0.3, "feature_count": 2.0,
                "shape": "boulder", "embed": 0.2, "seed": 0}
 STALACTITE_PARAMS = {"length": 120.0, "base_radius": 22.0, "radial_segments": 12, "rings": 10,

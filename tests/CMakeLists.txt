@@ -59,10 +59,14 @@ grotto_test(grotto_io_tests
   io/cli_test.cpp
   io/loader_corpus_test.cpp
   io/render_cli_test.cpp
+  io/scale_test.cpp
 )
 target_link_libraries(grotto_io_tests PRIVATE grotto_nodes TinyGLTF::TinyGLTF)
 target_compile_definitions(grotto_io_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
 add_dependencies(grotto_io_tests grotto)
+
+add_test(NAME GnuParallel.ShardedWedgeAsDocumented
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/gnu_parallel_test.sh $<TARGET_FILE:grotto> ${PROJECT_SOURCE_DIR})
 
 if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests

@@ -461,13 +461,15 @@ void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout
 // The model's JSON as tinygltf writes it, with buffer 0 made the GLB-stored buffer of
 // `buffer_bytes` (tinygltf only knows a buffer's length from data it holds, which it would copy
 // twice more).
-std::string model_json(const tinygltf::Model& model, std::uint64_t buffer_bytes) {
+std::string model_json(const tinygltf::Model& model, std::uint64_t buffer_bytes,
+                       const nlohmann::json& asset_extras) {
   std::ostringstream text;
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&model, text, /*prettyPrint=*/false, /*writeBinary=*/false))
     return {};
   nlohmann::json doc = nlohmann::json::parse(text.str());
   doc["buffers"] = nlohmann::json::array({{{"byteLength", buffer_bytes}}});
+  if (!asset_extras.is_null()) doc["asset"]["extras"] = asset_extras;
   return doc.dump();
 }
 
@@ -595,6 +597,13 @@ KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
   }
   if (scene.lines) {
     if (auto error = check_lines(*scene.lines)) return std::move(*error);
+  }
+  nlohmann::json extras;  // null: no asset.extras
+  if (!scene.asset_extras.empty()) {
+    extras = nlohmann::json::parse(scene.asset_extras, nullptr, /*allow_exceptions=*/false);
+    if (!extras.is_object())
+      return invalid_input("asset_extras",
+                           "asset_extras must be a JSON object such as {\"studio\": \"x\"}, or empty.");
   }
   if (!is_valid_utf8(scene.generator)) {
     return invalid_input("generator",
@@ -726,7 +735,7 @@ KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
   if (scene.use_gpu_instancing && instance_count > 0) model.extensionsUsed.push_back(kGpuInstancing);
   if (scene.lines) add_lines(model, *scene.lines, scene.lines_name, extra);
 
-  std::string json = model_json(model, buffer_bytes);
+  std::string json = model_json(model, buffer_bytes, extras);
   if (json.empty())
     return KernelError{KernelErrc::kFailed, "", "Writing the .glb failed inside tinygltf."};
   json.resize(align4(json.size()), ' ');  // the JSON chunk is padded with spaces

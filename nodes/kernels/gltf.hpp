@@ -46,6 +46,8 @@ struct GltfExport {
   const Lines* lines = nullptr;        // optional: one node with a LINES primitive and COLOR_0
   std::string lines_name = "debug_rays";  // its glTF mesh and node name
   std::string generator = "Grotto";    // asset.generator
+  // A JSON object written as asset.extras (grotto eval puts provenance there), or "" for none.
+  std::string asset_extras;
 };
 
 // Encodes a valid glTF 2.0 .glb (Khronos spec): one buffer, tightly packed accessors with

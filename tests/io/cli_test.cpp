@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "nodes/kernels/gltf.hpp"
@@ -36,10 +37,12 @@ TEST(Cli, EvalWritesAGlbThatMatchesItsStats) {
   }
   auto scene = kernels::decode_glb(read_bytes(out));
   ASSERT_TRUE(scene.ok()) << scene.error().message;
-  // The stats count the cave; the scattered rocks and stalactites are instance nodes besides it.
+  // The stats count the file's unique geometry: the cave and each asset once, however many
+  // instance nodes place the assets.
   std::int64_t vertices = 0, triangles = 0;
+  std::set<std::string> seen;  // decode_glb lists a mesh once per node that places it
   for (const auto& m : scene.value().meshes) {
-    if (m.name != "cave") continue;
+    if (!seen.insert(m.name).second) continue;
     vertices += static_cast<std::int64_t>(m.mesh.vertex_count());
     triangles += static_cast<std::int64_t>(m.mesh.triangle_count());
   }
@@ -80,9 +83,13 @@ TEST(Cli, SetOverridesAParameter) {
   const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / "c.glb").string() +
                                    "' --set sweep.resolution=8 --set noise.amplitude=0 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const json stats = json::parse(r.out);
+  auto scene = kernels::decode_glb(read_bytes(dir / "c.glb"));
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  std::size_t cave_triangles = 0;
+  for (const auto& m : scene.value().meshes)
+    if (m.name == "cave") cave_triangles += m.mesh.triangle_count();
   // 10 points x 16 subdivisions = 145 samples; 8 around: two walls and two annular caps.
-  EXPECT_EQ(stats["triangles"].get<std::int64_t>(), 2 * 144 * 8 * 2 + 2 * 8 * 2);
+  EXPECT_EQ(cave_triangles, std::size_t{2 * 144 * 8 * 2 + 2 * 8 * 2});
   std::filesystem::remove_all(dir);
 }
 

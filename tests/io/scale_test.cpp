@@ -1,6 +1,7 @@
 // Headless evaluation at scale: batch reports, wedges and shards, the disk cache (issue 7).
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -117,5 +118,30 @@ TEST(DiskCache, SecondRunDoesNoGeometryWorkAndCorruptionIsRecomputed) {
   for (const auto& n : again["nodes"]) computed += n["status"] == "computed";
   EXPECT_GT(computed, 0);
   EXPECT_EQ(tests::read_text(dir / "a.glb"), tests::read_text(dir / "c.glb"));
+  fs::remove_all(dir);
+}
+
+TEST(Provenance, GlbCarriesGraphHashVersionSeedsAndOverrides) {
+  const auto dir = tests::scratch_dir("provenance");
+  ASSERT_EQ(tests::run_grotto("eval graphs/paper-table2.json -o '" + (dir / "a.glb").string() +
+                              "' --set noise.seed=7 --set sweep.resolution=12").exit_code, 0);
+  ASSERT_EQ(tests::run_grotto("eval graphs/paper-table2.json -o '" + (dir / "b.glb").string() +
+                              "' --set sweep.resolution=12 --set noise.seed=7").exit_code, 0);
+  ASSERT_EQ(tests::run_grotto("eval graphs/paper-table2.json -o '" + (dir / "c.glb").string() +
+                              "' --set noise.seed=8 --set sweep.resolution=12").exit_code, 0);
+  const std::string a = tests::read_text(dir / "a.glb");
+  EXPECT_EQ(a, tests::read_text(dir / "b.glb"));  // override order does not matter
+  std::uint32_t json_size = 0;
+  std::memcpy(&json_size, a.data() + 12, 4);
+  const json doc = json::parse(a.substr(20, json_size));
+  const json& p = doc["asset"]["extras"]["grotto"];
+  EXPECT_EQ(p["overrides"]["noise.seed"], "7");
+  EXPECT_EQ(p["overrides"]["sweep.resolution"], "12");
+  EXPECT_EQ(p["seeds"]["noise.seed"], 7);
+  EXPECT_FALSE(p["version"].get<std::string>().empty());
+  EXPECT_EQ(p["graph_hash"].get<std::string>().size(), 32u);
+  const std::string c = tests::read_text(dir / "c.glb");
+  std::memcpy(&json_size, c.data() + 12, 4);
+  EXPECT_NE(json::parse(c.substr(20, json_size))["asset"]["extras"]["grotto"]["graph_hash"], p["graph_hash"]);
   fs::remove_all(dir);
 }
