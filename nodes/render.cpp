@@ -18,6 +18,7 @@ graph::NodeDecl declaration() {
   d.version = 1;
   d.inputs = {
       {"mesh", kMeshType, true, false, "The cave mesh"},
+      {"instances", kInstancesType, false, true, "Placed assets (rocks, stalactites), drawn with their own meshes"},
       {"curve", kCurveType, false, false, "The spline's samples; the inside and along cameras follow it"},
   };
   d.outputs = {{"image", kImageType, true, false, "The picture, encoded as a .png file"}};
@@ -71,6 +72,7 @@ void execute(graph::ExecContext& ctx) {
 
   kernels::RenderScene scene;
   scene.mesh = mesh;
+  for (const auto& v : ctx.inputs("instances")) scene.instances.push_back(input_as<kernels::Instances>(v));
   kernels::RenderParams rp;
   rp.width = static_cast<int>(ps.get_int("width"));
   rp.height = static_cast<int>(ps.get_int("height"));
