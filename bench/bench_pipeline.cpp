@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "graph/evaluator.hpp"
 #include "graph/memory.hpp"
@@ -67,6 +68,20 @@ void full_eval(benchmark::State& state, const char* name) {
       benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// Issue 2's pipeline alone: the same graph without its Scatter stage and asset nodes.
+void core_eval(benchmark::State& state, const char* name) {
+  graph::Graph g = load(name);
+  std::vector<std::string> extra;
+  for (const auto& [id, node] : g.nodes())
+    if (node.type == "Scatter" || node.type == "Rock" || node.type == "Stalactite") extra.push_back(id);
+  for (const auto& id : extra) g.remove_node(id);
+  for (auto _ : state) {
+    graph::Cache cache;
+    auto r = graph::evaluate(g, cache);
+    if (!r.ok()) state.SkipWithError("evaluation failed");
+  }
+}
+
 void stage_spline(benchmark::State& state, const char* name) {
   graph::Graph g = load(name);
   const auto& spline = *g.find_node("spline");
@@ -120,6 +135,8 @@ void stage_export(benchmark::State& state, const char* name) {
 
 BENCHMARK_CAPTURE(full_eval, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(full_eval, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(core_eval, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(core_eval, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(stage_spline, paper_default, "paper-default.json")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage_spline, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage_sweep, paper_default, "paper-default.json")->Arg(32)->Unit(benchmark::kMicrosecond);
