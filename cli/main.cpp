@@ -175,6 +175,8 @@ int main(int argc, char** argv) {
                    "the cartesian product; -o is then a template with {NODE.PARAM} or {index})");
   eval->add_option("--shard", wedge_args.shard, "Only the I-th of N round-robin slices of the wedge: I/N");
   eval->add_option("--metrics", wedge_args.metrics_path, "Per-variant metrics file (.csv or .json)");
+  eval->add_option("--contact-sheet", wedge_args.contact_sheet_path,
+                   "With --wedge: a .png tiling the first 16 variants of the shard, seen from outside");
   std::string cache_dir;
   eval->add_option("--cache", cache_dir, "Persistent cache folder shared between runs (off by default)");
 

@@ -178,6 +178,42 @@ int run_frames(graph::Graph& g, const std::string& id, const Sources& sources, c
 
 }  // namespace
 
+int write_variant_sheet(const std::vector<graph::Graph>& variants, const std::string& path,
+                        const RenderArgs& args) {
+  const std::string& where = args.graph_path;
+  if (variants.empty()) return usage_error(where, "--contact-sheet: no variants to show");
+  graph::Graph all(variants.front().registry());
+  const std::string sheet = "contact_sheet";
+  if (auto st = all.add_node(sheet, "ContactSheet"); !st) return usage_error(where, st.error().to_string());
+  const std::size_t count = std::min<std::size_t>(variants.size(), kMaxSheetFrames);
+  for (std::size_t k = 0; k < count; ++k) {
+    const graph::Graph& g = variants[k];
+    const std::string prefix = "v" + std::to_string(k) + "_";
+    auto moved = [&](const graph::Endpoint& e) { return graph::Endpoint{prefix + e.node, e.port}; };
+    graph::Status st = graph::ok_status();
+    for (const auto& [id, node] : g.nodes()) {
+      if (st) st = all.add_node(prefix + id, node.type);
+      for (const auto& [name, value] : node.params)
+        if (st) st = all.set_param(prefix + id, name, value);
+    }
+    for (const auto& l : g.links())
+      if (st) st = all.connect({moved(l.from), moved(l.to)});
+    std::string problem;
+    const auto sources = find_sources(g, problem);
+    if (!sources) return usage_error(where, problem);
+    Sources s{moved(sources->mesh), {}, std::nullopt};
+    for (const auto& e : sources->instances) s.instances.push_back(moved(e));
+    if (sources->curve) s.curve = moved(*sources->curve);
+    const std::string render = prefix + "render";
+    if (st) st = add_render(all, render, s, args);
+    if (st) st = all.set_param(render, "camera", std::string("outside"));
+    if (st) st = all.connect({{render, "image"}, {sheet, "images"}});
+    if (!st) return usage_error(where, "--contact-sheet: " + st.error().to_string());
+  }
+  graph::Cache cache;
+  return evaluate_and_write(all, cache, sheet, path, args);
+}
+
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   auto* render = app.add_subcommand("render", "Render a preview picture (.png) of a graph's cave");
   render->add_option("graph", args.graph_path, "Graph file (.json)")->required();

@@ -34,6 +34,12 @@ using LoadGraphFn = std::function<std::optional<graph::Graph>(
 // Declares the `render` subcommand's arguments, bound to `args`.
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);
 
+// A wedge's contact sheet: each graph (a variant, loaded with its overrides) seen from outside,
+// up to 16 tiled into one picture at `path`. The variants are copied into one evaluation graph
+// under prefixed ids, so the content-addressed cache shares every stage they have in common.
+int write_variant_sheet(const std::vector<graph::Graph>& variants, const std::string& path,
+                        const RenderArgs& args);
+
 // Exit codes: 0 written, 1 evaluation failure or write error, 2 bad graph or usage (no export
 // node, bad --camera, --width out of range, ...), each with a message naming the flag or param.
 int run_render(const RenderArgs& args, const LoadGraphFn& load);

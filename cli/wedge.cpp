@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 
+#include "cli/render_command.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
@@ -213,6 +214,23 @@ int run_wedge(const WedgeArgs& args) {
     for (const auto& ov : v.overrides) row["params"][ov.node + "." + ov.param] = ov.value;
     if (!o.errors.empty()) row["error"] = o.errors.front().to_string();
     metrics.push_back(std::move(row));
+  }
+  if (!args.contact_sheet_path.empty() && exit_code == kExitOk) {
+    std::vector<graph::Graph> graphs;
+    for (const auto& v : variants.value()) {
+      if (graphs.size() == 16) break;
+      std::vector<Override> overrides = sets;
+      overrides.insert(overrides.end(), v.overrides.begin(), v.overrides.end());
+      auto g = load_for_eval(args.graph_path, overrides);
+      if (g) graphs.push_back(std::move(g).value());
+    }
+    RenderArgs render;
+    render.graph_path = args.graph_path;
+    render.width = 320;
+    render.height = 180;
+    render.is_quiet = true;
+    if (int code = write_variant_sheet(graphs, args.contact_sheet_path, render); code != kExitOk)
+      exit_code = code;
   }
   if (!args.metrics_path.empty()) {
     std::string text;

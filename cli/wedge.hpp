@@ -46,6 +46,7 @@ graph::Expected<std::vector<Variant>> expand_wedges(const std::vector<Wedge>& we
 
 struct WedgeArgs {
   std::string graph_path, output_template, node_id, metrics_path, cache_dir;
+  std::string contact_sheet_path;  // the first 16 variants of the shard, from outside
   std::vector<std::string> sets, wedges;
   std::string shard = "0/1";
   bool is_stats = false;

@@ -46,6 +46,7 @@ struct Options {
   int frames = 3;
   bool is_measure = false;
   std::string select;  // a node to select at start (for documentation screenshots)
+  std::string cache_dir;  // persistent cache shared with `grotto eval --cache`
 };
 
 bool parse_args(int argc, char** argv, Options& o) {
@@ -57,12 +58,14 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.frames = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--select" && i + 1 < argc) {
       o.select = argv[++i];
+    } else if (a == "--cache" && i + 1 < argc) {
+      o.cache_dir = argv[++i];
     } else if (a == "--measure") {
       o.is_measure = true;
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') || !o.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
-                   "[--measure] [--select NODE]]\n");
+                   "[--measure] [--select NODE]] [--cache DIR]\n");
       return false;
     } else {
       o.graph_path = a;
@@ -366,6 +369,14 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   {
     App app;
+    if (!opt.cache_dir.empty()) {
+      auto disk = graph::DiskCache::open(opt.cache_dir, nodes::builtin_registry());
+      if (!disk) {
+        std::fprintf(stderr, "error: --cache: %s\n", disk.error().to_string().c_str());
+        return 2;
+      }
+      app.live.attach_disk_cache(disk.value());
+    }
     app.is_screenshot = !opt.screenshot_path.empty();
     if (!opt.graph_path.empty()) {
       app.open(opt.graph_path);

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "graph/disk_cache.hpp"
 #include "graph/evaluator.hpp"
 
 namespace grotto::editor {
@@ -46,6 +47,9 @@ class LiveEvaluator {
   // or selecting never re-evaluates. Never blocks on the evaluation.
   bool submit(std::shared_ptr<const graph::Graph> graph, std::uint64_t revision,
               std::vector<std::string> targets = {});
+  // Backs the in-memory cache with a persistent one shared with `grotto eval --cache` (call
+  // before the first submit).
+  void attach_disk_cache(std::shared_ptr<graph::DiskCache> disk) { cache_.attach_disk(std::move(disk)); }
   // The last finished evaluation, or null before the first one. Cheap; call every frame.
   std::shared_ptr<const LiveResult> latest() const;
   LiveStatus status() const;

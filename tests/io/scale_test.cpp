@@ -145,3 +145,22 @@ TEST(Provenance, GlbCarriesGraphHashVersionSeedsAndOverrides) {
   EXPECT_NE(json::parse(c.substr(20, json_size))["asset"]["extras"]["grotto"]["graph_hash"], p["graph_hash"]);
   fs::remove_all(dir);
 }
+
+TEST(Wedge, ContactSheetTilesTheVariants) {
+  const auto dir = tests::scratch_dir("wedge_sheet");
+  const auto sheet = dir / "sheet.png";
+  const auto r = tests::run_grotto("eval graphs/paper-table2.json --wedge sweep.outer_radius=280,340 -o '" +
+                                   dir.string() + "/c_{sweep.outer_radius}.glb' --contact-sheet '" +
+                                   sheet.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string png = tests::read_text(sheet);
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(png[at]) << 24) | (static_cast<unsigned char>(png[at + 1]) << 16) |
+           (static_cast<unsigned char>(png[at + 2]) << 8) | static_cast<unsigned char>(png[at + 3]);
+  };
+  EXPECT_GT(be32(16), 320u);  // IHDR width: two 320-pixel tiles side by side
+  EXPECT_GE(be32(20), 180u);
+  fs::remove_all(dir);
+}
