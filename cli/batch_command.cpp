@@ -116,6 +116,7 @@ int run_batch(const BatchArgs& args) {
     json entry = {{"graph", f}, {"status", status_of(o.exit_code)}, {"exit_code", o.exit_code},
                   {"output", o.output_path}, {"ms", o.ms}, {"vertices", o.vertices},
                   {"triangles", o.triangles}, {"nodes", o.nodes}, {"bytes", o.bytes},
+                  {"instances", o.instances}, {"volume_l", o.volume_l},
                   {"graph_hash", o.graph_hash}};
     if (!o.errors.empty()) {
       const graph::Error& e = o.errors.front();

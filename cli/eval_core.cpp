@@ -144,6 +144,8 @@ Outcome run_job(const Job& job) {
         out.vertices = count_of(n.outputs, target.value().port, "vertices");
         out.triangles = count_of(n.outputs, target.value().port, "triangles");
         out.nodes = count_of(n.outputs, target.value().port, "nodes");
+        out.instances = count_of(n.outputs, target.value().port, "instances");
+        out.volume_l = count_of(n.outputs, target.value().port, "volume_l");
       }
     return finish(kExitOk);
   } catch (const std::exception& e) {
@@ -179,6 +181,7 @@ json outcome_json(const Outcome& o, const graph::CacheStats& cache, const graph:
   json j = {{"ok", o.exit_code == kExitOk}, {"exit_code", o.exit_code}, {"output", o.output_path},
             {"total_ms", o.ms}, {"nodes", std::move(nodes)}, {"errors", std::move(errors)},
             {"vertices", o.vertices}, {"triangles", o.triangles}, {"bytes", o.bytes},
+            {"instances", o.instances}, {"volume_l", o.volume_l},
             {"graph_hash", o.graph_hash},
             {"cache", {{"hits", cache.hits}, {"misses", cache.misses}}}};
   if (disk) {

@@ -54,6 +54,7 @@ struct Outcome {
   std::optional<graph::EvalResult> result;
   std::string output_path;           // written file, when exit_code == 0
   std::int64_t vertices = 0, triangles = 0, nodes = 0;  // from the written file's summary
+  std::int64_t instances = 0, volume_l = 0;  // placed assets; the cave's enclosed litres
   std::size_t bytes = 0;
   double ms = 0;                     // wall time of load + evaluation + write
   std::string graph_hash;

@@ -210,6 +210,7 @@ int run_wedge(const WedgeArgs& args) {
     }
     json row = {{"index", v.index}, {"output", o.output_path}, {"ok", o.exit_code == kExitOk},
                 {"vertices", o.vertices}, {"triangles", o.triangles}, {"nodes", o.nodes},
+                {"instances", o.instances}, {"volume_l", o.volume_l},
                 {"bytes", o.bytes}, {"ms", o.ms}, {"graph_hash", o.graph_hash}};
     for (const auto& ov : v.overrides) row["params"][ov.node + "." + ov.param] = ov.value;
     if (!o.errors.empty()) row["error"] = o.errors.front().to_string();
@@ -237,15 +238,16 @@ int run_wedge(const WedgeArgs& args) {
     if (args.metrics_path.size() >= 4 && args.metrics_path.substr(args.metrics_path.size() - 4) == ".csv") {
       text = "index,output,ok";
       for (const auto& w : wedges) text += "," + csv_field(w.key());
-      text += ",vertices,triangles,nodes,bytes,ms,error\n";
+      text += ",vertices,triangles,instances,volume_l,bytes,ms,error\n";
       for (const auto& row : metrics) {
         text += std::to_string(row["index"].get<std::size_t>()) + "," +
                 csv_field(row["output"].get<std::string>()) + "," + (row["ok"].get<bool>() ? "1" : "0");
         for (const auto& w : wedges) text += "," + csv_field(row["params"][w.key()].get<std::string>());
         char nums[160];
-        std::snprintf(nums, sizeof nums, ",%lld,%lld,%lld,%zu,%.3f,", row["vertices"].get<long long>(),
-                      row["triangles"].get<long long>(), row["nodes"].get<long long>(),
-                      row["bytes"].get<std::size_t>(), row["ms"].get<double>());
+        std::snprintf(nums, sizeof nums, ",%lld,%lld,%lld,%lld,%zu,%.3f,", row["vertices"].get<long long>(),
+                      row["triangles"].get<long long>(), row["instances"].get<long long>(),
+                      row["volume_l"].get<long long>(), row["bytes"].get<std::size_t>(),
+                      row["ms"].get<double>());
         text += nums + csv_field(row.value("error", std::string())) + "\n";
       }
     } else {

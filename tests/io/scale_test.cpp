@@ -81,6 +81,12 @@ TEST(Wedge, MetricsListEveryVariant) {
   ASSERT_EQ(m["variants"].size(), 2u);
   EXPECT_EQ(m["variants"][1]["params"]["noise.seed"], "5");
   EXPECT_GT(m["variants"][1]["triangles"].get<int>(), 0);
+  // The passage is a 10-point tube of ~154 m at 250-300 cm radius: the wall solid encloses
+  // pi (300^2 - 250^2) L, about 13 000 litres per metre.
+  const auto litres = m["variants"][1]["volume_l"].get<long long>();
+  EXPECT_GT(litres, 1000000);
+  EXPECT_GT(m["variants"][1]["instances"].get<int>(), 20);  // rocks and stalactites
+  EXPECT_LT(litres, 4000000);
   fs::remove_all(dir);
 }
 
