@@ -49,6 +49,7 @@ TEST(Cli, EvalWritesAGlbThatMatchesItsStats) {
   const auto instance_nodes = std::count_if(scene.value().nodes.begin(), scene.value().nodes.end(),
                                             [](const auto& n) { return n.mesh_name != "cave"; });
   EXPECT_GT(instance_nodes, 20);
+  EXPECT_EQ(stats["instances"].get<std::int64_t>(), instance_nodes);
   EXPECT_EQ(stats["vertices"].get<std::int64_t>(), vertices);
   EXPECT_EQ(stats["triangles"].get<std::int64_t>(), triangles);
   EXPECT_EQ(stats["bytes"].get<std::size_t>(), std::filesystem::file_size(out));

@@ -85,7 +85,7 @@ TEST(Wedge, MetricsListEveryVariant) {
   // pi (300^2 - 250^2) L, about 13 000 litres per metre.
   const auto litres = m["variants"][1]["volume_l"].get<long long>();
   EXPECT_GT(litres, 1000000);
-  EXPECT_GT(m["variants"][1]["instances"].get<int>(), 20);  // rocks and stalactites
+  EXPECT_EQ(m["variants"][1]["instances"].get<int>(), 0);  // Table 2's graph scatters nothing
   EXPECT_LT(litres, 4000000);
   fs::remove_all(dir);
 }
