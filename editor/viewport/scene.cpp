@@ -9,14 +9,9 @@
 namespace grotto::editor {
 namespace {
 
-// Port type names as nodes/port_types.cpp registers them; Instances and Lines are spelled here
-// because their constants land in port_types.hpp with the Scatter node.
-constexpr const char* kInstancesType = "Instances";
-constexpr const char* kLinesType = "Lines";
-
 bool is_drawable(const std::string& type) {
-  return type == nodes::kMeshType || type == nodes::kCurveType || type == kInstancesType ||
-         type == kLinesType;
+  return type == nodes::kMeshType || type == nodes::kCurveType || type == nodes::kInstancesType ||
+         type == nodes::kLinesType;
 }
 
 bool is_file_node(const graph::Graph& g, const graph::Node& n) {
@@ -83,7 +78,7 @@ Scene build_scene(const graph::Graph& g, const graph::EvalResult& result,
       s.meshes.push_back({std::move(mesh), {}});
     } else if (type == nodes::kCurveType) {
       add_curve(v);
-    } else if (type == kInstancesType) {
+    } else if (type == nodes::kInstancesType) {
       const auto& inst = *static_cast<const kernels::Instances*>(v.data.get());
       for (std::size_t a = 0; a < inst.assets.size(); ++a) {
         SceneMesh sm;
@@ -99,6 +94,11 @@ Scene build_scene(const graph::Graph& g, const graph::EvalResult& result,
           s.meshes.push_back(std::move(sm));
         }
       }
+    } else if (type == nodes::kLinesType) {
+      const auto& l = *static_cast<const kernels::Lines*>(v.data.get());
+      s.line_positions.insert(s.line_positions.end(), l.positions.begin(), l.positions.end());
+      s.line_colors.insert(s.line_colors.end(), l.colors.begin(), l.colors.end());
+      s.line_colors.resize(s.line_positions.size(), glm::vec3(1, 0.3f, 0.3f));
     }
   }
   for (const auto& id : curve_nodes) {

@@ -1,8 +1,8 @@
 // What the viewport draws, as plain CPU arrays, read from evaluated port values. This adapter is
 // the one place in the editor that knows geometry: it includes nodes/kernels/types.hpp (plain
-// data structs) and nodes/port_types.hpp (the port type names) to read Mesh, Curve and Instances
-// values (Lines, Scatter's debug rays, are recognised but not drawn yet). It calls no kernel
-// function and registers nothing in the graph.
+// data structs) and nodes/port_types.hpp (the port type names) to read Mesh, Curve, Instances
+// and Lines (Scatter's debug rays) values. It calls no kernel function and registers nothing in
+// the graph.
 #pragma once
 
 #include <memory>

@@ -51,6 +51,26 @@ TEST(EditorScene, SceneHoldsTheEvaluatedMeshAndTheGuideCurve) {
   EXPECT_GT(s.bounds_max.x - s.bounds_min.x, 4000.0f);
 }
 
+TEST(EditorScene, ScatterShowsItsInstancesAndDebugRays) {
+  // Paper Figure 4 in the viewport: displaying Scatter draws the placed rocks and the cast rays.
+  Document doc = chain();
+  EXPECT_TRUE(add_node(doc, "Rock", 0, 300).ok());
+  EXPECT_TRUE(add_node(doc, "Scatter", 260, 300).ok());
+  EXPECT_TRUE(connect(doc, {{"noise", "mesh"}, {"scatter", "cave"}}).ok());
+  EXPECT_TRUE(connect(doc, {{"spline", "curve"}, {"scatter", "curve"}}).ok());
+  EXPECT_TRUE(connect(doc, {{"rock", "mesh"}, {"scatter", "floor_asset"}}).ok());
+  graph::Cache cache;
+  graph::EvalOptions options;
+  options.targets = {"scatter"};
+  const auto result = graph::evaluate(doc.graph(), cache, options);
+  ASSERT_TRUE(result.ok());
+  const Scene s = build_scene(doc.graph(), result, displayed_outputs(doc.graph(), "scatter"), {});
+  EXPECT_FALSE(s.meshes.empty());  // the rock asset, drawn instanced
+  ASSERT_FALSE(s.line_positions.empty());
+  EXPECT_EQ(s.line_positions.size() % 2, 0u);
+  EXPECT_EQ(s.line_colors.size(), s.line_positions.size());
+}
+
 TEST(EditorScene, ControlTablesFindTheSplinePoints) {
   Document doc = chain();
   const auto tables = control_tables(doc.graph());
