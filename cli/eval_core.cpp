@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "graph/provenance.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
@@ -23,23 +24,6 @@ std::int64_t count_of(const std::vector<graph::PortSummary>& outputs, const std:
 }
 
 }  // namespace
-
-graph::Status stamp_provenance(graph::Graph& g, const std::string& export_node,
-                               const std::string& graph_hash, const std::vector<Override>& overrides) {
-  const graph::Node* node = g.find_node(export_node);
-  const graph::ParamDecl* p = node ? g.decl(*node).find_param("asset_extras") : nullptr;
-  if (!p || p->type != graph::ParamType::kString) return graph::ok_status();
-  json extras = json::parse(std::get<std::string>(node->params.at("asset_extras")), nullptr, false);
-  if (!extras.is_object()) extras = json::object();  // the node reports a malformed value itself
-  json seeds = json::object(), set = json::object();
-  for (const auto& [id, n] : g.nodes())
-    if (auto it = n.params.find("seed"); it != n.params.end() && std::holds_alternative<std::int64_t>(it->second))
-      seeds[id + ".seed"] = std::get<std::int64_t>(it->second);
-  for (const auto& o : overrides) set[o.node + "." + o.param] = o.value;
-  extras["grotto"] = {{"graph_hash", graph_hash}, {"version", GROTTO_VERSION},
-                      {"seeds", std::move(seeds)}, {"overrides", std::move(set)}};
-  return g.set_param(export_node, "asset_extras", extras.dump());
-}
 
 graph::Expected<Override> parse_override(const std::string& text) {
   const auto eq = text.find('=');
@@ -90,12 +74,6 @@ graph::Expected<graph::Endpoint> find_file_output(const graph::Graph& g, const s
   return *target;
 }
 
-std::string graph_content_hash(const graph::Graph& g) {
-  graph::Graph copy = g;
-  for (const auto& [id, node] : g.nodes()) copy.set_ui(id, graph::NodeUi{});
-  return graph::Hasher().add(graph::save_graph(copy)).digest().hex();
-}
-
 Outcome run_job(const Job& job) {
   const auto start = std::chrono::steady_clock::now();
   Outcome out;
@@ -110,16 +88,19 @@ Outcome run_job(const Job& job) {
       out.errors.push_back(g.error());
       return finish(kExitBadInput);
     }
-    out.graph_hash = graph_content_hash(g.value());
     auto target = find_file_output(g.value(), job.node_id);
     if (!target) {
       out.errors.push_back(target.error());
       return finish(kExitBadInput);
     }
-    if (auto s = stamp_provenance(g.value(), target.value().node, out.graph_hash, job.overrides); !s) {
-      out.errors.push_back(s.error());
+    std::map<std::string, std::string> overrides;
+    for (const auto& o : job.overrides) overrides[o.node + "." + o.param] = o.value;
+    auto hash = graph::stamp_provenance(g.value(), target.value().node, overrides);
+    if (!hash) {
+      out.errors.push_back(hash.error());
       return finish(kExitBadInput);
     }
+    out.graph_hash = hash.value();
     graph::EvalOptions options = job.options;
     options.targets = {target.value().node};
     out.result = graph::evaluate(g.value(), *job.cache, options);

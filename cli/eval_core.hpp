@@ -38,16 +38,6 @@ graph::Expected<graph::Graph> load_for_eval(const std::string& path,
 // `node_id`. Errors (none, several, unknown) are bad input.
 graph::Expected<graph::Endpoint> find_file_output(const graph::Graph& graph, const std::string& node_id);
 
-// Content hash of a graph as evaluated: its canonical text without editor view state.
-std::string graph_content_hash(const graph::Graph& graph);
-
-// Provenance, so a mesh in an engine can be traced back: sets the export node's `asset_extras`
-// (if it has one) to its JSON object plus {"grotto": {graph_hash, version, seeds, overrides}}.
-// Deterministic: no dates or host names; overrides are keyed by NODE.PARAM, so their order on
-// the command line does not change the file.
-graph::Status stamp_provenance(graph::Graph& graph, const std::string& export_node,
-                               const std::string& graph_hash, const std::vector<Override>& overrides);
-
 struct Outcome {
   int exit_code = kExitOk;
   std::vector<graph::Error> errors;  // the failing nodes' errors, or the load error

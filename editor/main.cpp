@@ -277,7 +277,7 @@ struct App {
   }
 
   void frame(float width, float height) {
-    live.submit(doc.snapshot(), doc.revision(), targets());
+    live.submit(with_provenance(doc.snapshot()), doc.revision(), targets());
     const auto latest = live.latest();
     viewport.update(doc, latest, canvas.display_node);
     finish_export();
@@ -330,7 +330,7 @@ struct App {
       doc.end_coalescing();
     popups();
     // Edits made this frame start evaluating now, not a frame later.
-    live.submit(doc.snapshot(), doc.revision(), targets());
+    live.submit(with_provenance(doc.snapshot()), doc.revision(), targets());
   }
 };
 

@@ -9,6 +9,7 @@ add_library(grotto_graph STATIC
   memory.cpp
   node_decl.cpp
   param.cpp
+  provenance.cpp
   registry.cpp
   serialize.cpp
 )
@@ -16,3 +17,4 @@ target_include_directories(grotto_graph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_graph
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE grotto_warnings TBB::tbb)
+target_compile_definitions(grotto_graph PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")

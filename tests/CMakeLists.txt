@@ -71,11 +71,14 @@ add_test(NAME GnuParallel.ShardedWedgeAsDocumented
 if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
     editor/canvas_test.cpp
+    editor/export_test.cpp
     editor/model_test.cpp
     editor/scene_test.cpp
   )
   target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_editor_viewport
                                                     grotto_nodes)
+  target_compile_definitions(grotto_editor_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
+  add_dependencies(grotto_editor_tests grotto)
 
   grotto_test(grotto_editor_screenshot_tests editor/screenshot_test.cpp)
   target_link_libraries(grotto_editor_screenshot_tests PRIVATE PkgConfig::IMGUI)

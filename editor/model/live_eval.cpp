@@ -1,5 +1,7 @@
 #include "editor/model/live_eval.hpp"
 
+#include "graph/provenance.hpp"
+
 #include <chrono>
 
 namespace grotto::editor {
@@ -11,6 +13,17 @@ double now_ms() {
 }
 
 }  // namespace
+
+std::shared_ptr<const graph::Graph> with_provenance(const std::shared_ptr<const graph::Graph>& graph) {
+  auto stamped = std::make_shared<graph::Graph>(*graph);
+  for (const auto& [id, node] : graph->nodes())
+    for (const auto& port : graph->decl(node).outputs)
+      if (const auto* type = graph->registry().find_port_type(port.type); type && type->file_bytes) {
+        graph::stamp_provenance(*stamped, id, {});  // a node without asset_extras is left alone
+        break;
+      }
+  return stamped;
+}
 
 LiveEvaluator::LiveEvaluator(std::size_t cache_bytes)
     : cache_(cache_bytes), worker_([this] { run(); }) {}

@@ -35,6 +35,10 @@ struct LiveStatus {
   std::uint64_t cancelled = 0;  // evaluations cancelled or discarded as superseded
 };
 
+// `graph` with provenance stamped on its export nodes exactly as `grotto eval` stamps it (no
+// overrides), so the editor's Export .glb and the CLI give the same bytes for the same file.
+std::shared_ptr<const graph::Graph> with_provenance(const std::shared_ptr<const graph::Graph>& graph);
+
 class LiveEvaluator {
  public:
   explicit LiveEvaluator(std::size_t cache_bytes = std::size_t{1} << 30);
