@@ -33,6 +33,25 @@ graph::Expected<Override> parse_override(const std::string& text) {
   return Override{text.substr(0, dot), text.substr(dot + 1, eq - dot - 1), text.substr(eq + 1)};
 }
 
+graph::Expected<std::vector<Override>> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<Override> out;
+  for (const auto& text : texts) {
+    auto o = parse_override(text);
+    if (!o) return usage("--set " + o.error().message);
+    out.push_back(std::move(o).value());
+  }
+  return out;
+}
+
+graph::Expected<std::shared_ptr<graph::DiskCache>> attach_disk_cache(graph::Cache& cache,
+                                                                     const std::string& dir) {
+  if (dir.empty()) return std::shared_ptr<graph::DiskCache>();
+  auto disk = graph::DiskCache::open(dir, nodes::builtin_registry());
+  if (!disk) return usage("--cache: " + disk.error().message);
+  cache.attach_disk(disk.value());
+  return disk.value();
+}
+
 graph::Status apply_overrides(graph::Graph& g, const std::vector<Override>& overrides) {
   for (const auto& o : overrides) {
     const graph::Node* n = g.find_node(o.node);

@@ -27,6 +27,13 @@ struct Override {
 };
 graph::Expected<Override> parse_override(const std::string& text);
 
+// Parses every `--set` text; the first malformed one is the error.
+graph::Expected<std::vector<Override>> parse_overrides(const std::vector<std::string>& texts);
+
+// Backs `cache` with the disk cache in `dir` ("" = none, returns nullptr); the error names --cache.
+graph::Expected<std::shared_ptr<graph::DiskCache>> attach_disk_cache(graph::Cache& cache,
+                                                                     const std::string& dir);
+
 // Applies overrides through the same checks as the loader.
 graph::Status apply_overrides(graph::Graph& graph, const std::vector<Override>& overrides);
 

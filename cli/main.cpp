@@ -37,16 +37,12 @@ int report_error(const std::string& where, const graph::Error& e) {
 // Loads, applies `NODE.PARAM=VALUE` overrides and validates; prints the error on failure.
 std::optional<graph::Graph> load(const std::string& path, const std::vector<std::string>& sets,
                                  int& exit_code) {
-  std::vector<cli::Override> overrides;
-  for (const auto& text : sets) {
-    auto o = cli::parse_override(text);
-    if (!o) {
-      exit_code = report_error(path, graph::Error{"", "", "", "--set " + o.error().message});
-      return std::nullopt;
-    }
-    overrides.push_back(std::move(o).value());
+  auto overrides = cli::parse_overrides(sets);
+  if (!overrides) {
+    exit_code = report_error(path, overrides.error());
+    return std::nullopt;
   }
-  auto g = cli::load_for_eval(path, overrides);
+  auto g = cli::load_for_eval(path, overrides.value());
   if (!g) {
     exit_code = report_error(path, g.error());
     return std::nullopt;
@@ -67,19 +63,13 @@ int run_eval(const std::string& graph_path, const std::string& out_path,
   job.graph_path = graph_path;
   job.node_id = node_id;
   job.output_path = out_path;
-  for (const auto& text : sets) {
-    auto o = cli::parse_override(text);
-    if (!o) return report_error("--set", o.error());
-    job.overrides.push_back(std::move(o).value());
-  }
+  auto overrides = cli::parse_overrides(sets);
+  if (!overrides) return report_error(graph_path, overrides.error());
+  job.overrides = std::move(overrides).value();
   graph::Cache cache;
-  std::shared_ptr<graph::DiskCache> disk;
-  if (!cache_dir.empty()) {
-    auto d = graph::DiskCache::open(cache_dir, nodes::builtin_registry());
-    if (!d) return report_error("--cache", d.error());
-    disk = d.value();
-    cache.attach_disk(disk);
-  }
+  auto attached = cli::attach_disk_cache(cache, cache_dir);
+  if (!attached) return report_error(graph_path, attached.error());
+  const std::shared_ptr<graph::DiskCache> disk = attached.value();
   job.cache = &cache;
   cli::Progress progress(cli::Progress::should_show(is_quiet));
   progress.attach(job.options);

@@ -141,15 +141,12 @@ int run_wedge(const WedgeArgs& args) {
     }
     wedges.push_back(std::move(w).value());
   }
-  std::vector<Override> sets;
-  for (const auto& text : args.sets) {
-    auto o = parse_override(text);
-    if (!o) {
-      std::cerr << "error: --set " << o.error().to_string() << "\n";
-      return kExitBadInput;
-    }
-    sets.push_back(std::move(o).value());
+  auto parsed = parse_overrides(args.sets);
+  if (!parsed) {
+    std::cerr << "error: " << parsed.error().to_string() << "\n";
+    return kExitBadInput;
   }
+  const std::vector<Override> sets = std::move(parsed).value();
   auto shard = parse_shard(args.shard);
   if (!shard) {
     std::cerr << "error: " << shard.error().to_string() << "\n";
@@ -176,16 +173,12 @@ int run_wedge(const WedgeArgs& args) {
   }
 
   graph::Cache cache;
-  std::shared_ptr<graph::DiskCache> disk;
-  if (!args.cache_dir.empty()) {
-    auto d = graph::DiskCache::open(args.cache_dir, nodes::builtin_registry());
-    if (!d) {
-      std::cerr << "error: --cache: " << d.error().to_string() << "\n";
-      return kExitBadInput;
-    }
-    disk = d.value();
-    cache.attach_disk(disk);
+  auto attached = attach_disk_cache(cache, args.cache_dir);
+  if (!attached) {
+    std::cerr << "error: " << attached.error().to_string() << "\n";
+    return kExitBadInput;
   }
+  const std::shared_ptr<graph::DiskCache> disk = attached.value();
 
   int exit_code = kExitOk;
   json metrics = json::array();

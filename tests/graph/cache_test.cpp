@@ -9,13 +9,7 @@ using namespace grotto;
 
 namespace {
 
-graph::Link wire(const std::string& from, const std::string& to) {
-  auto split = [](const std::string& s) {
-    auto dot = s.find('.');
-    return graph::Endpoint{s.substr(0, dot), s.substr(dot + 1)};
-  };
-  return graph::Link{split(from), split(to)};
-}
+using tests::wire;
 
 double value_of(const graph::EvalResult& r, const graph::Graph& g, const std::string& node) {
   const graph::Value v = r.output(node, "out", g);

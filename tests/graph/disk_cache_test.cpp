@@ -13,13 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-graph::Link wire(const std::string& from, const std::string& to) {
-  auto split = [](const std::string& s) {
-    auto dot = s.find('.');
-    return graph::Endpoint{s.substr(0, dot), s.substr(dot + 1)};
-  };
-  return graph::Link{split(from), split(to)};
-}
+using tests::wire;
 
 // c --> s (Add, bias 5): two nodes, two entries on disk.
 class DiskCacheTest : public ::testing::Test {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graph/graph.hpp"
 #include "graph/registry.hpp"
 
 namespace grotto::tests {
@@ -22,6 +23,15 @@ struct ExecCounter {
     ++runs[type];
   }
 };
+
+// A link from "node.port" to "node.port".
+inline graph::Link wire(const std::string& from, const std::string& to) {
+  auto split = [](const std::string& s) {
+    const auto dot = s.find('.');
+    return graph::Endpoint{s.substr(0, dot), s.substr(dot + 1)};
+  };
+  return graph::Link{split(from), split(to)};
+}
 
 inline graph::Registry make_test_registry(ExecCounter& counter) {
   graph::Registry r;
