@@ -1,6 +1,7 @@
 // Canvas interactions driven through a real ImGui context with synthetic mouse and keyboard
 // input: no window, no GL, no backend. Each test checks the graph edits that resulted.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <string>
@@ -91,7 +92,10 @@ class CanvasHarness : public ::testing::Test {
   }
 
   ImGuiContext* ctx_ = nullptr;
-  std::string path_ = ::testing::TempDir() + "grotto_canvas_test.json";
+  // One file per test and process: CTest runs the cases of this fixture in parallel.
+  std::string path_ = ::testing::TempDir() + "grotto_canvas_" +
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                      std::to_string(::getpid()) + ".json";
   Document doc{nodes::builtin_registry()};
   CanvasState state;
   CanvasEval eval;
