@@ -48,6 +48,7 @@ Inputs inputs(const char* name) {
 void carve(benchmark::State& state, const char* name) {
   const Inputs in = inputs(name);
   std::size_t triangles = 0;
+  kernels::BooleanStats stats;
   for (auto _ : state) {
     auto r = kernels::subtract_meshes(in.tube, in.tunnel, {});
     if (!r.ok()) {
@@ -55,10 +56,14 @@ void carve(benchmark::State& state, const char* name) {
       return;
     }
     triangles = r.value().mesh.triangle_count();
+    stats = r.value().stats;
     benchmark::DoNotOptimize(triangles);
   }
   state.counters["in_triangles"] = static_cast<double>(in.tube.triangle_count() + in.tunnel.triangle_count());
   state.counters["out_triangles"] = static_cast<double>(triangles);
+  state.counters["spans"] = static_cast<double>(stats.localised_spans);
+  state.counters["carved_triangles"] = static_cast<double>(stats.carved_input_triangles);
+  state.counters["copied_triangles"] = static_cast<double>(stats.copied_triangles);
   state.counters["in_tri_per_s"] = benchmark::Counter(
       static_cast<double>(in.tube.triangle_count() + in.tunnel.triangle_count()),
       benchmark::Counter::kIsIterationInvariantRate);

@@ -140,7 +140,7 @@ void register_port_types(graph::Registry& registry) {
   mesh.byte_size = [](const void* p) {
     const auto& m = *static_cast<const kernels::Mesh*>(p);
     return vector_bytes(m.positions) + vector_bytes(m.normals) + vector_bytes(m.uvs) +
-           vector_bytes(m.indices);
+           vector_bytes(m.indices) + vector_bytes(m.sections);
   };
   mesh.serialize = encode_mesh;
   mesh.deserialize = decode_mesh;

@@ -14,7 +14,7 @@ graph::NodeDecl declaration() {
   d.category = "Mesh";
   d.doc = "Sweeps an annular circular profile along a curve: a closed thick-walled tube whose "
           "inner wall is the walkable cave surface, plus the passage volume for Boolean";
-  d.version = 1;
+  d.version = 2;  // 2: meshes carry sections
   d.inputs = {{"curve", kCurveType, true, false, "Oriented samples to sweep along"}};
   d.outputs = {
       {"tube", kMeshType, true, false,

@@ -9,7 +9,7 @@
 namespace grotto::nodes {
 namespace {
 
-constexpr std::uint32_t kCodecVersion = 1;
+constexpr std::uint32_t kCodecVersion = 2;  // 2: Mesh carries sections
 
 template <class T>
 void put_array(std::string& out, const std::vector<T>& v) {
@@ -79,6 +79,7 @@ std::string encode_mesh(const void* p) {
   put_array(out, m.normals);
   put_array(out, m.uvs);
   put_array(out, m.indices);
+  put_array(out, m.sections);
   return out;
 }
 
@@ -86,11 +87,11 @@ std::shared_ptr<const void> decode_mesh(std::string_view bytes) {
   kernels::Mesh m;
   Reader r(bytes);
   if (!r.version() || !r.array(m.positions) || !r.array(m.normals) || !r.array(m.uvs) ||
-      !r.array(m.indices) || !r.at_end())
+      !r.array(m.indices) || !r.array(m.sections) || !r.at_end())
     return nullptr;
   const std::size_t n = m.positions.size();
   if ((!m.normals.empty() && m.normals.size() != n) || (!m.uvs.empty() && m.uvs.size() != n) ||
-      m.indices.size() % 3 != 0)
+      (!m.sections.empty() && m.sections.size() != n) || m.indices.size() % 3 != 0)
     return nullptr;
   for (std::uint32_t i : m.indices)
     if (i >= n) return nullptr;

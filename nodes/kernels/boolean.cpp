@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <exception>
 #include <limits>
 #include <map>
 #include <new>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -28,6 +30,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/Surface_mesh.h>
 
 #include "nodes/kernels/weld.hpp"
@@ -45,6 +48,7 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 // (is_reversed: the face winds opposite to its source triangle, so its normal is negated).
 using OriginMap = SurfaceMesh::Property_map<FaceIndex, std::int64_t>;
 constexpr std::int64_t kUnknownOrigin = -1;
+constexpr std::int64_t kCapOrigin = -2;  // a temporary cap of the localised route
 std::int64_t make_origin(std::size_t triangle, bool is_from_cut) {
   return 4 * static_cast<std::int64_t>(triangle) + (is_from_cut ? 2 : 0);
 }
@@ -161,6 +165,18 @@ struct Attributes {
 // Barycentric interpolation of the input triangle's attributes at p (projected on its plane).
 Attributes interpolate(const Mesh& m, std::size_t triangle, const Point& p, bool is_reversed) {
   const std::uint32_t* t = &m.indices[3 * triangle];
+  const double sign = is_reversed ? -1.0 : 1.0;
+  // At a corner of the source triangle: that vertex's own attributes, bit for bit, so carved
+  // faces and untouched ones agree where they meet.
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec3& v = m.positions[t[k]];
+    if (!m.normals.empty() && p.x() == v.x && p.y() == v.y && p.z() == v.z) {
+      Attributes out;
+      out.normal = glm::vec3(sign * glm::dvec3(m.normals[t[k]]));
+      if (!m.uvs.empty()) out.uv = m.uvs[t[k]];
+      return out;
+    }
+  }
   const glm::dvec3 a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
   const glm::dvec3 q(p.x(), p.y(), p.z());
   const glm::dvec3 e0 = b - a, e1 = c - a, d = q - a;
@@ -171,7 +187,6 @@ Attributes interpolate(const Mesh& m, std::size_t triangle, const Point& p, bool
   double w2 = denom > 0 ? (d00 * d21 - d01 * d20) / denom : 0.0;
   double w0 = 1.0 - w1 - w2;
   Attributes out;
-  const double sign = is_reversed ? -1.0 : 1.0;
   if (!m.normals.empty()) {
     const glm::dvec3 n = w0 * glm::dvec3(m.normals[t[0]]) + w1 * glm::dvec3(m.normals[t[1]]) +
                          w2 * glm::dvec3(m.normals[t[2]]);
@@ -237,45 +252,61 @@ KernelError input_error(const char* port, const std::string& problem) {
                                  "Noise).");
 }
 
-// Validates one input and returns its Surface_mesh with origins set, or an error.
-KernelResult<SurfaceMesh> prepare(const Mesh& m, const char* port, bool is_cut) {
+// The basic checks that come before welding: triangles, indices in range, finite positions.
+std::optional<KernelError> check_arrays(const Mesh& m, const char* port) {
   if (m.indices.empty()) return input_error(port, "it has no triangles");
-  Converted c = to_surface_mesh(m);
-  if (!c.problem.empty()) return input_error(port, c.problem);
-  SurfaceMesh& sm = c.mesh;
-  if (!CGAL::is_closed(sm)) return input_error(port, "it is open (it has border edges)");
-  for (FaceIndex f : sm.faces()) {
-    if (PMP::is_degenerate_triangle_face(f, sm)) {
-      return input_error(port, "triangle " + std::to_string(std::size_t(f)) +
-                                   " is degenerate (its corners are collinear)");
-    }
+  if (m.indices.size() % 3 != 0) return input_error(port, "its index count is not a multiple of 3");
+  for (std::uint32_t i : m.indices)
+    if (i >= m.positions.size()) return input_error(port, "it has an index past its vertex count");
+  for (const glm::vec3& p : m.positions) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return input_error(port, "it has a non-finite vertex position");
   }
-  if (!(PMP::volume(sm) > 0)) {
-    return input_error(port, "it is inside out (its volume is not positive)");
-  }
-  auto origin = sm.add_property_map<FaceIndex, std::int64_t>("f:origin", kUnknownOrigin).first;
-  std::size_t i = 0;
-  for (FaceIndex f : sm.faces()) origin[f] = make_origin(i++, is_cut);
-  return std::move(sm);
+  return std::nullopt;
 }
+
+// The input as a Surface_mesh whose face i is triangle i, with origins (the global route only).
+SurfaceMesh input_mesh(const Mesh& m, bool is_cut) {
+  Converted c = to_surface_mesh(m);
+  auto origin = c.mesh.add_property_map<FaceIndex, std::int64_t>("f:origin", kUnknownOrigin).first;
+  std::size_t i = 0;
+  for (FaceIndex f : c.mesh.faces()) origin[f] = make_origin(i++, is_cut);
+  return std::move(c.mesh);
+}
+
+// ---- Both inputs on one set of welded positions ----------------------------------------------
+
+using Tri = std::array<std::uint32_t, 3>;
 
 // solid - cut = (solid + cut) - cut. Where a cut triangle is the solid's triangle reversed (the
 // tunnel wall and the tube's inner wall, bit for bit after Noise), the pair cancels in the sum:
 // it adds nothing to the winding number. What is left is the outer hull (outer wall, annular
 // caps, the cut's end discs), which meets the cut only at real crossings and at the discs, so
-// CGAL no longer corefines thousands of coplanar pairs. Returns the number of pairs cancelled,
-// or 0 (and leaves `hull` empty) when nothing cancels or the sum is not a closed 2-manifold; the
-// caller then uses the solid as it is.
-std::size_t cancel_coincident_faces(const Mesh& solid, const Mesh& cut, SurfaceMesh& hull) {
-  std::vector<glm::vec3> positions = solid.positions;
-  positions.insert(positions.end(), cut.positions.begin(), cut.positions.end());
-  const Weld weld = weld_identical_positions(positions);
-  const auto cut_base = static_cast<std::uint32_t>(solid.positions.size());
-  using Tri = std::array<std::uint32_t, 3>;
-  auto corners = [&](const Mesh& m, std::size_t t, std::uint32_t base) {
+// CGAL no longer corefines thousands of coplanar pairs.
+struct Combined {
+  std::vector<glm::vec3> positions;  // the solid's vertices, then the cut's
+  Weld weld;                         // over `positions`
+  std::uint32_t cut_base = 0;        // index of the cut's first vertex in `positions`
+  std::vector<glm::vec3> group_position;   // per weld group
+  std::vector<std::int64_t> partner;       // per cut triangle: the solid triangle it cancels, or -1
+  std::vector<bool> solid_gone;            // per solid triangle: cancelled by a cut triangle
+  std::size_t cancelled = 0;
+
+  Tri corners(const Mesh& m, std::size_t t, bool is_cut) const {
+    const std::uint32_t base = is_cut ? cut_base : 0;
     return Tri{weld.group[base + m.indices[3 * t]], weld.group[base + m.indices[3 * t + 1]],
                weld.group[base + m.indices[3 * t + 2]]};
-  };
+  }
+};
+
+Combined combine(const Mesh& solid, const Mesh& cut) {
+  Combined c;
+  c.positions = solid.positions;
+  c.positions.insert(c.positions.end(), cut.positions.begin(), cut.positions.end());
+  c.weld = weld_identical_positions(c.positions);
+  c.cut_base = static_cast<std::uint32_t>(solid.positions.size());
+  c.group_position.resize(c.weld.group_count);
+  for (std::size_t v = 0; v < c.positions.size(); ++v) c.group_position[c.weld.group[v]] = c.positions[v];
   auto sorted = [](Tri t) {
     std::sort(t.begin(), t.end());
     return t;
@@ -288,49 +319,267 @@ std::size_t cancel_coincident_faces(const Mesh& solid, const Mesh& cut, SurfaceM
   std::unordered_map<Tri, std::uint32_t, TriHash> solid_faces;
   solid_faces.reserve(solid.triangle_count());
   for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    solid_faces.emplace(sorted(corners(solid, t, 0)), static_cast<std::uint32_t>(t));
-  std::vector<bool> solid_gone(solid.triangle_count(), false), cut_gone(cut.triangle_count(), false);
-  std::size_t cancelled = 0;
+    solid_faces.emplace(sorted(c.corners(solid, t, false)), static_cast<std::uint32_t>(t));
+  c.solid_gone.assign(solid.triangle_count(), false);
+  c.partner.assign(cut.triangle_count(), -1);
   for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
-    const Tri c = corners(cut, t, cut_base);
-    auto it = solid_faces.find(sorted(c));
-    if (it == solid_faces.end() || solid_gone[it->second]) continue;
-    const Tri s = corners(solid, it->second, 0);
-    const Tri reversed = {c[0], c[2], c[1]};
+    const Tri k = c.corners(cut, t, true);
+    auto it = solid_faces.find(sorted(k));
+    if (it == solid_faces.end() || c.solid_gone[it->second]) continue;
+    const Tri s = c.corners(solid, it->second, false);
+    const Tri reversed = {k[0], k[2], k[1]};
     const bool is_opposite = (s == reversed) || (s == Tri{reversed[1], reversed[2], reversed[0]}) ||
                              (s == Tri{reversed[2], reversed[0], reversed[1]});
     if (!is_opposite) continue;
-    solid_gone[it->second] = true;
-    cut_gone[t] = true;
-    ++cancelled;
+    c.solid_gone[it->second] = true;
+    c.partner[t] = it->second;
+    ++c.cancelled;
   }
-  if (cancelled == 0) return 0;
+  return c;
+}
 
-  std::vector<Point> points(weld.group_count);
-  for (std::size_t v = 0; v < positions.size(); ++v)
-    points[weld.group[v]] = Point(positions[v].x, positions[v].y, positions[v].z);
+// ---- Checks on plain triangle arrays ------------------------------------------------------
+// These run on every triangle of the inputs and the output, so they avoid building a
+// Surface_mesh (CGAL's soup conversion costs more than the localised carving itself).
+
+// A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
+// oriented 2-manifold (every directed edge once with its reverse once, one umbrella per vertex).
+std::string manifold_problem(const std::vector<Tri>& triangles) {
+  const std::string not_manifold =
+      "it is not a consistently oriented 2-manifold (an edge is shared by more than two "
+      "triangles, or two triangles disagree on their winding)";
+  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // directed edge -> its corner
+  edges.reserve(3 * triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (std::uint32_t k = 0; k < 3; ++k)
+      edges.emplace_back(key(triangles[t][k], triangles[t][(k + 1) % 3]), static_cast<std::uint32_t>(3 * t + k));
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 1; i < edges.size(); ++i)
+    if (edges[i].first == edges[i - 1].first) return not_manifold;
+  auto corner_of = [&](std::uint64_t edge) -> std::int64_t {
+    auto it = std::lower_bound(edges.begin(), edges.end(), std::pair{edge, std::uint32_t{0}});
+    return it != edges.end() && it->first == edge ? std::int64_t{it->second} : -1;
+  };
+  std::vector<std::int64_t> twin(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::uint64_t e = edges[i].first;
+    const std::int64_t t = corner_of((e << 32) | (e >> 32));
+    if (t < 0) return "it is open (it has border edges)";
+    twin[edges[i].second] = t;
+  }
+  // Around a vertex: from corner c (outgoing edge a -> b), the twin b -> a is owned by the corner
+  // at b in the next face, whose following corner is at a again.
+  std::vector<bool> is_visited(edges.size(), false);
+  std::unordered_map<std::uint32_t, int> umbrellas;
+  for (std::size_t c = 0; c < edges.size(); ++c) {
+    if (is_visited[c]) continue;
+    const std::uint32_t vertex = triangles[c / 3][c % 3];
+    if (++umbrellas[vertex] > 1) {
+      return "it is not a 2-manifold (two sheets of triangles meet at one vertex)";
+    }
+    for (std::size_t x = c; !is_visited[x];) {
+      is_visited[x] = true;
+      const auto t = static_cast<std::size_t>(twin[x]);
+      x = 3 * (t / 3) + (t % 3 + 1) % 3;
+    }
+  }
+  return "";
+}
+
+// Whether triangles a and b (on one point array; shared corners are shared indices) intersect
+// anywhere but in the corners they share. Exact predicates.
+bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri& b) {
+  int shared = 0;
+  int ia = -1, ib = -1;  // a shared corner's position in a and in b
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a[i] == b[j]) {
+        ++shared;
+        ia = i;
+        ib = j;
+      }
+  if (shared == 0) {
+    return CGAL::do_intersect(K::Triangle_3(p[a[0]], p[a[1]], p[a[2]]),
+                              K::Triangle_3(p[b[0]], p[b[1]], p[b[2]]));
+  }
+  if (shared == 3) return true;  // the same triangle twice
+  if (shared == 2) {
+    // Sharing edge (u, v): they overlap only when coplanar with both others on one side.
+    std::uint32_t ra = 0, rb = 0;
+    for (std::uint32_t x : a)
+      if (x != b[0] && x != b[1] && x != b[2]) ra = x;
+    for (std::uint32_t x : b)
+      if (x != a[0] && x != a[1] && x != a[2]) rb = x;
+    std::uint32_t u = 0, v = 0;
+    bool has_u = false;
+    for (std::uint32_t x : a) {
+      if (x == ra) continue;
+      (has_u ? v : u) = x;
+      has_u = true;
+    }
+    return CGAL::orientation(p[u], p[v], p[ra], p[rb]) == CGAL::COPLANAR &&
+           CGAL::coplanar_orientation(p[u], p[v], p[ra], p[rb]) == CGAL::POSITIVE;
+  }
+  // Sharing one corner: when one triangle's other two corners lie strictly on one side of the
+  // other's plane, they meet only there (the common case for neighbours on a smooth surface).
+  // Otherwise they meet elsewhere exactly when an opposite edge meets the other triangle.
+  const Point& a1 = p[a[(ia + 1) % 3]];
+  const Point& a2 = p[a[(ia + 2) % 3]];
+  const Point& b1 = p[b[(ib + 1) % 3]];
+  const Point& b2 = p[b[(ib + 2) % 3]];
+  const Point& v = p[a[ia]];
+  const CGAL::Orientation s1 = CGAL::orientation(v, a1, a2, b1);
+  if (s1 != CGAL::COPLANAR && s1 == CGAL::orientation(v, a1, a2, b2)) return false;
+  const CGAL::Orientation s2 = CGAL::orientation(v, b1, b2, a1);
+  if (s2 != CGAL::COPLANAR && s2 == CGAL::orientation(v, b1, b2, a2)) return false;
+  const K::Segment_3 opposite_a(p[a[(ia + 1) % 3]], p[a[(ia + 2) % 3]]);
+  const K::Segment_3 opposite_b(p[b[(ib + 1) % 3]], p[b[(ib + 2) % 3]]);
+  return CGAL::do_intersect(opposite_a, K::Triangle_3(p[b[0]], p[b[1]], p[b[2]])) ||
+         CGAL::do_intersect(opposite_b, K::Triangle_3(p[a[0]], p[a[1]], p[a[2]]));
+}
+
+using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::size_t,
+                                                      CGAL::Box_intersection_d::ID_FROM_BOX_ADDRESS>;
+
+// Marks every triangle that intersects another (do_triangles_intersect). When `among` is given,
+// only pairs with at least one triangle in it are tested. Returns the number of pairs. Uses
+// both cores (CGAL's parallel box intersection); the marks do not depend on the schedule.
+std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
+                              const std::vector<bool>* among, std::vector<bool>& marks) {
+  std::vector<Box> boxes;
+  boxes.reserve(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const Tri& tri = triangles[t];
+    boxes.emplace_back(points[tri[0]].bbox() + points[tri[1]].bbox() + points[tri[2]].bbox(), t);
+  }
+  // Handles, not boxes: the algorithm reorders its ranges, and ids come from box addresses.
+  std::vector<const Box*> all, first;
+  all.reserve(boxes.size());
+  for (const Box& b : boxes) {
+    all.push_back(&b);
+    if (among && (*among)[b.info()]) first.push_back(&b);
+  }
+  // As in CGAL's own self-intersection test: a large cutoff (brute force below it) and a fixed
+  // shuffle so the parallel halves get balanced work from spatially sorted input.
+  constexpr std::ptrdiff_t kCutoff = 2000;
+  CGAL::Random rng(0);
+  CGAL::cpp98::random_shuffle(all.begin(), all.end(), rng);
+  CGAL::cpp98::random_shuffle(first.begin(), first.end(), rng);
+  std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
+  std::atomic<std::size_t> pairs{0};
+  auto test = [&](const Box* x, const Box* y) {
+    const std::size_t s = x->info(), t = y->info();
+    if (s == t) return;
+    // In the bipartite form a pair inside `among` comes twice; count it once.
+    if (among && (*among)[t] && t < s) return;
+    if (!do_triangles_intersect(points, triangles[s], triangles[t])) return;
+    hit[s].store(1, std::memory_order_relaxed);
+    hit[t].store(1, std::memory_order_relaxed);
+    pairs.fetch_add(1, std::memory_order_relaxed);
+  };
+  if (among) {
+    CGAL::box_intersection_d<CGAL::Parallel_tag>(first.begin(), first.end(), all.begin(), all.end(), test, kCutoff);
+  } else {
+    CGAL::box_self_intersection_d<CGAL::Sequential_tag>(all.begin(), all.end(), test, kCutoff);
+  }
+  marks.assign(triangles.size(), false);
+  for (std::size_t t = 0; t < triangles.size(); ++t) marks[t] = hit[t].load() != 0;
+  return pairs.load();
+}
+
+// One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
+// degenerate triangles.
+std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cut, const char* port) {
+  std::vector<Tri> triangles(m.triangle_count());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    triangles[t] = c.corners(m, t, is_cut);
+    if (triangles[t][0] == triangles[t][1] || triangles[t][1] == triangles[t][2] ||
+        triangles[t][0] == triangles[t][2]) {
+      return input_error(port, "triangle " + std::to_string(t) + " has two corners at one position");
+    }
+  }
+  const std::string problem = manifold_problem(triangles);
+  if (!problem.empty()) return input_error(port, problem);
+  double volume = 0;
+  const glm::dvec3 origin(c.group_position[triangles[0][0]]);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const glm::vec3& a = c.group_position[triangles[t][0]];
+    const glm::vec3& b = c.group_position[triangles[t][1]];
+    const glm::vec3& d = c.group_position[triangles[t][2]];
+    if (CGAL::collinear(Point(a.x, a.y, a.z), Point(b.x, b.y, b.z), Point(d.x, d.y, d.z))) {
+      return input_error(port, "triangle " + std::to_string(t) +
+                                   " is degenerate (its corners are collinear)");
+    }
+    volume += glm::dot(glm::dvec3(a) - origin,
+                       glm::cross(glm::dvec3(b) - origin, glm::dvec3(d) - origin)) / 6.0;
+  }
+  if (!(volume > 0)) return input_error(port, "it is inside out (its volume is not positive)");
+  return std::nullopt;
+}
+
+// A triangle soup on its own compact vertex numbering, with an origin per triangle.
+struct Soup {
+  std::vector<Point> points;
+  std::vector<std::uint32_t> keys;  // per point: its weld group, or a unique id past them (caps)
   std::vector<Tri> triangles;
   std::vector<std::int64_t> origins;
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
-    if (solid_gone[t]) continue;
-    triangles.push_back(corners(solid, t, 0));
-    origins.push_back(make_origin(t, false));
+};
+
+// Adds triangles given on weld groups, numbering the groups they use as they come.
+class SoupBuilder {
+ public:
+  SoupBuilder(const Combined& c, Soup& soup) : c_(c), soup_(soup), local_(c.weld.group_count, kNone) {}
+  void add(const Tri& groups, std::int64_t origin) {
+    Tri t;
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t& id = local_[groups[k]];
+      if (id == kNone) {
+        id = static_cast<std::uint32_t>(soup_.points.size());
+        const glm::vec3& p = c_.group_position[groups[k]];
+        soup_.points.emplace_back(p.x, p.y, p.z);
+        soup_.keys.push_back(groups[k]);
+      }
+      t[k] = id;
+    }
+    soup_.triangles.push_back(t);
+    soup_.origins.push_back(origin);
   }
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
-    if (cut_gone[t]) continue;
-    triangles.push_back(corners(cut, t, cut_base));
-    origins.push_back(make_origin(t, true));
+
+ private:
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  const Combined& c_;
+  Soup& soup_;
+  std::vector<std::uint32_t> local_;
+};
+
+// The soup as a Surface_mesh whose face i is triangle i, with its "f:origin" map; false when it
+// is not a closed, consistently oriented 2-manifold.
+bool to_closed_mesh(const Soup& soup, SurfaceMesh& out) {
+  out.clear();
+  if (soup.triangles.empty() || !PMP::is_polygon_soup_a_polygon_mesh(soup.triangles)) return false;
+  PMP::polygon_soup_to_polygon_mesh(soup.points, soup.triangles, out);
+  if (out.number_of_faces() != soup.triangles.size() || !CGAL::is_closed(out)) {
+    out.clear();
+    return false;
   }
-  if (triangles.empty() || !PMP::is_polygon_soup_a_polygon_mesh(triangles)) return 0;
-  PMP::polygon_soup_to_polygon_mesh(points, triangles, hull);
-  if (hull.number_of_faces() != triangles.size() || !CGAL::is_closed(hull)) {
-    hull.clear();
-    return 0;
-  }
-  auto origin = hull.add_property_map<FaceIndex, std::int64_t>("f:origin", kUnknownOrigin).first;
+  auto origin = out.add_property_map<FaceIndex, std::int64_t>("f:origin", kUnknownOrigin).first;
   std::size_t i = 0;
-  for (FaceIndex f : hull.faces()) origin[f] = origins[i++];
-  return cancelled;
+  for (FaceIndex f : out.faces()) origin[f] = soup.origins[i++];
+  return true;
+}
+
+// The outer hull: every solid and cut triangle that did not cancel. False (hull left empty) when
+// nothing cancelled or the hull is not a closed 2-manifold; the caller then uses the solid.
+bool build_hull(const Combined& c, const Mesh& solid, const Mesh& cut, SurfaceMesh& hull) {
+  if (c.cancelled == 0) return false;
+  Soup soup;
+  SoupBuilder builder(c, soup);
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    if (!c.solid_gone[t]) builder.add(c.corners(solid, t, false), make_origin(t, false));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
+    if (c.partner[t] < 0) builder.add(c.corners(cut, t, true), make_origin(t, true));
+  return to_closed_mesh(soup, hull);
 }
 
 std::array<float, 3> rounded(const Point& p) {
@@ -370,6 +619,543 @@ KernelError unresolved(const char* what) {
                          "the noise slightly."};
 }
 
+// s := self-union(s) - self-union(c), then rounded to float32. Both closed, outward, with
+// "f:origin" maps; `state` tracks origins through CGAL's refinement.
+std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& state,
+                                 BooleanStats& stats, const std::function<void(double)>& progress,
+                                 double from, double to) {
+  state.maps = {{&s, s.property_map<FaceIndex, std::int64_t>("f:origin").first},
+                {&c, c.property_map<FaceIndex, std::int64_t>("f:origin").first}};
+  // Self-union first: corefining self-intersecting inputs returns true with a wrong,
+  // self-intersecting result on CGAL 5.5.1 (issue 3), so the difference only ever sees
+  // intersection-free meshes. Sequential on purpose: running the two in parallel changed the
+  // face order of the result from run to run (CGAL orders some work by address).
+  const std::pair<SurfaceMesh*, std::size_t*> repairs[] = {
+      {&s, &stats.solid_self_intersections}, {&c, &stats.cut_self_intersections}};
+  double done = from;
+  for (auto [mesh, count] : repairs) {
+    state.poll();
+    *count += count_self_intersections(*mesh);
+    if (*count != 0) {
+      OriginVisitor v;
+      v.state = &state;
+      const bool is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(
+          *mesh, PMP::parameters::visitor(v));
+      if (!is_fixed || PMP::does_self_intersect<CGAL::Sequential_tag>(*mesh)) {
+        return unresolved(mesh == &s ? "solid" : "cut");
+      }
+    }
+    done += 0.3 * (to - from);
+    progress(done);
+  }
+  OriginVisitor visitor;
+  visitor.state = &state;
+  state.poll();
+  const bool is_done = PMP::corefine_and_compute_difference(
+      s, c, s, PMP::parameters::visitor(visitor), PMP::parameters::default_values(),
+      PMP::parameters::default_values());
+  if (!is_done) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The difference of solid and cut is not a valid solid (CGAL refused it); "
+                       "check that the cut is not exactly touching the solid's outside."};
+  }
+  if (!round_to_float(s)) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The carved cave cannot be rounded to float32 without breaking its "
+                       "surface; move the cave closer to the origin or change the noise."};
+  }
+  progress(to);
+  return std::nullopt;
+}
+
+// ---- Output corners ----------------------------------------------------------------------
+
+using Corner = std::array<std::uint32_t, 8>;  // position, normal, uv bits
+using CornerTriangle = std::array<Corner, 3>;
+
+float as_float(std::uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+
+Corner make_corner(const glm::vec3& p, const Attributes& a) {
+  return {bits_of(p.x), bits_of(p.y), bits_of(p.z), bits_of(a.normal.x), bits_of(a.normal.y),
+          bits_of(a.normal.z), bits_of(a.uv.x), bits_of(a.uv.y)};
+}
+
+// Appends the faces of a carved mesh (skipping temporary caps) as corners whose normals and UVs
+// come from the input triangle each face lies on. A cut face that cancelled a solid face takes
+// that solid face's attributes, so the passage wall looks the same carved or not. False when a
+// face lost track of its source.
+bool append_carved(const SurfaceMesh& s, const Mesh& solid, const Mesh& cut, const Combined& c,
+                   std::vector<CornerTriangle>& out) {
+  const OriginMap origin = s.property_map<FaceIndex, std::int64_t>("f:origin").first;
+  out.reserve(out.size() + s.number_of_faces());
+  for (FaceIndex f : s.faces()) {
+    const std::int64_t o = origin[f];
+    if (o == kCapOrigin) continue;
+    if (o < 0) return false;
+    bool is_from_cut = (o & 2) != 0;
+    bool is_reversed = (o & 1) != 0;
+    auto triangle = static_cast<std::size_t>(o / 4);
+    if (is_from_cut && c.partner[triangle] >= 0) {
+      triangle = static_cast<std::size_t>(c.partner[triangle]);
+      is_from_cut = false;
+      is_reversed = !is_reversed;
+    }
+    const Mesh& source = is_from_cut ? cut : solid;
+    CornerTriangle t;
+    int k = 0;
+    for (VertexIndex v : s.vertices_around_face(s.halfedge(f))) {
+      const Point& p = s.point(v);
+      t[k++] = make_corner(glm::vec3(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                     static_cast<float>(p.z())),
+                           interpolate(source, triangle, p, is_reversed));
+    }
+    out.push_back(t);
+  }
+  return true;
+}
+
+void append_solid_triangle(const Mesh& solid, std::size_t t, std::vector<CornerTriangle>& out) {
+  CornerTriangle tri;
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec3& p = solid.positions[solid.indices[3 * t + k]];
+    tri[k] = make_corner(p, interpolate(solid, t, Point(p.x, p.y, p.z), false));
+  }
+  out.push_back(tri);
+}
+
+// ---- From corners to the output mesh -----------------------------------------------------
+
+// Connected pieces (triangles sharing an edge), pieces below min_fragment removed, triangles in
+// a canonical order (each rotated to its smallest corner, then sorted: CGAL's face order can
+// change from run to run for the same geometry), vertices numbered by first use, and the float32
+// mesh re-checked as a consumer sees it: closed and 2-manifold, and, around the triangles CGAL
+// made (`is_carved`; the others are input triangles, already checked), free of intersections
+// and flat triangles created by rounding.
+KernelResult<BooleanResult> finish(std::vector<CornerTriangle> triangles, std::vector<bool> is_carved,
+                                   bool has_uvs, const BooleanParams& params, BooleanStats stats) {
+  // Welded positions as ids; edge-connected pieces by union-find.
+  struct PositionHash {
+    std::size_t operator()(const std::array<std::uint32_t, 3>& p) const {
+      return (p[0] * 0x9e3779b97f4a7c15ull) ^ (p[1] * 0xc2b2ae3d27d4eb4full) ^ (p[2] * 0x165667b19e3779f9ull);
+    }
+  };
+  std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, PositionHash> position_ids;
+  position_ids.reserve(triangles.size());
+  std::vector<Tri> welded(triangles.size());
+  std::vector<Point> points;
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Corner& c = triangles[t][k];
+      auto [it, is_new] = position_ids.try_emplace({c[0], c[1], c[2]}, static_cast<std::uint32_t>(points.size()));
+      if (is_new) points.emplace_back(as_float(c[0]), as_float(c[1]), as_float(c[2]));
+      welded[t][k] = it->second;
+    }
+  }
+  std::vector<std::uint32_t> parent(triangles.size());
+  for (std::size_t t = 0; t < parent.size(); ++t) parent[t] = static_cast<std::uint32_t>(t);
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // undirected edge -> triangle
+    edges.reserve(3 * triangles.size());
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = welded[t][k], b = welded[t][(k + 1) % 3];
+        edges.emplace_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), static_cast<std::uint32_t>(t));
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 1; i < edges.size(); ++i)
+      if (edges[i].first == edges[i - 1].first) parent[find(edges[i].second)] = find(edges[i - 1].second);
+  }
+  std::vector<double> areas(triangles.size(), 0.0);  // per root
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    auto point = [&](int k) {
+      const Point& q = points[welded[t][k]];
+      return glm::dvec3(q.x(), q.y(), q.z());
+    };
+    areas[find(static_cast<std::uint32_t>(t))] +=
+        0.5 * glm::length(glm::cross(point(1) - point(0), point(2) - point(0)));
+  }
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (parent[t] != t) continue;
+    if (areas[t] < params.min_fragment) {
+      ++stats.removed_fragment_count;
+      stats.removed_fragment_area += areas[t];
+    } else {
+      ++stats.component_count;
+    }
+  }
+  if (stats.component_count == 0) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The carved cave is empty: the cut removes the whole solid, or every "
+                       "piece is smaller than min_fragment. Check that solid and cut are the "
+                       "tube and tunnel of the same sweep, or lower min_fragment."};
+  }
+  struct Kept {
+    CornerTriangle corners;
+    Tri welded;
+    bool is_carved;
+    bool operator<(const Kept& o) const { return corners < o.corners; }
+  };
+  std::vector<Kept> kept;
+  kept.reserve(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (areas[find(static_cast<std::uint32_t>(t))] < params.min_fragment) continue;
+    Kept k{triangles[t], welded[t], is_carved[t]};
+    const auto first = static_cast<int>(std::min_element(k.corners.begin(), k.corners.end()) - k.corners.begin());
+    std::rotate(k.corners.begin(), k.corners.begin() + first, k.corners.end());
+    std::rotate(k.welded.begin(), k.welded.begin() + first, k.welded.end());
+    kept.push_back(k);
+  }
+  std::sort(kept.begin(), kept.end());
+
+  // The float32 mesh as a consumer sees it (bit-identical positions welded) must still be a
+  // closed 2-manifold; intersections or flat triangles made by rounding are counted.
+  std::vector<Tri> mesh_triangles(kept.size());
+  std::vector<bool> is_checked(kept.size());
+  for (std::size_t t = 0; t < kept.size(); ++t) {
+    mesh_triangles[t] = kept[t].welded;
+    is_checked[t] = kept[t].is_carved;
+  }
+  const std::string problem = manifold_problem(mesh_triangles);
+  if (!problem.empty()) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The carved cave is not a closed surface after rounding to float32 (" +
+                           problem + "); move the cave closer to the origin or change the noise "
+                           "slightly."};
+  }
+  if (params.check_rounding) {
+    std::vector<bool> marks;
+    stats.rounding_self_intersections = mark_intersecting(points, mesh_triangles, &is_checked, marks);
+    for (std::size_t t = 0; t < kept.size(); ++t) {
+      const Tri& w = mesh_triangles[t];
+      if (is_checked[t] && CGAL::collinear(points[w[0]], points[w[1]], points[w[2]]))
+        ++stats.rounding_degenerate_count;
+    }
+  }
+
+  BooleanResult result;
+  Mesh& out = result.mesh;
+  std::map<Corner, std::uint32_t> corners;
+  out.indices.reserve(3 * kept.size());
+  for (const Kept& t : kept) {
+    for (const Corner& corner : t.corners) {
+      auto [it, is_new] =
+          corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
+      if (is_new) {
+        out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+        out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
+        if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
+      }
+      out.indices.push_back(it->second);
+    }
+  }
+  result.stats = stats;
+  return result;
+}
+
+// ---- Localisation: carve only the spans where passages meet ------------------------------
+//
+// A swept tube can only meet itself, or another tube, where triangles actually intersect. The
+// faces around those places are found (exact triangle tests after a box filter), widened to
+// whole spans of cross-sections (Mesh::sections) plus a margin, and only those spans go through
+// CGAL, closed by temporary cone caps that are dropped afterwards. Every other solid face is
+// copied unchanged: nothing intersects it, so it is kept as it is. The carved spans are sewn back
+// on the untouched rings (bit-identical vertices). docs/boolean.md has the preconditions.
+
+constexpr std::uint32_t kNoStation = ~std::uint32_t{0};
+
+// Closes each border loop of the soup with a fan to an apex off the loop's centroid, along the
+// loop's normal (outward for a bulge, inward otherwise) by a quarter of its mean radius. Cap
+// triangles get kCapOrigin; their apexes get keys from `next_key` up. Returns the directed border
+// edges (as weld-group pairs) it closed, or nothing when the border is not a set of simple loops.
+std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_caps(
+    Soup& soup, bool is_bulge, std::uint32_t& next_key) {
+  std::unordered_map<std::uint64_t, int> directed;
+  directed.reserve(3 * soup.triangles.size());
+  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
+  for (const Tri& t : soup.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (++directed[key(t[k], t[(k + 1) % 3])] > 1) return std::nullopt;
+  std::map<std::uint32_t, std::uint32_t> next;  // border edge u -> v, ordered for determinism
+  for (const auto& [edge, count] : directed) {
+    const auto u = static_cast<std::uint32_t>(edge >> 32), v = static_cast<std::uint32_t>(edge);
+    if (directed.count(key(v, u)) == 0 && !next.emplace(u, v).second) return std::nullopt;
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> closed;
+  std::vector<bool> is_used(soup.points.size(), false);
+  for (const auto& [first, unused] : next) {
+    if (is_used[first]) continue;
+    std::vector<std::uint32_t> loop;
+    for (std::uint32_t u = first; !is_used[u];) {
+      is_used[u] = true;
+      loop.push_back(u);
+      auto it = next.find(u);
+      if (it == next.end()) return std::nullopt;
+      u = it->second;
+      if (is_used[u] && u != first) return std::nullopt;
+    }
+    if (loop.size() < 3) return std::nullopt;
+    glm::dvec3 centre(0.0);
+    for (std::uint32_t u : loop) {
+      const Point& p = soup.points[u];
+      centre += glm::dvec3(p.x(), p.y(), p.z());
+    }
+    centre /= static_cast<double>(loop.size());
+    glm::dvec3 normal(0.0);
+    double radius = 0;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Point& a = soup.points[loop[i]];
+      const Point& b = soup.points[loop[(i + 1) % loop.size()]];
+      const glm::dvec3 pa = glm::dvec3(a.x(), a.y(), a.z()) - centre;
+      const glm::dvec3 pb = glm::dvec3(b.x(), b.y(), b.z()) - centre;
+      normal += glm::cross(pb, pa);
+      radius += glm::length(pa);
+    }
+    radius /= static_cast<double>(loop.size());
+    const double length = glm::length(normal);
+    if (!(length > 0) || !(radius > 0)) return std::nullopt;
+    const glm::dvec3 apex = centre + (is_bulge ? 0.25 : -0.25) * radius * normal / length;
+    const auto a = static_cast<std::uint32_t>(soup.points.size());
+    soup.points.emplace_back(apex.x, apex.y, apex.z);
+    soup.keys.push_back(next_key++);
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const std::uint32_t u = loop[i], v = loop[(i + 1) % loop.size()];
+      soup.triangles.push_back(Tri{v, u, a});
+      soup.origins.push_back(kCapOrigin);
+      closed.emplace_back(soup.keys[u], soup.keys[v]);
+    }
+  }
+  return closed;
+}
+
+// True when no cap triangle of either soup meets another triangle of either soup anywhere but
+// at shared corners.
+bool caps_are_clear(const Soup& hull, const Soup& cut) {
+  std::unordered_map<std::uint32_t, std::uint32_t> index;  // key -> position in `points`
+  std::vector<Point> points;
+  std::vector<Tri> triangles;
+  std::vector<bool> is_cap;
+  for (const Soup* soup : {&hull, &cut}) {
+    for (std::size_t t = 0; t < soup->triangles.size(); ++t) {
+      Tri tri;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = soup->triangles[t][k];
+        auto [it, is_new] = index.try_emplace(soup->keys[v], static_cast<std::uint32_t>(points.size()));
+        if (is_new) points.push_back(soup->points[v]);
+        tri[k] = it->second;
+      }
+      triangles.push_back(tri);
+      is_cap.push_back(soup->origins[t] == kCapOrigin);
+    }
+  }
+  std::vector<bool> marks;
+  return mark_intersecting(points, triangles, &is_cap, marks) == 0;
+}
+
+struct Localisation {
+  std::vector<bool> solid_local;  // per solid triangle: inside a carved span
+  std::vector<bool> cut_local;    // per cut triangle
+  std::size_t span_count = 0;
+};
+
+// Which triangles lie in spans around the intersections, `margin` cross-sections wide on each
+// side. Empty when the sections are missing or inconsistent.
+std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const Combined& c,
+                                       const std::vector<bool>& solid_dirty,
+                                       const std::vector<bool>& cut_dirty, std::uint32_t margin) {
+  const std::uint32_t groups = c.weld.group_count;
+  std::vector<std::uint32_t> station(groups, kNoStation);
+  for (std::size_t v = 0; v < c.positions.size(); ++v) {
+    const std::uint32_t s = v < c.cut_base ? solid.sections[v] : cut.sections[v - c.cut_base];
+    std::uint32_t& g = station[c.weld.group[v]];
+    if (g == kNoStation) g = s;
+    if (g != s || s == kNoStation) return std::nullopt;
+  }
+  // Components over both meshes: a tube and its tunnel share the tunnel wall's vertices.
+  std::vector<std::uint32_t> parent(groups);
+  for (std::uint32_t g = 0; g < groups; ++g) parent[g] = g;
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto unite = [&](const Tri& t) {
+    const std::uint32_t a = find(t[0]);
+    parent[find(t[1])] = a;
+    parent[find(t[2])] = a;
+  };
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t) unite(c.corners(solid, t, false));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t) unite(c.corners(cut, t, true));
+  // Per component: station range, and the stations that must be carved.
+  std::unordered_map<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> range;
+  for (std::uint32_t g = 0; g < groups; ++g) {
+    auto [it, is_new] = range.try_emplace(find(g), station[g], station[g]);
+    it->second.first = std::min(it->second.first, station[g]);
+    it->second.second = std::max(it->second.second, station[g]);
+  }
+  std::unordered_map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> wanted;
+  auto stations_of = [&](const Tri& t) {
+    return std::pair{std::min({station[t[0]], station[t[1]], station[t[2]]}),
+                     std::max({station[t[0]], station[t[1]], station[t[2]]})};
+  };
+  auto want = [&](const Tri& t) {
+    const std::uint32_t k = find(t[0]);
+    const auto [lo, hi] = stations_of(t);
+    const auto [first, last] = range[k];
+    wanted[k].emplace_back(lo - std::min(margin, lo - first), std::min(hi + margin, last));
+  };
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    if (solid_dirty[t]) want(c.corners(solid, t, false));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
+    if (cut_dirty[t]) want(c.corners(cut, t, true));
+  // Merge overlapping or nearly touching intervals into spans.
+  std::unordered_map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> spans;
+  Localisation out;
+  for (auto& [k, intervals] : wanted) {
+    std::sort(intervals.begin(), intervals.end());
+    auto& merged = spans[k];
+    for (const auto& i : intervals) {
+      if (!merged.empty() && i.first <= merged.back().second + margin) {
+        merged.back().second = std::max(merged.back().second, i.second);
+      } else {
+        merged.push_back(i);
+      }
+    }
+    out.span_count += merged.size();
+  }
+  auto is_local = [&](const Tri& t) {
+    auto it = spans.find(find(t[0]));
+    if (it == spans.end()) return false;
+    const auto [lo, hi] = stations_of(t);
+    for (const auto& [a, b] : it->second)
+      if (a <= lo && hi <= b) return true;
+    return false;
+  };
+  out.solid_local.resize(solid.triangle_count());
+  out.cut_local.resize(cut.triangle_count());
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    out.solid_local[t] = is_local(c.corners(solid, t, false));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
+    out.cut_local[t] = is_local(c.corners(cut, t, true));
+  return out;
+}
+
+// Triangles that intersect another one anywhere but at shared corners: the solid's triangles
+// and the cut's uncancelled ones (the end discs; the rest of the cut is the solid's inner wall).
+void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
+                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats) {
+  Soup all;
+  SoupBuilder builder(c, all);
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t) builder.add(c.corners(solid, t, false), 0);
+  std::vector<std::size_t> discs;
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
+    if (c.partner[t] >= 0) continue;
+    builder.add(c.corners(cut, t, true), 0);
+    discs.push_back(t);
+  }
+  std::vector<bool> marks;
+  stats.solid_self_intersections = mark_intersecting(all.points, all.triangles, nullptr, marks);
+  solid_dirty.assign(marks.begin(), marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
+  cut_dirty.assign(cut.triangle_count(), false);
+  for (std::size_t i = 0; i < discs.size(); ++i) cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
+}
+
+// The localised route; nothing when it does not apply (no sections, nothing cancelled, caps
+// that would touch the geometry at every margin tried, or a carved span that does not sew back
+// onto its rings), and the caller then carves globally.
+std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, const Mesh& cut,
+                                                         const Combined& c,
+                                                         const BooleanParams& params,
+                                                         TrackingState& state,
+                                                         const std::function<void(double)>& progress) {
+  if (c.cancelled == 0 || solid.sections.size() != solid.vertex_count() ||
+      cut.sections.size() != cut.vertex_count()) {
+    return std::nullopt;
+  }
+  BooleanStats stats;
+  stats.cancelled_face_pairs = c.cancelled;
+  std::vector<bool> solid_dirty, cut_dirty;
+  find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats);
+  state.poll();
+  progress(0.15);
+  for (std::uint32_t margin : {2u, 4u, 8u}) {
+    auto spans = find_spans(solid, cut, c, solid_dirty, cut_dirty, margin);
+    if (!spans) return std::nullopt;
+    Soup hull_soup, cut_soup;
+    SoupBuilder hull_builder(c, hull_soup), cut_builder(c, cut_soup);
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+      if (spans->solid_local[t] && !c.solid_gone[t]) hull_builder.add(c.corners(solid, t, false), make_origin(t, false));
+    for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
+      if (!spans->cut_local[t]) continue;
+      if (c.partner[t] < 0) hull_builder.add(c.corners(cut, t, true), make_origin(t, true));
+      cut_builder.add(c.corners(cut, t, true), make_origin(t, true));
+    }
+    std::vector<CornerTriangle> triangles;
+    if (cut_soup.triangles.empty() != hull_soup.triangles.empty()) return std::nullopt;
+    if (!cut_soup.triangles.empty()) {
+      std::uint32_t next_key = c.weld.group_count;
+      auto hull_border = close_with_caps(hull_soup, true, next_key);
+      auto cut_border = close_with_caps(cut_soup, false, next_key);
+      if (!hull_border || !cut_border) return std::nullopt;
+      if (!caps_are_clear(hull_soup, cut_soup)) continue;  // try a wider margin
+      SurfaceMesh s, k;
+      if (!to_closed_mesh(hull_soup, s) || !to_closed_mesh(cut_soup, k)) return std::nullopt;
+      BooleanStats local = stats;
+      local.solid_self_intersections = 0;
+      local.cut_self_intersections = 0;
+      if (carve(s, k, state, local, progress, 0.2, 0.85)) return std::nullopt;
+      if (!append_carved(s, solid, cut, c, triangles)) return std::nullopt;
+      // The carved spans must end exactly on the rings they were cut from: the hull's border
+      // edges as they were, the cut's reversed (its faces face the passage in the result).
+      std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected, found;
+      auto position = [&](std::uint32_t group) {
+        const glm::vec3& p = c.group_position[group];
+        return std::array<std::uint32_t, 3>{bits_of(p.x), bits_of(p.y), bits_of(p.z)};
+      };
+      for (const auto& [u, v] : *hull_border) expected.emplace_back(position(u), position(v));
+      for (const auto& [u, v] : *cut_border) expected.emplace_back(position(v), position(u));
+      std::map<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>, int> edges;
+      for (const CornerTriangle& t : triangles) {
+        for (int j = 0; j < 3; ++j) {
+          const Corner& a = t[j];
+          const Corner& b = t[(j + 1) % 3];
+          ++edges[{{a[0], a[1], a[2]}, {b[0], b[1], b[2]}}];
+        }
+      }
+      for (const auto& [edge, count] : edges)
+        if (edges.count({edge.second, edge.first}) == 0) found.push_back(edge);
+      std::sort(expected.begin(), expected.end());
+      std::sort(found.begin(), found.end());
+      if (expected != found) return std::nullopt;
+      stats.solid_self_intersections = local.solid_self_intersections;
+      stats.cut_self_intersections = local.cut_self_intersections;
+    }
+    std::vector<bool> is_carved(triangles.size(), true);
+    std::size_t copied = 0;
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
+      if (spans->solid_local[t]) continue;
+      append_solid_triangle(solid, t, triangles);
+      ++copied;
+    }
+    is_carved.resize(triangles.size(), false);
+    stats.localised_spans = spans->span_count;
+    stats.carved_input_triangles = hull_soup.triangles.size() + cut_soup.triangles.size();
+    stats.copied_triangles = copied;
+    const bool has_uvs = !solid.uvs.empty() || !cut.uvs.empty();
+    auto result = finish(std::move(triangles), std::move(is_carved), has_uvs, params, stats);
+    progress(1.0);
+    return result;
+  }
+  return std::nullopt;
+}
+
 KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const BooleanParams& params) {
   if (!std::isfinite(params.min_fragment) || params.min_fragment < 0) {
     return invalid_input("min_fragment", "The minimum fragment area is " +
@@ -383,7 +1169,11 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
                                   std::to_string(params.max_triangle_count) +
                                   "; lower the sweep resolution or spline subdivisions.");
   }
-  auto progress = [&](double f) {
+  // Never backwards, also when the localised route gives up and the global one starts over.
+  double reported = 0;
+  const std::function<void(double)> progress = [&](double f) {
+    if (f <= reported && f < 1.0) return;
+    reported = f;
     if (params.report_progress) params.report_progress(f);
   };
   TrackingState state;
@@ -391,152 +1181,37 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   state.face_budget = 4 * params.max_triangle_count;
   state.poll();
 
-  auto prepared_solid = prepare(solid, "solid", false);
-  if (!prepared_solid.ok()) return prepared_solid.error();
-  auto prepared_cut = prepare(cut, "cut", true);
-  if (!prepared_cut.ok()) return prepared_cut.error();
-  SurfaceMesh s = std::move(prepared_solid).value();
-  SurfaceMesh c = std::move(prepared_cut).value();
-  SurfaceMesh hull;
+  if (auto error = check_arrays(solid, "solid")) return *error;
+  if (auto error = check_arrays(cut, "cut")) return *error;
+  const Combined combined = combine(solid, cut);
+  if (auto error = validate(solid, combined, false, "solid")) return *error;
+  if (auto error = validate(cut, combined, true, "cut")) return *error;
+  if (params.is_localised) {
+    if (auto local = carve_locally(solid, cut, combined, params, state, progress)) {
+      return std::move(*local);
+    }
+  }
+
+  // Global route: every triangle through CGAL.
   BooleanStats stats;
-  stats.cancelled_face_pairs = cancel_coincident_faces(solid, cut, hull);
-  if (stats.cancelled_face_pairs > 0) s = std::move(hull);
-  state.maps = {{&s, s.property_map<FaceIndex, std::int64_t>("f:origin").first},
-                {&c, c.property_map<FaceIndex, std::int64_t>("f:origin").first}};
+  SurfaceMesh s = input_mesh(solid, false);
+  SurfaceMesh c = input_mesh(cut, true);
+  SurfaceMesh hull;
+  if (build_hull(combined, solid, cut, hull)) {
+    stats.cancelled_face_pairs = combined.cancelled;
+    s = std::move(hull);
+  }
   progress(0.1);
-
-  // Self-union first: corefining self-intersecting inputs returns true with a wrong,
-  // self-intersecting result on CGAL 5.5.1 (issue 3), so the difference only ever sees
-  // intersection-free meshes. Sequential on purpose: running the two in parallel changed the
-  // face order of the result from run to run (CGAL orders some work by address).
-  const std::pair<SurfaceMesh*, std::size_t*> repairs[] = {
-      {&s, &stats.solid_self_intersections}, {&c, &stats.cut_self_intersections}};
-  for (auto [mesh, count] : repairs) {
-    state.poll();
-    *count = count_self_intersections(*mesh);
-    if (*count == 0) continue;
-    OriginVisitor v;
-    v.state = &state;
-    const bool is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(
-        *mesh, PMP::parameters::visitor(v));
-    if (!is_fixed || PMP::does_self_intersect<CGAL::Sequential_tag>(*mesh)) {
-      return unresolved(mesh == &s ? "solid" : "cut");
-    }
-    progress(mesh == &s ? 0.35 : 0.55);
-  }
-  OriginVisitor visitor;
-  visitor.state = &state;
-
-  state.poll();
-  const bool is_done = PMP::corefine_and_compute_difference(
-      s, c, s, PMP::parameters::visitor(visitor), PMP::parameters::default_values(),
-      PMP::parameters::default_values());
-  if (!is_done) {
+  if (auto error = carve(s, c, state, stats, progress, 0.1, 0.8)) return *error;
+  std::vector<CornerTriangle> triangles;
+  if (!append_carved(s, solid, cut, combined, triangles)) {
     return KernelError{KernelErrc::kFailed, "",
-                       "The difference of solid and cut is not a valid solid (CGAL refused it); "
-                       "check that the cut is not exactly touching the solid's outside."};
+                       "Internal error: a carved triangle lost track of its source triangle."};
   }
-  progress(0.8);
-  if (!round_to_float(s)) {
-    return KernelError{KernelErrc::kFailed, "",
-                       "The carved cave cannot be rounded to float32 without breaking its "
-                       "surface; move the cave closer to the origin or change the noise."};
-  }
-
-  // Fragments: connected pieces below min_fragment in area.
-  auto component = s.add_property_map<FaceIndex, std::size_t>("f:cc", 0).first;
-  const std::size_t component_count = PMP::connected_components(s, component);
-  std::vector<double> areas(component_count, 0.0);
-  for (FaceIndex f : s.faces()) areas[component[f]] += PMP::face_area(f, s);
-  std::vector<bool> is_kept(component_count, true);
-  for (std::size_t k = 0; k < component_count; ++k) {
-    if (areas[k] < params.min_fragment) {
-      is_kept[k] = false;
-      ++stats.removed_fragment_count;
-      stats.removed_fragment_area += areas[k];
-    } else {
-      ++stats.component_count;
-    }
-  }
-  if (stats.component_count == 0) {
-    return KernelError{KernelErrc::kFailed, "",
-                       "The carved cave is empty: the cut removes the whole solid, or every "
-                       "piece is smaller than min_fragment. Check that solid and cut are the "
-                       "tube and tunnel of the same sweep, or lower min_fragment."};
-  }
-  std::vector<FaceIndex> dropped;
-  for (FaceIndex f : s.faces())
-    if (!is_kept[component[f]]) dropped.push_back(f);
-  for (FaceIndex f : dropped) CGAL::Euler::remove_face(s.halfedge(f), s);
-  // CGAL's self-intersection test indexes faces 0..n-1: drop the removed ones first.
-  s.collect_garbage();
-
-
-  // Corners as plain values; triangles are put in a canonical order (each rotated to start at
-  // its smallest corner, then sorted) because CGAL's face order can change from run to run for
-  // the same geometry. Vertices are then numbered by first use.
-  using Corner = std::array<std::uint32_t, 8>;  // position, normal, uv bits
-  const OriginMap origin = state.maps.front().second;
+  stats.carved_input_triangles = solid.triangle_count() + cut.triangle_count();
   const bool has_uvs = !solid.uvs.empty() || !cut.uvs.empty();
-  std::vector<std::array<Corner, 3>> triangles;
-  triangles.reserve(s.number_of_faces());
-  for (FaceIndex f : s.faces()) {
-    const std::int64_t o = origin[f];
-    if (o == kUnknownOrigin) {
-      return KernelError{KernelErrc::kFailed, "",
-                         "Internal error: a carved triangle lost track of its source triangle."};
-    }
-    const bool is_from_cut = (o & 2) != 0;
-    const Mesh& source = is_from_cut ? cut : solid;
-    const auto triangle = static_cast<std::size_t>(o / 4);
-    std::array<Corner, 3> t{};
-    int k = 0;
-    for (VertexIndex v : s.vertices_around_face(s.halfedge(f))) {
-      const Point& p = s.point(v);
-      const Attributes a = interpolate(source, triangle, p, (o & 1) != 0);
-      t[k++] = {bits_of(static_cast<float>(p.x())), bits_of(static_cast<float>(p.y())),
-                bits_of(static_cast<float>(p.z())), bits_of(a.normal.x), bits_of(a.normal.y),
-                bits_of(a.normal.z), bits_of(a.uv.x), bits_of(a.uv.y)};
-    }
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-    triangles.push_back(t);
-  }
-  std::sort(triangles.begin(), triangles.end());
-  BooleanResult result;
-  Mesh& out = result.mesh;
-  std::map<Corner, std::uint32_t> corners;
-  auto as_float = [](std::uint32_t b) {
-    float f;
-    std::memcpy(&f, &b, sizeof f);
-    return f;
-  };
-  for (const auto& t : triangles) {
-    for (const Corner& corner : t) {
-      auto [it, is_new] =
-          corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
-      if (is_new) {
-        out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
-        out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
-        if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
-      }
-      out.indices.push_back(it->second);
-    }
-  }
-  // The float32 mesh as a consumer sees it (bit-identical positions welded) must still be a
-  // closed 2-manifold; intersections or flat triangles made by rounding are counted.
-  Converted welded = to_surface_mesh(out);
-  if (!welded.problem.empty() || !CGAL::is_closed(welded.mesh)) {
-    return KernelError{KernelErrc::kFailed, "",
-                       "The carved cave is not a closed surface after rounding to float32 (" +
-                           (welded.problem.empty() ? std::string("open edges") : welded.problem) +
-                           "); move the cave closer to the origin or change the noise slightly."};
-  }
-  if (params.check_rounding) {
-    stats.rounding_self_intersections = count_self_intersections(welded.mesh);
-    for (FaceIndex f : welded.mesh.faces())
-      if (PMP::is_degenerate_triangle_face(f, welded.mesh)) ++stats.rounding_degenerate_count;
-  }
-  result.stats = stats;
+  std::vector<bool> is_carved(triangles.size(), true);
+  auto result = finish(std::move(triangles), std::move(is_carved), has_uvs, params, stats);
   progress(1.0);
   return result;
 }
@@ -565,13 +1240,14 @@ KernelResult<BooleanResult> subtract_meshes(const Mesh& solid, const Mesh& cut,
 KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
                                       std::size_t max_triangle_count) {
   if (meshes.empty()) return invalid_input("meshes", "Nothing is connected to meshes; connect one or more meshes.");
-  std::size_t vertices = 0, triangles = 0, with_normals = 0, with_uvs = 0;
+  std::size_t vertices = 0, triangles = 0, with_normals = 0, with_uvs = 0, with_sections = 0;
   for (const Mesh* m : meshes) {
     assert(m && "concatenate_meshes: null mesh");
     vertices += m->vertex_count();
     triangles += m->triangle_count();
     with_normals += m->normals.empty() ? 0 : 1;
     with_uvs += m->uvs.empty() ? 0 : 1;
+    with_sections += m->sections.size() == m->vertex_count() ? 1 : 0;
   }
   if (vertices >= (std::size_t{1} << 32) || triangles > max_triangle_count) {
     return too_large("meshes", "The merged mesh would have " + std::to_string(vertices) +
@@ -598,6 +1274,8 @@ KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
         out.uvs.insert(out.uvs.end(), m->uvs.begin(), m->uvs.end());
       }
     }
+    if (with_sections == meshes.size())
+      out.sections.insert(out.sections.end(), m->sections.begin(), m->sections.end());
     for (std::uint32_t i : m->indices) out.indices.push_back(base + i);
   }
   return out;

@@ -26,6 +26,11 @@ struct BooleanParams {
   // Check that rounding the double-precision result to float32 (the Mesh and glTF type) keeps it
   // free of self-intersections; a failure is reported in BooleanStats, not as an error.
   bool check_rounding = true;
+  // Carve only the spans of cross-sections where triangles intersect (needs Mesh::sections on
+  // both inputs and a cut that cancels against the solid, as Sweep + Noise give); the rest of
+  // the solid is copied unchanged. When it does not apply, the whole meshes are carved. Off:
+  // always carve the whole meshes (slower; the reference the tests compare against).
+  bool is_localised = true;
   // Polled between steps and inside CGAL's corefinement; returning true stops the kernel with
   // kFailed ("cancelled"). May be empty.
   std::function<bool()> is_cancelled;
@@ -42,6 +47,9 @@ struct BooleanStats {
   double removed_fragment_area = 0;          // their total area, cm^2
   std::size_t rounding_self_intersections = 0;  // intersecting pairs after rounding to float32
   std::size_t rounding_degenerate_count = 0;    // triangles made collinear by that rounding
+  std::size_t localised_spans = 0;         // spans carved on their own; 0: carved globally
+  std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
+  std::size_t copied_triangles = 0;        // solid triangles copied unchanged
 };
 
 struct BooleanResult {
@@ -69,7 +77,8 @@ KernelResult<BooleanResult> subtract_meshes(const Mesh& solid, const Mesh& cut,
                                             const BooleanParams& params);
 
 // Several meshes as one (the Merge node), in the given order: vertices and triangles appended,
-// indices offset. Normals and UVs are kept when every input has them; missing UVs become (0, 0).
+// indices offset. Normals and UVs are kept when every input has them; missing UVs become (0, 0);
+// sections are kept when every input has them (each tube stays its own connected piece).
 // Overlapping pieces are fine: subtract_meshes resolves them. Errors: kInvalidInput ("meshes")
 // for no input, or some inputs with normals and some without; kTooLarge ("meshes") past 2^32
 // vertices or max_triangle_count triangles.

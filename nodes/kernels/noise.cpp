@@ -304,6 +304,7 @@ Mesh displace_checked(const Mesh& mesh, const NoiseParams& params) {
 
   out.normals = area_weighted_normals(out.positions, mesh.indices, mesh.normals, groups);
   out.uvs = mesh.uvs;
+  out.sections = mesh.sections;
   out.indices = mesh.indices;
   return out;
 }

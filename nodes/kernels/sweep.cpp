@@ -210,6 +210,10 @@ class Sweeper {
     tunnel_.positions[o + r] = tunnel_.positions[o];
     tunnel_.normals[o + r] = tunnel_.normals[o];
     tunnel_.uvs[o + r] = glm::vec2(u, profile_.v_inner[r]);
+    const auto section = static_cast<std::uint32_t>(i);
+    std::fill_n(tube_.sections.begin() + static_cast<std::ptrdiff_t>(o), r + 1, section);
+    std::fill_n(tube_.sections.begin() + static_cast<std::ptrdiff_t>(in), r + 1, section);
+    std::fill_n(tunnel_.sections.begin() + static_cast<std::ptrdiff_t>(o), r + 1, section);
 
     if (i == 0) caps(i, -tangent, outer, inner, true);
     if (i + 1 == layout_.samples) caps(i, tangent, outer, inner, false);
@@ -264,6 +268,9 @@ class Sweeper {
     tunnel_.positions[disc] = curve_.positions[i];
     tunnel_.normals[disc] = facing;
     tunnel_.uvs[disc] = glm::vec2(0.0f);
+    const auto section = static_cast<std::uint32_t>(i);
+    std::fill_n(tube_.sections.begin() + static_cast<std::ptrdiff_t>(cap), 2 * r, section);
+    std::fill_n(tunnel_.sections.begin() + static_cast<std::ptrdiff_t>(disc), r + 1, section);
 
     std::uint32_t* tube_out = tube_.indices.data() + (is_start ? layout_.tube_start_cap_indices
                                                                : layout_.tube_end_cap_indices);
@@ -300,6 +307,7 @@ void allocate(Mesh& mesh, std::size_t vertices, std::size_t indices) {
   mesh.positions.resize(vertices);
   mesh.normals.resize(vertices);
   mesh.uvs.resize(vertices);
+  mesh.sections.resize(vertices);
   mesh.indices.resize(indices);
 }
 

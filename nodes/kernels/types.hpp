@@ -32,6 +32,10 @@ struct Mesh {
   std::vector<glm::vec3> normals;       // one per vertex, unit length; empty if not computed
   std::vector<glm::vec2> uvs;           // one per vertex, texture repeats; empty if none
   std::vector<std::uint32_t> indices;   // 3 per triangle, counter-clockwise seen from the front
+  // Optional, one per vertex: the cross-section of a sweep the vertex lies on (curve sample
+  // index, 0 = first; end caps take their ring's index). Empty when the mesh was not swept.
+  // Boolean uses it to confine its work to the spans where passages meet.
+  std::vector<std::uint32_t> sections;
 
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t triangle_count() const { return indices.size() / 3; }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,23 @@ SweepResult swept(const std::vector<glm::dvec3>& points, int subdivisions = 8, i
   auto s = grotto::kernels::sweep_annulus(curve.value(), params);
   EXPECT_TRUE(s.ok());
   return std::move(s).value();
+}
+
+// Both meshes displaced by the same noise field (what two Noise nodes with one seed give).
+SweepResult noisy(const SweepResult& s, double amplitude, int octaves = 3) {
+  grotto::kernels::NoiseParams np;
+  np.amplitude = amplitude;
+  np.scale = 0.01;
+  np.octaves = octaves;
+  auto tube = grotto::kernels::displace_mesh(s.tube, np);
+  auto tunnel = grotto::kernels::displace_mesh(s.tunnel, np);
+  EXPECT_TRUE(tube.ok() && tunnel.ok());
+  SweepResult out;
+  if (tube.ok() && tunnel.ok()) {
+    out.tube = std::move(tube).value();
+    out.tunnel = std::move(tunnel).value();
+  }
+  return out;
 }
 
 // The passage from (1000, 37, 1500) to (1000, 37, -1500) runs back through the first segment
@@ -103,15 +122,8 @@ TEST(Boolean, SelfCrossingTubeIsCarvedOpenAndWalkable) {
 
 TEST(Boolean, HighAmplitudeNoiseKeepsTheGuarantees) {
   // 80 cm on a 50 cm wall: the cut surfaces bulge through each other near the crossing.
-  SweepResult s = swept(kCrossing);
-  grotto::kernels::NoiseParams np;
-  np.amplitude = 80;
-  np.scale = 0.01;
-  np.octaves = 3;
-  auto tube = grotto::kernels::displace_mesh(s.tube, np);
-  auto tunnel = grotto::kernels::displace_mesh(s.tunnel, np);
-  ASSERT_TRUE(tube.ok() && tunnel.ok());
-  auto r = grotto::kernels::subtract_meshes(tube.value(), tunnel.value(), {});
+  const SweepResult s = noisy(swept(kCrossing), 80);
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_guarantees(r.value());
 }
@@ -239,4 +251,126 @@ TEST(Boolean, SizeBoundAndCancellationFailCleanly) {
   ASSERT_FALSE(seen.empty());
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
   EXPECT_EQ(seen.back(), 1.0);
+}
+
+namespace {
+
+struct Carved {
+  BooleanResult local, global;
+};
+
+// The same inputs carved span by span (the default) and as whole meshes.
+Carved carve_both_ways(const Mesh& solid, const Mesh& cut) {
+  BooleanParams whole;
+  whole.is_localised = false;
+  auto local = grotto::kernels::subtract_meshes(solid, cut, {});
+  auto global = grotto::kernels::subtract_meshes(solid, cut, whole);
+  EXPECT_TRUE(local.ok()) << local.error().message;
+  EXPECT_TRUE(global.ok()) << global.error().message;
+  if (!local.ok() || !global.ok()) return {};
+  return {std::move(local).value(), std::move(global).value()};
+}
+
+void expect_same_cave(const Carved& c) {
+  expect_guarantees(c.local);
+  expect_guarantees(c.global);
+  const auto l = grotto::kernels::diagnose_mesh(c.local.mesh);
+  const auto g = grotto::kernels::diagnose_mesh(c.global.mesh);
+  EXPECT_NEAR(l.volume, g.volume, 1e-6 * g.volume);
+  EXPECT_NEAR(l.area, g.area, 1e-6 * g.area);
+  EXPECT_EQ(c.local.stats.component_count, c.global.stats.component_count);
+  EXPECT_EQ(c.global.stats.localised_spans, 0u);
+}
+
+}  // namespace
+
+TEST(BooleanLocalised, CarvingOnlyTheCrossingSpansGivesTheSameCave) {
+  const SweepResult s = swept(kCrossing);
+  const Carved c = carve_both_ways(s.tube, s.tunnel);
+  expect_same_cave(c);
+  // The crossing is two spans (one per pass through it); most of the tube is copied untouched.
+  EXPECT_EQ(c.local.stats.localised_spans, 2u);
+  EXPECT_GT(c.local.stats.copied_triangles, 0u);
+  EXPECT_LT(c.local.stats.carved_input_triangles,
+            (s.tube.triangle_count() + s.tunnel.triangle_count()) / 2);
+}
+
+TEST(BooleanLocalised, HighAmplitudeNoiseGivesTheSameCave) {
+  // 80 cm on a 50 cm wall pushes the inner wall through the outer one in places: those places
+  // are found as intersections too and carved with the crossing.
+  const SweepResult plain = swept(kCrossing);
+  const SweepResult s = noisy(plain, 80);
+  ASSERT_EQ(s.tube.sections, plain.tube.sections);  // Noise keeps the cross-sections
+  const Carved c = carve_both_ways(s.tube, s.tunnel);
+  expect_same_cave(c);
+  EXPECT_GT(c.local.stats.localised_spans, 0u);
+}
+
+TEST(BooleanLocalised, MergedTubesMeetingAtAJunctionGiveTheSameCave) {
+  // Two tubes crossing at right angles, merged into one solid and one cut: the spans are found
+  // per tube (each is its own connected piece with its own sections).
+  const SweepResult a = swept({{-1500, 0, 0}, {0, 0, 0}, {1500, 0, 0}});
+  const SweepResult b = swept({{0, 40, -1500}, {0, 40, 0}, {0, 40, 1500}});
+  auto solid = grotto::kernels::concatenate_meshes({&a.tube, &b.tube});
+  auto cut = grotto::kernels::concatenate_meshes({&a.tunnel, &b.tunnel});
+  ASSERT_TRUE(solid.ok() && cut.ok());
+  ASSERT_EQ(solid.value().sections.size(), solid.value().vertex_count());
+  const Carved c = carve_both_ways(solid.value(), cut.value());
+  expect_same_cave(c);
+  EXPECT_EQ(c.local.stats.localised_spans, 2u);
+}
+
+TEST(BooleanLocalised, TubeWithoutCrossingsIsCopiedUnchanged) {
+  const SweepResult s = swept({{0, 0, 0}, {1500, 0, 0}, {3000, 200, 800}});
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().stats.localised_spans, 0u);
+  EXPECT_EQ(r.value().stats.carved_input_triangles, 0u);
+  EXPECT_EQ(r.value().stats.copied_triangles, s.tube.triangle_count());
+  EXPECT_EQ(r.value().mesh.triangle_count(), s.tube.triangle_count());
+  expect_guarantees(r.value());
+}
+
+TEST(BooleanLocalised, WithoutSectionsTheWholeMeshesAreCarved) {
+  // A mesh that was not swept (e.g. loaded from a file) has no sections: the global route runs
+  // and gives the same cave.
+  SweepResult s = swept(kCrossing);
+  Mesh tube = s.tube, tunnel = s.tunnel;
+  tube.sections.clear();
+  tunnel.sections.clear();
+  auto r = grotto::kernels::subtract_meshes(tube, tunnel, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().stats.localised_spans, 0u);
+  EXPECT_EQ(r.value().stats.carved_input_triangles, tube.triangle_count() + tunnel.triangle_count());
+  auto local = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(local.ok());
+  EXPECT_NEAR(grotto::tests::signed_volume(r.value().mesh),
+              grotto::tests::signed_volume(local.value().mesh),
+              1e-6 * grotto::tests::signed_volume(local.value().mesh));
+}
+
+TEST(BooleanLocalised, CarvedSpansSewOntoTheUntouchedRingsWithoutSeams) {
+  // Where a carved span meets copied triangles (on input vertices), both sides use the same
+  // vertices: no copy of a ring vertex differs from another by rounding alone.
+  // After Noise the tunnel's normals are computed on their own, so they differ from the tube's
+  // inner wall by rounding: the carved passage wall must take the tube's.
+  const SweepResult s = noisy(swept(kCrossing), 40, 1);
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+  ASSERT_TRUE(r.ok());
+  const Mesh& m = r.value().mesh;
+  // Copies at one position with bit-identical normals are UV seams; copies whose normals differ
+  // only by rounding would be a seam between carved and copied triangles.
+  std::set<std::array<float, 3>> input_positions;  // the rings are input vertices
+  for (const glm::vec3& q : s.tube.positions) input_positions.insert({q.x, q.y, q.z});
+  std::map<std::array<float, 3>, std::vector<glm::vec3>> normals_at;
+  for (std::size_t v = 0; v < m.positions.size(); ++v)
+    normals_at[{m.positions[v].x, m.positions[v].y, m.positions[v].z}].push_back(m.normals[v]);
+  std::size_t near_duplicates = 0;
+  for (const auto& [p, normals] : normals_at)
+    for (std::size_t i = 0; i < normals.size(); ++i)
+      for (std::size_t j = i + 1; j < normals.size(); ++j)
+        if (normals[i] != normals[j] && glm::dot(normals[i], normals[j]) > 0.9999f &&
+            input_positions.count(p) != 0)
+          ++near_duplicates;
+  EXPECT_EQ(near_duplicates, 0u);
 }

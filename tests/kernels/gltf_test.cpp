@@ -803,8 +803,8 @@ TEST(Gltf, DecodeNeverDecodesImages) {
 // Instances: a shared asset is written once, each instance is a node with its matrix.
 TEST(GltfInstances, SharedAssetWrittenOnceAndInstancesReadBack) {
   // One triangle as the asset; two Instances values share the same pointer.
-  auto asset = std::make_shared<const Mesh>(Mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {}, {}, {0, 1, 2}});
-  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}};
+  auto asset = std::make_shared<const Mesh>(Mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {}, {}, {0, 1, 2}, {}});
+  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}, {}};
   Instances a;
   a.assets = {asset};
   a.asset_names = {"pebble"};
@@ -831,7 +831,7 @@ TEST(GltfInstances, SharedAssetWrittenOnceAndInstancesReadBack) {
 }
 
 TEST(GltfInstances, BadAssetIndexOrLinesNameTheInput) {
-  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}};
+  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}, {}};
   Instances bad;
   bad.assets = {std::make_shared<const Mesh>(cave)};
   bad.asset_index = {1};  // only asset 0 exists
@@ -849,7 +849,7 @@ TEST(GltfInstances, BadAssetIndexOrLinesNameTheInput) {
 }
 
 TEST(GltfInstances, LinesBecomeALinesPrimitiveThatDecodingSkips) {
-  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}};
+  const Mesh cave{{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, {}, {0, 1, 2}, {}};
   Lines rays;
   rays.positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, -1, 0}};
   rays.colors = {{1, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0, 0, 1}};

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <climits>
 #include <cmath>
@@ -380,4 +381,36 @@ TEST(MeshChecks, CatchAFlippedFaceAndAHole) {
               return inverted;
             }()),
             0.0);
+}
+
+TEST(Sweep, EveryVertexKnowsItsCrossSection) {
+  // Boolean confines its work to spans of cross-sections, so every vertex carries the index of
+  // the curve sample it was swept from; the caps and discs take their end's index.
+  const Curve c = curved_curve();
+  const SweepResult r = sweep(c, SweepParams{});
+  ASSERT_EQ(r.tube.sections.size(), r.tube.vertex_count());
+  ASSERT_EQ(r.tunnel.sections.size(), r.tunnel.vertex_count());
+  const std::size_t ring = 33;  // default resolution 32 plus the seam copy
+  const std::size_t s = c.positions.size();
+  for (std::size_t i = 0; i < s; ++i) {
+    for (std::size_t j = 0; j < ring; ++j) {
+      EXPECT_EQ(r.tube.sections[i * ring + j], i);
+      EXPECT_EQ(r.tube.sections[s * ring + i * ring + j], i);
+      EXPECT_EQ(r.tunnel.sections[i * ring + j], i);
+    }
+  }
+  // Each triangle spans at most one step of sections.
+  for (const Mesh* m : {&r.tube, &r.tunnel}) {
+    for (std::size_t t = 0; t < m->triangle_count(); ++t) {
+      std::uint32_t lo = UINT32_MAX, hi = 0;
+      for (int k = 0; k < 3; ++k) {
+        lo = std::min(lo, m->sections[m->indices[3 * t + k]]);
+        hi = std::max(hi, m->sections[m->indices[3 * t + k]]);
+      }
+      EXPECT_LE(hi - lo, 1u) << "triangle " << t;
+    }
+  }
+  // The caps: the last 4R tube vertices and 2(R+1) tunnel vertices sit at the two ends.
+  EXPECT_EQ(r.tube.sections.back(), s - 1);
+  EXPECT_EQ(r.tunnel.sections.back(), s - 1);
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "tests/common/mesh_checks.hpp"
@@ -47,6 +48,9 @@ TEST(MergeNode, MergedMeshHoldsEveryInputClosed) {
   EXPECT_EQ(m->triangle_count(), a->triangle_count() + b->triangle_count());
   EXPECT_EQ(m->uvs.size(), m->vertex_count());
   EXPECT_EQ(m->normals.size(), m->vertex_count());
+  // Cross-sections survive the merge, so Boolean can still carve span by span.
+  ASSERT_EQ(m->sections.size(), m->vertex_count());
+  EXPECT_TRUE(std::equal(a->sections.begin(), a->sections.end(), m->sections.begin()));
   EXPECT_TRUE(tests::is_closed_manifold(*m));
   EXPECT_NEAR(tests::signed_volume(*m), tests::signed_volume(*a) + tests::signed_volume(*b),
               1e-6 * tests::signed_volume(*m));
@@ -62,4 +66,24 @@ TEST(MergeNode, NothingConnectedNamesTheNodeAndPort) {
   const std::string message = r.report("merge")->error.to_string();
   EXPECT_NE(message.find("merge"), std::string::npos) << message;
   EXPECT_NE(message.find("meshes"), std::string::npos) << message;
+}
+
+TEST(MeshCodec, DiskCacheKeepsCrossSections) {
+  // A Mesh read back from the disk cache must still carry its sections, or Boolean would fall
+  // back to carving whole meshes after a warm start.
+  auto g = tests::load_or_die(kTwoSweeps);
+  graph::Cache cache;
+  auto r = graph::evaluate(g, cache);
+  ASSERT_TRUE(r.ok());
+  const auto* m = tests::output_of<kernels::Mesh>(r, g, "merge", "mesh");
+  ASSERT_TRUE(m);
+  const graph::PortTypeInfo* type = nodes::builtin_registry().find_port_type(nodes::kMeshType);
+  ASSERT_TRUE(type && type->serialize && type->deserialize);
+  const std::string bytes = type->serialize(m);
+  auto back = std::static_pointer_cast<const kernels::Mesh>(type->deserialize(bytes));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->sections, m->sections);
+  EXPECT_EQ(back->indices, m->indices);
+  // A truncated entry is refused, not half-read.
+  EXPECT_FALSE(type->deserialize(std::string_view(bytes).substr(0, bytes.size() - 2)));
 }
