@@ -5,6 +5,7 @@ add_library(grotto_kernels STATIC
   frames.cpp
   gltf.cpp
   noise.cpp
+  overlap.cpp
   png.cpp
   render.cpp
   scatter.cpp

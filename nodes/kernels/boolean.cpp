@@ -12,6 +12,7 @@
 #include <map>
 #include <new>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -30,9 +31,9 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/box_intersection_d.h>
 #include <CGAL/Surface_mesh.h>
 
+#include "nodes/kernels/overlap.hpp"
 #include "nodes/kernels/weld.hpp"
 
 namespace grotto::kernels {
@@ -307,33 +308,36 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
   c.cut_base = static_cast<std::uint32_t>(solid.positions.size());
   c.group_position.resize(c.weld.group_count);
   for (std::size_t v = 0; v < c.positions.size(); ++v) c.group_position[c.weld.group[v]] = c.positions[v];
-  auto sorted = [](Tri t) {
-    std::sort(t.begin(), t.end());
-    return t;
-  };
-  struct TriHash {
-    std::size_t operator()(const Tri& t) const {
-      return (t[0] * 0x9e3779b97f4a7c15ull) ^ (t[1] * 0xc2b2ae3d27d4eb4full) ^ (t[2] * 0x165667b19e3779f9ull);
-    }
-  };
-  std::unordered_map<Tri, std::uint32_t, TriHash> solid_faces;
-  solid_faces.reserve(solid.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    solid_faces.emplace(sorted(c.corners(solid, t, false)), static_cast<std::uint32_t>(t));
+  // Solid triangles listed by their smallest corner (CSR); a cut triangle looks in its own
+  // smallest corner's list for the same three corners in the opposite order.
+  auto smallest = [](const Tri& t) { return std::min({t[0], t[1], t[2]}); };
+  const std::uint32_t groups = c.weld.group_count;
+  std::vector<std::uint32_t> offsets(groups + 1, 0), listed(solid.triangle_count());
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t) ++offsets[smallest(c.corners(solid, t, false)) + 1];
+  for (std::uint32_t g = 0; g < groups; ++g) offsets[g + 1] += offsets[g];
+  {
+    std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+      listed[cursor[smallest(c.corners(solid, t, false))]++] = static_cast<std::uint32_t>(t);
+  }
   c.solid_gone.assign(solid.triangle_count(), false);
   c.partner.assign(cut.triangle_count(), -1);
   for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
     const Tri k = c.corners(cut, t, true);
-    auto it = solid_faces.find(sorted(k));
-    if (it == solid_faces.end() || c.solid_gone[it->second]) continue;
-    const Tri s = c.corners(solid, it->second, false);
     const Tri reversed = {k[0], k[2], k[1]};
-    const bool is_opposite = (s == reversed) || (s == Tri{reversed[1], reversed[2], reversed[0]}) ||
-                             (s == Tri{reversed[2], reversed[0], reversed[1]});
-    if (!is_opposite) continue;
-    c.solid_gone[it->second] = true;
-    c.partner[t] = it->second;
-    ++c.cancelled;
+    const std::uint32_t m = smallest(k);
+    for (std::uint32_t i = offsets[m]; i < offsets[m + 1]; ++i) {
+      const std::uint32_t candidate = listed[i];
+      if (c.solid_gone[candidate]) continue;
+      const Tri s = c.corners(solid, candidate, false);
+      const bool is_opposite = (s == reversed) || (s == Tri{reversed[1], reversed[2], reversed[0]}) ||
+                               (s == Tri{reversed[2], reversed[0], reversed[1]});
+      if (!is_opposite) continue;
+      c.solid_gone[candidate] = true;
+      c.partner[t] = candidate;
+      ++c.cancelled;
+      break;
+    }
   }
   return c;
 }
@@ -342,45 +346,64 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
 // These run on every triangle of the inputs and the output, so they avoid building a
 // Surface_mesh (CGAL's soup conversion costs more than the localised carving itself).
 
+// Directed edges of triangles on vertex ids 0..vertex_count-1, grouped by their start vertex
+// (CSR), with each edge's twin (the reverse edge) once the mesh is known to be closed and
+// edge-manifold. Corner c = 3 t + k stands for the edge from corner k to corner k + 1 of t.
+struct EdgeTable {
+  std::vector<std::uint32_t> offsets;  // per vertex: first entry in `corners`
+  std::vector<std::uint32_t> corners;  // corner ids, grouped by start vertex
+  std::vector<std::uint32_t> twin;     // per corner: the corner of the reverse edge
+};
+
 // A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
-// oriented 2-manifold (every directed edge once with its reverse once, one umbrella per vertex).
-std::string manifold_problem(const std::vector<Tri>& triangles) {
+// oriented 2-manifold: every directed edge once and its reverse once, one umbrella of
+// triangles per vertex. Linear time. Fills `table` (twins valid only on success).
+std::string manifold_problem(const std::vector<Tri>& triangles, std::uint32_t vertex_count,
+                             EdgeTable& table) {
   const std::string not_manifold =
       "it is not a consistently oriented 2-manifold (an edge is shared by more than two "
       "triangles, or two triangles disagree on their winding)";
-  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // directed edge -> its corner
-  edges.reserve(3 * triangles.size());
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    for (std::uint32_t k = 0; k < 3; ++k)
-      edges.emplace_back(key(triangles[t][k], triangles[t][(k + 1) % 3]), static_cast<std::uint32_t>(3 * t + k));
-  std::sort(edges.begin(), edges.end());
-  for (std::size_t i = 1; i < edges.size(); ++i)
-    if (edges[i].first == edges[i - 1].first) return not_manifold;
-  auto corner_of = [&](std::uint64_t edge) -> std::int64_t {
-    auto it = std::lower_bound(edges.begin(), edges.end(), std::pair{edge, std::uint32_t{0}});
-    return it != edges.end() && it->first == edge ? std::int64_t{it->second} : -1;
-  };
-  std::vector<std::int64_t> twin(edges.size());
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const std::uint64_t e = edges[i].first;
-    const std::int64_t t = corner_of((e << 32) | (e >> 32));
-    if (t < 0) return "it is open (it has border edges)";
-    twin[edges[i].second] = t;
+  const std::size_t n = 3 * triangles.size();
+  table.offsets.assign(vertex_count + 1, 0);
+  for (const Tri& t : triangles)
+    for (std::uint32_t v : t) ++table.offsets[v + 1];
+  for (std::uint32_t v = 0; v < vertex_count; ++v) table.offsets[v + 1] += table.offsets[v];
+  table.corners.resize(n);
+  {
+    std::vector<std::uint32_t> cursor(table.offsets.begin(), table.offsets.end() - 1);
+    for (std::size_t c = 0; c < n; ++c) table.corners[cursor[triangles[c / 3][c % 3]]++] = static_cast<std::uint32_t>(c);
   }
-  // Around a vertex: from corner c (outgoing edge a -> b), the twin b -> a is owned by the corner
-  // at b in the next face, whose following corner is at a again.
-  std::vector<bool> is_visited(edges.size(), false);
-  std::unordered_map<std::uint32_t, int> umbrellas;
-  for (std::size_t c = 0; c < edges.size(); ++c) {
+  auto head = [&](std::uint32_t c) { return triangles[c / 3][(c % 3 + 1) % 3]; };
+  table.twin.assign(n, 0);
+  for (std::uint32_t u = 0; u < vertex_count; ++u) {
+    for (std::uint32_t i = table.offsets[u]; i < table.offsets[u + 1]; ++i) {
+      const std::uint32_t c = table.corners[i];
+      const std::uint32_t v = head(c);
+      for (std::uint32_t j = i + 1; j < table.offsets[u + 1]; ++j)
+        if (head(table.corners[j]) == v) return not_manifold;
+      bool has_twin = false;
+      for (std::uint32_t j = table.offsets[v]; j < table.offsets[v + 1]; ++j) {
+        if (head(table.corners[j]) == u) {
+          table.twin[c] = table.corners[j];
+          has_twin = true;
+          break;
+        }
+      }
+      if (!has_twin) return "it is open (it has border edges)";
+    }
+  }
+  // Around a vertex: from corner c (edge a -> b), the twin b -> a is the corner at b in the
+  // next triangle, whose following corner is at a again.
+  std::vector<bool> is_visited(n, false);
+  std::vector<std::uint8_t> umbrellas(vertex_count, 0);
+  for (std::size_t c = 0; c < n; ++c) {
     if (is_visited[c]) continue;
-    const std::uint32_t vertex = triangles[c / 3][c % 3];
-    if (++umbrellas[vertex] > 1) {
+    if (++umbrellas[triangles[c / 3][c % 3]] > 1) {
       return "it is not a 2-manifold (two sheets of triangles meet at one vertex)";
     }
     for (std::size_t x = c; !is_visited[x];) {
       is_visited[x] = true;
-      const auto t = static_cast<std::size_t>(twin[x]);
+      const std::uint32_t t = table.twin[x];
       x = 3 * (t / 3) + (t % 3 + 1) % 3;
     }
   }
@@ -439,53 +462,57 @@ bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri
          CGAL::do_intersect(opposite_b, K::Triangle_3(p[a[0]], p[a[1]], p[a[2]]));
 }
 
-using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::size_t,
-                                                      CGAL::Box_intersection_d::ID_FROM_BOX_ADDRESS>;
+float float_below(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float float_above(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
 
-// Marks every triangle that intersects another (do_triangles_intersect). When `among` is given,
-// only pairs with at least one triangle in it are tested. Returns the number of pairs. Uses
-// both cores (CGAL's parallel box intersection); the marks do not depend on the schedule.
+// Marks every triangle that intersects another (do_triangles_intersect) and returns how many
+// were marked. When `among` is given, only pairs with at least one triangle in it are tested.
+// The broad phase is Embree's BVH collision on all cores; the marks do not depend on the
+// schedule.
 std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
                               const std::vector<bool>* among, std::vector<bool>& marks) {
-  std::vector<Box> boxes;
-  boxes.reserve(triangles.size());
+  std::vector<Box3> boxes(triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) {
-    const Tri& tri = triangles[t];
-    boxes.emplace_back(points[tri[0]].bbox() + points[tri[1]].bbox() + points[tri[2]].bbox(), t);
+    const CGAL::Bbox_3 b = points[triangles[t][0]].bbox() + points[triangles[t][1]].bbox() +
+                           points[triangles[t][2]].bbox();
+    boxes[t] = Box3{{float_below(b.xmin()), float_below(b.ymin()), float_below(b.zmin())},
+                    {float_above(b.xmax()), float_above(b.ymax()), float_above(b.zmax())}};
   }
-  // Handles, not boxes: the algorithm reorders its ranges, and ids come from box addresses.
-  std::vector<const Box*> all, first;
-  all.reserve(boxes.size());
-  for (const Box& b : boxes) {
-    all.push_back(&b);
-    if (among && (*among)[b.info()]) first.push_back(&b);
+  std::vector<std::uint32_t> first;
+  if (among) {
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      if ((*among)[t]) first.push_back(static_cast<std::uint32_t>(t));
   }
-  // As in CGAL's own self-intersection test: a large cutoff (brute force below it) and a fixed
-  // shuffle so the parallel halves get balanced work from spatially sorted input.
-  constexpr std::ptrdiff_t kCutoff = 2000;
-  CGAL::Random rng(0);
-  CGAL::cpp98::random_shuffle(all.begin(), all.end(), rng);
-  CGAL::cpp98::random_shuffle(first.begin(), first.end(), rng);
   std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
-  std::atomic<std::size_t> pairs{0};
-  auto test = [&](const Box* x, const Box* y) {
-    const std::size_t s = x->info(), t = y->info();
-    if (s == t) return;
-    // In the bipartite form a pair inside `among` comes twice; count it once.
-    if (among && (*among)[t] && t < s) return;
-    if (!do_triangles_intersect(points, triangles[s], triangles[t])) return;
+  auto overlaps = [&](std::uint32_t s, std::uint32_t t) {
+    const Box3& a = boxes[s];
+    const Box3& b = boxes[t];
+    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+  };
+  auto test = [&](std::uint32_t s, std::uint32_t t) {
+    if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed)) return;
+    if (!overlaps(s, t) || !do_triangles_intersect(points, triangles[s], triangles[t])) return;
     hit[s].store(1, std::memory_order_relaxed);
     hit[t].store(1, std::memory_order_relaxed);
-    pairs.fetch_add(1, std::memory_order_relaxed);
   };
-  if (among) {
-    CGAL::box_intersection_d<CGAL::Parallel_tag>(first.begin(), first.end(), all.begin(), all.end(), test, kCutoff);
-  } else {
-    CGAL::box_self_intersection_d<CGAL::Sequential_tag>(all.begin(), all.end(), test, kCutoff);
-  }
+  auto done = for_each_overlapping_pair(boxes, among ? &first : nullptr, test);
+  if (!done.ok()) throw std::runtime_error(done.error().message);
   marks.assign(triangles.size(), false);
-  for (std::size_t t = 0; t < triangles.size(); ++t) marks[t] = hit[t].load() != 0;
-  return pairs.load();
+  std::size_t count = 0;
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    marks[t] = hit[t].load() != 0;
+    count += marks[t] ? 1 : 0;
+  }
+  return count;
 }
 
 // One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
@@ -499,7 +526,8 @@ std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cu
       return input_error(port, "triangle " + std::to_string(t) + " has two corners at one position");
     }
   }
-  const std::string problem = manifold_problem(triangles);
+  EdgeTable table;
+  const std::string problem = manifold_problem(triangles, c.weld.group_count, table);
   if (!problem.empty()) return input_error(port, problem);
   double volume = 0;
   const glm::dvec3 origin(c.group_position[triangles[0][0]]);
@@ -718,64 +746,89 @@ bool append_carved(const SurfaceMesh& s, const Mesh& solid, const Mesh& cut, con
   return true;
 }
 
-void append_solid_triangle(const Mesh& solid, std::size_t t, std::vector<CornerTriangle>& out) {
-  CornerTriangle tri;
-  for (int k = 0; k < 3; ++k) {
-    const glm::vec3& p = solid.positions[solid.indices[3 * t + k]];
-    tri[k] = make_corner(p, interpolate(solid, t, Point(p.x, p.y, p.z), false));
-  }
-  out.push_back(tri);
-}
-
 // ---- From corners to the output mesh -----------------------------------------------------
 
-// Connected pieces (triangles sharing an edge), pieces below min_fragment removed, triangles in
-// a canonical order (each rotated to its smallest corner, then sorted: CGAL's face order can
-// change from run to run for the same geometry), vertices numbered by first use, and the float32
-// mesh re-checked as a consumer sees it: closed and 2-manifold, and, around the triangles CGAL
-// made (`is_carved`; the others are input triangles, already checked), free of intersections
-// and flat triangles created by rounding.
-KernelResult<BooleanResult> finish(std::vector<CornerTriangle> triangles, std::vector<bool> is_carved,
-                                   bool has_uvs, const BooleanParams& params, BooleanStats stats) {
-  // Welded positions as ids; edge-connected pieces by union-find.
-  struct PositionHash {
-    std::size_t operator()(const std::array<std::uint32_t, 3>& p) const {
-      return (p[0] * 0x9e3779b97f4a7c15ull) ^ (p[1] * 0xc2b2ae3d27d4eb4full) ^ (p[2] * 0x165667b19e3779f9ull);
-    }
-  };
-  std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, PositionHash> position_ids;
-  position_ids.reserve(triangles.size());
-  std::vector<Tri> welded(triangles.size());
+// What the output is made of: triangles CGAL made, as corners, and solid triangles copied as
+// they are (by index).
+struct Pieces {
+  std::vector<CornerTriangle> carved;
+  std::vector<std::uint32_t> copied;
+  std::vector<std::uint32_t> seam;  // weld groups where carved and copied triangles meet
+};
+
+std::array<std::uint32_t, 3> position_bits(const glm::vec3& p) { return {bits_of(p.x), bits_of(p.y), bits_of(p.z)}; }
+
+struct BitsHash {
+  template <std::size_t N>
+  std::size_t operator()(const std::array<std::uint32_t, N>& c) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::uint32_t x : c) h = (h ^ x) * 0x100000001b3ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+// The float32 mesh as a consumer sees it (bit-identical positions welded) is checked to be a
+// closed 2-manifold, and around the carved triangles (the copied ones are input triangles,
+// already checked) free of intersections and flat triangles created by rounding. Then
+// connected pieces (triangles sharing an edge) below min_fragment are removed, carved
+// triangles are put in a canonical order (each rotated to its smallest corner, then sorted:
+// CGAL's face order can change from run to run for the same geometry) ahead of the copied ones
+// in input order, and vertices are numbered by first use.
+KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c, bool has_uvs,
+                                   const BooleanParams& params, BooleanStats stats) {
+  // Point ids: the combined weld groups for copied triangles (and carved corners on the seam),
+  // fresh ids past them for every other carved position.
+  const std::size_t carved_count = pieces.carved.size();
+  const std::size_t count = carved_count + pieces.copied.size();
   std::vector<Point> points;
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
+  points.reserve(c.weld.group_count + carved_count);
+  for (const glm::vec3& q : c.group_position) points.emplace_back(q.x, q.y, q.z);
+  std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, BitsHash> ids;
+  ids.reserve(pieces.seam.size() + carved_count);
+  for (std::uint32_t g : pieces.seam) ids.emplace(position_bits(c.group_position[g]), g);
+  std::vector<Tri> welded(count);
+  for (std::size_t t = 0; t < carved_count; ++t) {
     for (int k = 0; k < 3; ++k) {
-      const Corner& c = triangles[t][k];
-      auto [it, is_new] = position_ids.try_emplace({c[0], c[1], c[2]}, static_cast<std::uint32_t>(points.size()));
-      if (is_new) points.emplace_back(as_float(c[0]), as_float(c[1]), as_float(c[2]));
+      const Corner& corner = pieces.carved[t][k];
+      auto [it, is_new] = ids.try_emplace({corner[0], corner[1], corner[2]}, static_cast<std::uint32_t>(points.size()));
+      if (is_new) points.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
       welded[t][k] = it->second;
     }
   }
-  std::vector<std::uint32_t> parent(triangles.size());
-  for (std::size_t t = 0; t < parent.size(); ++t) parent[t] = static_cast<std::uint32_t>(t);
+  for (std::size_t i = 0; i < pieces.copied.size(); ++i) welded[carved_count + i] = c.corners(solid, pieces.copied[i], false);
+  std::vector<bool> is_carved(count, false);
+  std::fill_n(is_carved.begin(), carved_count, true);
+
+  EdgeTable table;
+  const std::string problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table);
+  if (!problem.empty()) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The carved cave is not a closed surface after rounding to float32 (" +
+                           problem + "); move the cave closer to the origin or change the noise "
+                           "slightly."};
+  }
+  if (params.check_rounding && carved_count > 0) {
+    std::vector<bool> marks;
+    stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
+    for (std::size_t t = 0; t < carved_count; ++t) {
+      const Tri& w = welded[t];
+      if (CGAL::collinear(points[w[0]], points[w[1]], points[w[2]])) ++stats.rounding_degenerate_count;
+    }
+  }
+
+  // Pieces of surface: triangles joined across each edge (to its twin's triangle).
+  std::vector<std::uint32_t> parent(count);
+  for (std::size_t t = 0; t < count; ++t) parent[t] = static_cast<std::uint32_t>(t);
   auto find = [&](std::uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  {
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // undirected edge -> triangle
-    edges.reserve(3 * triangles.size());
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = welded[t][k], b = welded[t][(k + 1) % 3];
-        edges.emplace_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), static_cast<std::uint32_t>(t));
-      }
-    }
-    std::sort(edges.begin(), edges.end());
-    for (std::size_t i = 1; i < edges.size(); ++i)
-      if (edges[i].first == edges[i - 1].first) parent[find(edges[i].second)] = find(edges[i - 1].second);
+  for (std::size_t k = 0; k < table.twin.size(); ++k) {
+    const std::uint32_t a = find(static_cast<std::uint32_t>(k / 3)), b = find(table.twin[k] / 3);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
-  std::vector<double> areas(triangles.size(), 0.0);  // per root
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
+  std::vector<double> areas(count, 0.0);  // per root
+  for (std::size_t t = 0; t < count; ++t) {
     auto point = [&](int k) {
       const Point& q = points[welded[t][k]];
       return glm::dvec3(q.x(), q.y(), q.z());
@@ -783,7 +836,7 @@ KernelResult<BooleanResult> finish(std::vector<CornerTriangle> triangles, std::v
     areas[find(static_cast<std::uint32_t>(t))] +=
         0.5 * glm::length(glm::cross(point(1) - point(0), point(2) - point(0)));
   }
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
+  for (std::size_t t = 0; t < count; ++t) {
     if (parent[t] != t) continue;
     if (areas[t] < params.min_fragment) {
       ++stats.removed_fragment_count;
@@ -798,63 +851,57 @@ KernelResult<BooleanResult> finish(std::vector<CornerTriangle> triangles, std::v
                        "piece is smaller than min_fragment. Check that solid and cut are the "
                        "tube and tunnel of the same sweep, or lower min_fragment."};
   }
-  struct Kept {
-    CornerTriangle corners;
-    Tri welded;
-    bool is_carved;
-    bool operator<(const Kept& o) const { return corners < o.corners; }
-  };
-  std::vector<Kept> kept;
-  kept.reserve(triangles.size());
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    if (areas[find(static_cast<std::uint32_t>(t))] < params.min_fragment) continue;
-    Kept k{triangles[t], welded[t], is_carved[t]};
-    const auto first = static_cast<int>(std::min_element(k.corners.begin(), k.corners.end()) - k.corners.begin());
-    std::rotate(k.corners.begin(), k.corners.begin() + first, k.corners.end());
-    std::rotate(k.welded.begin(), k.welded.begin() + first, k.welded.end());
-    kept.push_back(k);
+  auto is_kept = [&](std::size_t t) { return areas[find(static_cast<std::uint32_t>(t))] >= params.min_fragment; };
+  std::vector<CornerTriangle> carved;
+  carved.reserve(carved_count);
+  for (std::size_t t = 0; t < carved_count; ++t) {
+    if (!is_kept(t)) continue;
+    CornerTriangle tri = pieces.carved[t];
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());
+    carved.push_back(tri);
   }
-  std::sort(kept.begin(), kept.end());
-
-  // The float32 mesh as a consumer sees it (bit-identical positions welded) must still be a
-  // closed 2-manifold; intersections or flat triangles made by rounding are counted.
-  std::vector<Tri> mesh_triangles(kept.size());
-  std::vector<bool> is_checked(kept.size());
-  for (std::size_t t = 0; t < kept.size(); ++t) {
-    mesh_triangles[t] = kept[t].welded;
-    is_checked[t] = kept[t].is_carved;
-  }
-  const std::string problem = manifold_problem(mesh_triangles);
-  if (!problem.empty()) {
-    return KernelError{KernelErrc::kFailed, "",
-                       "The carved cave is not a closed surface after rounding to float32 (" +
-                           problem + "); move the cave closer to the origin or change the noise "
-                           "slightly."};
-  }
-  if (params.check_rounding) {
-    std::vector<bool> marks;
-    stats.rounding_self_intersections = mark_intersecting(points, mesh_triangles, &is_checked, marks);
-    for (std::size_t t = 0; t < kept.size(); ++t) {
-      const Tri& w = mesh_triangles[t];
-      if (is_checked[t] && CGAL::collinear(points[w[0]], points[w[1]], points[w[2]]))
-        ++stats.rounding_degenerate_count;
-    }
-  }
+  std::sort(carved.begin(), carved.end());
 
   BooleanResult result;
   Mesh& out = result.mesh;
-  std::map<Corner, std::uint32_t> corners;
-  out.indices.reserve(3 * kept.size());
-  for (const Kept& t : kept) {
-    for (const Corner& corner : t.corners) {
-      auto [it, is_new] =
-          corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
-      if (is_new) {
-        out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
-        out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
-        if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
+  std::unordered_map<Corner, std::uint32_t, BitsHash> corners;
+  corners.reserve(2 * carved.size());
+  out.indices.reserve(3 * count);
+  auto emit = [&](const Corner& corner) {
+    auto [it, is_new] = corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
+    if (is_new) {
+      out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+      out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
+      if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
+    }
+    return it->second;
+  };
+  for (const CornerTriangle& t : carved)
+    for (const Corner& corner : t) out.indices.push_back(emit(corner));
+  // Copied triangles keep their vertices: one output vertex per solid vertex (found among the
+  // carved corners on the seam), unless the solid has no normals and each face brings its own.
+  constexpr std::uint32_t kUnset = ~std::uint32_t{0};
+  std::vector<std::uint32_t> vertex_of(solid.normals.empty() ? 0 : solid.vertex_count(), kUnset);
+  for (std::size_t i = 0; i < pieces.copied.size(); ++i) {
+    if (!is_kept(carved_count + i)) continue;
+    const std::uint32_t t = pieces.copied[i];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = solid.indices[3 * t + k];
+      if (!vertex_of.empty() && vertex_of[v] != kUnset) {
+        out.indices.push_back(vertex_of[v]);
+        continue;
       }
-      out.indices.push_back(it->second);
+      const glm::vec3& p = solid.positions[v];
+      Attributes a;
+      if (solid.normals.empty()) {
+        a = interpolate(solid, t, Point(p.x, p.y, p.z), false);  // the face normal
+      } else {
+        a.normal = solid.normals[v];
+        if (!solid.uvs.empty()) a.uv = solid.uvs[v];
+      }
+      const std::uint32_t id = emit(make_corner(p, a));
+      if (!vertex_of.empty()) vertex_of[v] = id;
+      out.indices.push_back(id);
     }
   }
   result.stats = stats;
@@ -1097,7 +1144,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       if (c.partner[t] < 0) hull_builder.add(c.corners(cut, t, true), make_origin(t, true));
       cut_builder.add(c.corners(cut, t, true), make_origin(t, true));
     }
-    std::vector<CornerTriangle> triangles;
+    Pieces pieces;
     if (cut_soup.triangles.empty() != hull_soup.triangles.empty()) return std::nullopt;
     if (!cut_soup.triangles.empty()) {
       std::uint32_t next_key = c.weld.group_count;
@@ -1111,7 +1158,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       local.solid_self_intersections = 0;
       local.cut_self_intersections = 0;
       if (carve(s, k, state, local, progress, 0.2, 0.85)) return std::nullopt;
-      if (!append_carved(s, solid, cut, c, triangles)) return std::nullopt;
+      if (!append_carved(s, solid, cut, c, pieces.carved)) return std::nullopt;
       // The carved spans must end exactly on the rings they were cut from: the hull's border
       // edges as they were, the cut's reversed (its faces face the passage in the result).
       std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected, found;
@@ -1122,7 +1169,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       for (const auto& [u, v] : *hull_border) expected.emplace_back(position(u), position(v));
       for (const auto& [u, v] : *cut_border) expected.emplace_back(position(v), position(u));
       std::map<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>, int> edges;
-      for (const CornerTriangle& t : triangles) {
+      for (const CornerTriangle& t : pieces.carved) {
         for (int j = 0; j < 3; ++j) {
           const Corner& a = t[j];
           const Corner& b = t[(j + 1) % 3];
@@ -1134,22 +1181,18 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       std::sort(expected.begin(), expected.end());
       std::sort(found.begin(), found.end());
       if (expected != found) return std::nullopt;
+      for (const auto* border : {&*hull_border, &*cut_border})
+        for (const auto& [u, v] : *border) pieces.seam.push_back(u);
       stats.solid_self_intersections = local.solid_self_intersections;
       stats.cut_self_intersections = local.cut_self_intersections;
     }
-    std::vector<bool> is_carved(triangles.size(), true);
-    std::size_t copied = 0;
-    for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
-      if (spans->solid_local[t]) continue;
-      append_solid_triangle(solid, t, triangles);
-      ++copied;
-    }
-    is_carved.resize(triangles.size(), false);
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+      if (!spans->solid_local[t]) pieces.copied.push_back(static_cast<std::uint32_t>(t));
     stats.localised_spans = spans->span_count;
     stats.carved_input_triangles = hull_soup.triangles.size() + cut_soup.triangles.size();
-    stats.copied_triangles = copied;
+    stats.copied_triangles = pieces.copied.size();
     const bool has_uvs = !solid.uvs.empty() || !cut.uvs.empty();
-    auto result = finish(std::move(triangles), std::move(is_carved), has_uvs, params, stats);
+    auto result = finish(std::move(pieces), solid, c, has_uvs, params, stats);
     progress(1.0);
     return result;
   }
@@ -1203,15 +1246,14 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   }
   progress(0.1);
   if (auto error = carve(s, c, state, stats, progress, 0.1, 0.8)) return *error;
-  std::vector<CornerTriangle> triangles;
-  if (!append_carved(s, solid, cut, combined, triangles)) {
+  Pieces pieces;
+  if (!append_carved(s, solid, cut, combined, pieces.carved)) {
     return KernelError{KernelErrc::kFailed, "",
                        "Internal error: a carved triangle lost track of its source triangle."};
   }
   stats.carved_input_triangles = solid.triangle_count() + cut.triangle_count();
   const bool has_uvs = !solid.uvs.empty() || !cut.uvs.empty();
-  std::vector<bool> is_carved(triangles.size(), true);
-  auto result = finish(std::move(triangles), std::move(is_carved), has_uvs, params, stats);
+  auto result = finish(std::move(pieces), solid, combined, has_uvs, params, stats);
   progress(1.0);
   return result;
 }

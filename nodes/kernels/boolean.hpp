@@ -40,12 +40,12 @@ struct BooleanParams {
 
 struct BooleanStats {
   std::size_t cancelled_face_pairs = 0;      // cut triangles equal to a solid triangle reversed
-  std::size_t solid_self_intersections = 0;  // intersecting triangle pairs found in the solid
+  std::size_t solid_self_intersections = 0;  // intersecting triangle pairs CGAL resolved in the solid
   std::size_t cut_self_intersections = 0;    // ... in the cut
   std::size_t component_count = 0;           // connected surfaces in the output
   std::size_t removed_fragment_count = 0;    // pieces dropped by min_fragment
   double removed_fragment_area = 0;          // their total area, cm^2
-  std::size_t rounding_self_intersections = 0;  // intersecting pairs after rounding to float32
+  std::size_t rounding_self_intersections = 0;  // triangles intersecting another after rounding
   std::size_t rounding_degenerate_count = 0;    // triangles made collinear by that rounding
   std::size_t localised_spans = 0;         // spans carved on their own; 0: carved globally
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
