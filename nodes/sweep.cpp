@@ -31,6 +31,10 @@ graph::NodeDecl declaration() {
                          "Inner radius: the passage wall; must be below outer_radius (paper: 250)"),
       graph::float_param("texture_size", 200, 1, 1e6, "cm",
                          "World size of one texture repeat for the cylindrical UVs"),
+      graph::enum_param("ends", "open", {"open", "sealed"},
+                        "Tunnel ends: open entrances (the passage runs out through the end caps; "
+                        "carved, one connected surface) or sealed (outer skin and a cavity that "
+                        "stops one wall thickness short of each end; carved, two closed surfaces)"),
   };
   return d;
 }
@@ -41,6 +45,7 @@ kernels::SweepParams unpack(const graph::ParamSet& ps) {
   p.outer_radius = ps.get_float("outer_radius");
   p.inner_radius = ps.get_float("inner_radius");
   p.texture_size = ps.get_float("texture_size");
+  p.is_sealed = ps.get_string("ends") == "sealed";
   return p;
 }
 

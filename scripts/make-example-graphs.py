@@ -55,7 +55,8 @@ def graph(points, sweep, noise, subdivisions=16):
     }
 
 
-TABLE2_SWEEP = {"resolution": 32, "outer_radius": 300.0, "inner_radius": 250.0, "texture_size": 200.0}
+TABLE2_SWEEP = {"ends": "open", "resolution": 32, "outer_radius": 300.0, "inner_radius": 250.0,
+                "texture_size": 200.0}
 # Table 2 says amplitude 1.0 and scale 0 (no variation). 1 cm of relief is invisible on a 250 cm
 # passage, so the default cave uses a visible amplitude and a scale of ~2.5 m features.
 DEFAULT_NOISE = {"amplitude": 40.0, "scale": 0.004, "seed": 0, "octaves": 3}

@@ -311,6 +311,103 @@ void allocate(Mesh& mesh, std::size_t vertices, std::size_t indices) {
   mesh.indices.resize(indices);
 }
 
+// Drops vertices no triangle uses (all attributes and sections with them), keeping order.
+void compact(Mesh& m) {
+  std::vector<std::uint32_t> remap(m.positions.size(), ~std::uint32_t{0});
+  for (std::uint32_t i : m.indices) remap[i] = 0;
+  std::uint32_t next = 0;
+  for (std::size_t v = 0; v < remap.size(); ++v) {
+    if (remap[v] != 0) continue;
+    remap[v] = next;
+    m.positions[next] = m.positions[v];
+    m.normals[next] = m.normals[v];
+    m.uvs[next] = m.uvs[v];
+    m.sections[next] = m.sections[v];
+    ++next;
+  }
+  for (std::uint32_t& i : m.indices) i = remap[i];
+  m.positions.resize(next);
+  m.normals.resize(next);
+  m.uvs.resize(next);
+  m.sections.resize(next);
+}
+
+// Appends a disc fan over `rim` (R ring vertices of `from`, copied) around `centre`, facing
+// `facing`; `is_start` picks the winding the open caps use at the start (mirrored at the end).
+void add_disc(Mesh& m, const Mesh& from, std::size_t rim, std::size_t r, const glm::vec3& centre,
+              const glm::vec3& facing, float radius, double texture_size, std::uint32_t section,
+              bool is_start) {
+  const auto c = static_cast<std::uint32_t>(m.positions.size());
+  const auto texel = static_cast<float>(1.0 / texture_size);
+  m.positions.push_back(centre);
+  m.normals.push_back(facing);
+  m.uvs.emplace_back(0.0f);
+  m.sections.push_back(section);
+  for (std::size_t j = 0; j < r; ++j) {
+    const double angle = 2.0 * std::numbers::pi * static_cast<double>(j) / static_cast<double>(r);
+    m.positions.push_back(from.positions[rim + j]);
+    m.normals.push_back(facing);
+    m.uvs.emplace_back(radius * texel * static_cast<float>(std::cos(angle)),
+                       radius * texel * static_cast<float>(std::sin(angle)));
+    m.sections.push_back(section);
+  }
+  for (std::size_t j = 0; j < r; ++j) {
+    const auto j0 = static_cast<std::uint32_t>(j), j1 = static_cast<std::uint32_t>((j + 1) % r);
+    const std::uint32_t start[3] = {c, c + 1 + j1, c + 1 + j0};
+    const std::uint32_t end[3] = {c, c + 1 + j0, c + 1 + j1};
+    m.indices.insert(m.indices.end(), is_start ? start : end, (is_start ? start : end) + 3);
+  }
+}
+
+// Sealed ends from the open sweep: the tube becomes an outer skin (outer wall, disc caps) and a
+// cavity skin facing the passage (inner wall and discs, pulled in by the wall thickness at each
+// end); the tunnel is that cavity as a solid, bit-identical to the cavity skin reversed.
+std::optional<KernelError> seal_ends(const Curve& curve, const SweepParams& p, const Layout& l,
+                                     SweepResult& out) {
+  const std::size_t s = l.samples, r = l.resolution;
+  const double total = curve.arc_lengths.back();
+  std::size_t k0 = 0, k1 = s - 1;
+  while (k0 < s && curve.arc_lengths[k0] < (p.outer_radius - p.inner_radius) * curve.scales[k0]) ++k0;
+  while (k1 > 0 && total - curve.arc_lengths[k1] < (p.outer_radius - p.inner_radius) * curve.scales[k1]) --k1;
+  if (k0 >= k1) {
+    return invalid_input("ends", "Sealed ends need a passage longer than twice the wall thickness (" +
+                                     std::to_string(2 * (p.outer_radius - p.inner_radius)) +
+                                     " cm); this one is " + std::to_string(total) +
+                                     " cm. Lengthen the spline or use open ends.");
+  }
+  const std::size_t wall = (s - 1) * r * 6;
+  auto frame_tangent = [&](std::size_t i) { return glm::mat3_cast(curve.rotations[i])[2]; };
+  auto inner_radius = [&](std::size_t i) { return static_cast<float>(p.inner_radius * curve.scales[i]); };
+  auto outer_radius = [&](std::size_t i) { return static_cast<float>(p.outer_radius * curve.scales[i]); };
+
+  Mesh tube = out.tube, tunnel = out.tunnel;
+  tube.indices.assign(out.tube.indices.begin(), out.tube.indices.begin() + static_cast<std::ptrdiff_t>(wall));
+  const auto inner_begin = out.tube.indices.begin() + static_cast<std::ptrdiff_t>(l.tube_inner_indices);
+  tube.indices.insert(tube.indices.end(), inner_begin + static_cast<std::ptrdiff_t>(k0 * r * 6),
+                      inner_begin + static_cast<std::ptrdiff_t>(k1 * r * 6));
+  tunnel.indices.assign(out.tunnel.indices.begin() + static_cast<std::ptrdiff_t>(k0 * r * 6),
+                        out.tunnel.indices.begin() + static_cast<std::ptrdiff_t>(k1 * r * 6));
+  const auto first = static_cast<std::uint32_t>(0), last = static_cast<std::uint32_t>(s - 1);
+  add_disc(tube, out.tube, 0, r, curve.positions[0], -frame_tangent(0), outer_radius(0), p.texture_size, first, true);
+  add_disc(tube, out.tube, (s - 1) * l.ring, r, curve.positions[s - 1], frame_tangent(s - 1), outer_radius(s - 1),
+           p.texture_size, last, false);
+  // The cavity's discs face into the passage: the tunnel's discs reversed.
+  const auto a = static_cast<std::uint32_t>(k0), b = static_cast<std::uint32_t>(k1);
+  add_disc(tube, out.tube, l.tube_inner + k0 * l.ring, r, curve.positions[k0], frame_tangent(k0), inner_radius(k0),
+           p.texture_size, a, false);
+  add_disc(tube, out.tube, l.tube_inner + k1 * l.ring, r, curve.positions[k1], -frame_tangent(k1), inner_radius(k1),
+           p.texture_size, b, true);
+  add_disc(tunnel, out.tunnel, k0 * l.ring, r, curve.positions[k0], -frame_tangent(k0), inner_radius(k0),
+           p.texture_size, a, true);
+  add_disc(tunnel, out.tunnel, k1 * l.ring, r, curve.positions[k1], frame_tangent(k1), inner_radius(k1),
+           p.texture_size, b, false);
+  compact(tube);
+  compact(tunnel);
+  out.tube = std::move(tube);
+  out.tunnel = std::move(tunnel);
+  return std::nullopt;
+}
+
 }  // namespace
 
 KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams& params) {
@@ -350,6 +447,9 @@ KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams&
                       });
   } else {
     for (std::size_t i = 0; i < s; ++i) sweeper.ring(i);
+  }
+  if (params.is_sealed) {
+    if (auto error = seal_ends(samples, params, layout, out)) return *error;
   }
   return out;
 }

@@ -14,6 +14,11 @@ struct SweepParams {
   double outer_radius = 300;   // cm, > inner_radius (paper: 300)
   double inner_radius = 250;   // cm, > 0; the walkable passage wall (paper: 250)
   double texture_size = 200;   // cm covered by one texture repeat, > 0
+  // Tunnel ends. Open (false): the passage runs out through annular end caps, so Boolean's
+  // result is one connected surface. Sealed (true): the tube is an outer skin with disc caps
+  // plus a cavity skin facing the passage, whose ends sit one wall thickness in from the tube's
+  // ends; the tunnel is that cavity, so Boolean's result is two closed surfaces.
+  bool is_sealed = false;
   std::size_t max_vertex_count = 1u << 25;  // refuse (kTooLarge) if either mesh would exceed it
 };
 
@@ -32,7 +37,8 @@ struct SweepResult {
 // a whole number of repeats (closest to circumference / texture_size, at least 1) so the
 // duplicated seam vertices meet. Caps get planar UVs in the end frame.
 // Errors: kInvalidInput ("resolution", "inner_radius", "outer_radius", "texture_size", or
-// "samples" for a curve with < 2 samples or mismatched arrays); kTooLarge ("resolution").
+// "samples" for a curve with < 2 samples or mismatched arrays; "ends" when sealed ends do not
+// fit: the curve is shorter than twice the wall thickness); kTooLarge ("resolution").
 // Cost: linear in samples x resolution; parallel above a few thousand samples.
 KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams& params);
 

@@ -374,3 +374,39 @@ TEST(BooleanLocalised, CarvedSpansSewOntoTheUntouchedRingsWithoutSeams) {
           ++near_duplicates;
   EXPECT_EQ(near_duplicates, 0u);
 }
+
+TEST(BooleanSealed, SealedCrossingCaveIsAnOuterSkinAndOneCavity) {
+  // Sealed ends: the carved cave is two closed surfaces, the outside of the rock and the
+  // passage inside it, and nothing else; the ends are solid rock.
+  grotto::kernels::SplineParams sp;
+  for (const auto& q : kCrossing) sp.points.push_back({q, std::nullopt, 1.0});
+  sp.subdivisions = 8;
+  auto curve = grotto::kernels::sample_spline(sp);
+  ASSERT_TRUE(curve.ok());
+  grotto::kernels::SweepParams params;
+  params.resolution = 16;
+  params.is_sealed = true;
+  auto s = grotto::kernels::sweep_annulus(curve.value(), params);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  const Carved c = carve_both_ways(s.value().tube, s.value().tunnel);
+  for (const BooleanResult* r : {&c.local, &c.global}) {
+    const auto d = grotto::kernels::diagnose_mesh(r->mesh);
+    EXPECT_TRUE(d.is_closed);
+    EXPECT_TRUE(d.is_valid);
+    EXPECT_FALSE(d.has_self_intersections);
+    EXPECT_EQ(d.degenerate_face_count, 0u);
+    EXPECT_EQ(d.component_count, 2u);
+    EXPECT_EQ(r->stats.component_count, 2u);
+    EXPECT_GT(d.volume, 0.0);
+    EXPECT_EQ(r->stats.rounding_self_intersections, 0u);
+    // In the passage at the crossing: outside the solid. On the axis 20 cm in from the first
+    // end: inside the rock plug. Outside the tube: outside.
+    const auto sides = grotto::kernels::classify_points(
+        r->mesh, {{1000, 20, 0}, {20, 0, 0}, {500, 275, 0}, {500, 400, 0}});
+    EXPECT_EQ(sides, (std::vector<int>{-1, 1, 1, -1}));
+  }
+  EXPECT_GT(c.local.stats.localised_spans, 0u);
+  const auto l = grotto::kernels::diagnose_mesh(c.local.mesh);
+  const auto g = grotto::kernels::diagnose_mesh(c.global.mesh);
+  EXPECT_NEAR(l.volume, g.volume, 1e-6 * g.volume);
+}

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <set>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -413,4 +415,52 @@ TEST(Sweep, EveryVertexKnowsItsCrossSection) {
   // The caps: the last 4R tube vertices and 2(R+1) tunnel vertices sit at the two ends.
   EXPECT_EQ(r.tube.sections.back(), s - 1);
   EXPECT_EQ(r.tunnel.sections.back(), s - 1);
+}
+
+TEST(Sweep, SealedEndsGiveAnOuterSkinAndACavity) {
+  // Straight 1000 cm tube, 50 cm wall: the cavity stops at the first and last samples at least
+  // 50 cm in from the ends; the tunnel is that cavity, bit for bit.
+  SweepParams p;
+  p.is_sealed = true;
+  p.resolution = 16;
+  const Curve c = straight_curve(41, 1000.0f);  // a sample every 25 cm
+  const SweepResult r = sweep(c, p);
+  EXPECT_TRUE(is_closed_manifold(r.tube));
+  EXPECT_TRUE(is_closed_manifold(r.tunnel));
+  ASSERT_EQ(r.tube.sections.size(), r.tube.vertex_count());
+  ASSERT_EQ(r.tunnel.sections.size(), r.tunnel.vertex_count());
+  // The tunnel spans samples 2..38 (z = 50 .. 950).
+  float z_min = 1e9f, z_max = -1e9f;
+  for (const auto& q : r.tunnel.positions) {
+    z_min = std::min(z_min, q.z);
+    z_max = std::max(z_max, q.z);
+  }
+  EXPECT_FLOAT_EQ(z_min, 50.0f);
+  EXPECT_FLOAT_EQ(z_max, 950.0f);
+  // Volumes: tube = outer cylinder - cavity; every tunnel triangle is a tube triangle reversed.
+  const double outer = polygon_area(16, p.outer_radius) * 1000.0;
+  const double cavity = polygon_area(16, p.inner_radius) * 900.0;
+  EXPECT_NEAR(signed_volume(r.tunnel), cavity, 1e-4 * cavity);
+  EXPECT_NEAR(signed_volume(r.tube), outer - cavity, 1e-4 * outer);
+  std::set<std::array<std::uint32_t, 9>> tube_triangles;
+  auto key = [](const Mesh& m, std::size_t t, bool reverse) {
+    std::array<glm::vec3, 3> q = {m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]],
+                                  m.positions[m.indices[3 * t + 2]]};
+    if (reverse) std::swap(q[1], q[2]);
+    std::rotate(q.begin(), std::min_element(q.begin(), q.end(), [](const glm::vec3& a, const glm::vec3& b) {
+                  return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+                }), q.end());
+    return std::bit_cast<std::array<std::uint32_t, 9>>(q);
+  };
+  for (std::size_t t = 0; t < r.tube.triangle_count(); ++t) tube_triangles.insert(key(r.tube, t, false));
+  for (std::size_t t = 0; t < r.tunnel.triangle_count(); ++t)
+    EXPECT_TRUE(tube_triangles.count(key(r.tunnel, t, true))) << "tunnel triangle " << t;
+}
+
+TEST(Sweep, SealedEndsNeedRoomForTheWall) {
+  SweepParams p;
+  p.is_sealed = true;
+  auto r = grotto::kernels::sweep_annulus(straight_curve(5, 80.0f), p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().field, "ends");
 }
