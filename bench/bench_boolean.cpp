@@ -5,11 +5,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "graph/evaluator.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/kernels/boolean.hpp"
 #include "nodes/kernels/noise.hpp"
+#include "nodes/kernels/spline.hpp"
+#include "nodes/kernels/sweep.hpp"
 #include "nodes/port_types.hpp"
 #include "nodes/register_all.hpp"
 
@@ -68,6 +71,35 @@ void carve(benchmark::State& state, const char* name) {
       static_cast<double>(in.tube.triangle_count() + in.tunnel.triangle_count()),
       benchmark::Counter::kIsIterationInvariantRate);
 }
+
+// One crossing near the start, then a tail of `tail` 15 m segments that meets nothing: with the
+// work confined to the crossing, the cost should grow with the tail only through the linear
+// passes (validation, copying, checks), not through CGAL.
+void carve_one_crossing(benchmark::State& state) {
+  kernels::SplineParams sp;
+  for (const auto& p : std::vector<glm::dvec3>{{0, 0, 0}, {2000, 0, 0}, {2000, 20, 1500},
+                                                {1000, 37, 1500}, {1000, 37, -1500}, {1000, 37, -3000}})
+    sp.points.push_back({p, std::nullopt, 1.0});
+  for (int k = 1; k <= state.range(0); ++k)
+    sp.points.push_back({glm::dvec3(1000 + 1500.0 * k, 37, -3000 - 300.0 * (k % 2)), std::nullopt, 1.0});
+  sp.subdivisions = 16;
+  const auto swept = kernels::sweep_annulus(kernels::sample_spline(sp).value(), {}).value();
+  kernels::BooleanStats stats;
+  for (auto _ : state) {
+    auto r = kernels::subtract_meshes(swept.tube, swept.tunnel, {});
+    if (!r.ok()) {
+      state.SkipWithError(r.error().message.c_str());
+      return;
+    }
+    stats = r.value().stats;
+    benchmark::DoNotOptimize(stats);
+  }
+  state.counters["in_triangles"] = static_cast<double>(swept.tube.triangle_count() + swept.tunnel.triangle_count());
+  state.counters["carved_triangles"] = static_cast<double>(stats.carved_input_triangles);
+  state.counters["spans"] = static_cast<double>(stats.localised_spans);
+}
+
+BENCHMARK(carve_one_crossing)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);

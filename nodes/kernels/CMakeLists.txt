@@ -1,7 +1,15 @@
 # Geometry kernels: plain functions on plain data. No graph types, no file I/O.
+# CGAL is compiled only in boolean.cpp, as its own object library linked privately: CGAL's
+# compile options (-frounding-math among them) then stay off every other kernel, and only its
+# link dependencies (GMP, MPFR) travel on.
+add_library(grotto_boolean OBJECT boolean.cpp)
+target_include_directories(grotto_boolean PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto_boolean PRIVATE grotto_warnings glm::glm TBB::tbb CGAL::CGAL)
+# Its self-intersection tests may use TBB.
+target_compile_definitions(grotto_boolean PRIVATE CGAL_LINKED_WITH_TBB)
+
 add_library(grotto_kernels STATIC
   assets.cpp
-  boolean.cpp
   frames.cpp
   gltf.cpp
   noise.cpp
@@ -16,6 +24,4 @@ add_library(grotto_kernels STATIC
 target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_kernels
   PUBLIC glm::glm
-  PRIVATE grotto_warnings TinyGLTF::TinyGLTF TBB::tbb embree CGAL::CGAL)
-# CGAL is included only by boolean.cpp; its self-intersection tests may use TBB.
-set_source_files_properties(boolean.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_LINKED_WITH_TBB)
+  PRIVATE grotto_warnings grotto_boolean TinyGLTF::TinyGLTF TBB::tbb embree)
