@@ -18,6 +18,7 @@
 #include <utility>
 
 #include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -552,13 +553,14 @@ struct Soup {
   std::vector<std::uint32_t> keys;  // per point: its weld group, or a unique id past them (caps)
   std::vector<Tri> triangles;
   std::vector<std::int64_t> origins;
+  std::vector<std::int32_t> spans;  // per triangle, on the localised route: its span
 };
 
 // Adds triangles given on weld groups, numbering the groups they use as they come.
 class SoupBuilder {
  public:
   SoupBuilder(const Combined& c, Soup& soup) : c_(c), soup_(soup), local_(c.weld.group_count, kNone) {}
-  void add(const Tri& groups, std::int64_t origin) {
+  void add(const Tri& groups, std::int64_t origin, std::int32_t span = -1) {
     Tri t;
     for (int k = 0; k < 3; ++k) {
       std::uint32_t& id = local_[groups[k]];
@@ -572,6 +574,7 @@ class SoupBuilder {
     }
     soup_.triangles.push_back(t);
     soup_.origins.push_back(origin);
+    soup_.spans.push_back(span);
   }
 
  private:
@@ -674,7 +677,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
       }
     }
     done += 0.3 * (to - from);
-    progress(done);
+    if (progress) progress(done);
   }
   OriginVisitor visitor;
   visitor.state = &state;
@@ -692,7 +695,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
                        "The carved cave cannot be rounded to float32 without breaking its "
                        "surface; move the cave closer to the origin or change the noise."};
   }
-  progress(to);
+  if (progress) progress(to);
   return std::nullopt;
 }
 
@@ -925,14 +928,15 @@ constexpr std::uint32_t kNoStation = ~std::uint32_t{0};
 // edges (as weld-group pairs) it closed, or nothing when the border is not a set of simple loops.
 std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_caps(
     Soup& soup, bool is_bulge, std::uint32_t& next_key) {
-  std::unordered_map<std::uint64_t, int> directed;
+  std::unordered_map<std::uint64_t, std::uint32_t> directed;  // edge -> its triangle
   directed.reserve(3 * soup.triangles.size());
   auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
-  for (const Tri& t : soup.triangles)
+  for (std::size_t t = 0; t < soup.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)
-      if (++directed[key(t[k], t[(k + 1) % 3])] > 1) return std::nullopt;
+      if (!directed.emplace(key(soup.triangles[t][k], soup.triangles[t][(k + 1) % 3]), static_cast<std::uint32_t>(t)).second)
+        return std::nullopt;
   std::map<std::uint32_t, std::uint32_t> next;  // border edge u -> v, ordered for determinism
-  for (const auto& [edge, count] : directed) {
+  for (const auto& [edge, triangle] : directed) {
     const auto u = static_cast<std::uint32_t>(edge >> 32), v = static_cast<std::uint32_t>(edge);
     if (directed.count(key(v, u)) == 0 && !next.emplace(u, v).second) return std::nullopt;
   }
@@ -973,10 +977,12 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
     const auto a = static_cast<std::uint32_t>(soup.points.size());
     soup.points.emplace_back(apex.x, apex.y, apex.z);
     soup.keys.push_back(next_key++);
+    const std::int32_t span = soup.spans[directed.at(key(loop[0], loop[1 % loop.size()]))];
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const std::uint32_t u = loop[i], v = loop[(i + 1) % loop.size()];
       soup.triangles.push_back(Tri{v, u, a});
       soup.origins.push_back(kCapOrigin);
+      soup.spans.push_back(span);
       closed.emplace_back(soup.keys[u], soup.keys[v]);
     }
   }
@@ -1008,8 +1014,8 @@ bool caps_are_clear(const Soup& hull, const Soup& cut) {
 }
 
 struct Localisation {
-  std::vector<bool> solid_local;  // per solid triangle: inside a carved span
-  std::vector<bool> cut_local;    // per cut triangle
+  std::vector<std::int32_t> solid_span;  // per solid triangle: the carved span it is in, or -1
+  std::vector<std::int32_t> cut_span;    // per cut triangle
   std::size_t span_count = 0;
 };
 
@@ -1077,20 +1083,29 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
     }
     out.span_count += merged.size();
   }
-  auto is_local = [&](const Tri& t) {
-    auto it = spans.find(find(t[0]));
-    if (it == spans.end()) return false;
+  // Spans numbered in component order, then along the component.
+  std::vector<std::uint32_t> components;
+  for (const auto& [k, unused] : spans) components.push_back(k);
+  std::sort(components.begin(), components.end());
+  std::unordered_map<std::uint32_t, std::int32_t> first_span;
+  std::int32_t next = 0;
+  for (std::uint32_t k : components) {
+    first_span[k] = next;
+    next += static_cast<std::int32_t>(spans[k].size());
+  }
+  auto span_of = [&](const Tri& t) -> std::int32_t {
+    const std::uint32_t k = find(t[0]);
+    auto it = spans.find(k);
+    if (it == spans.end()) return -1;
     const auto [lo, hi] = stations_of(t);
-    for (const auto& [a, b] : it->second)
-      if (a <= lo && hi <= b) return true;
-    return false;
+    for (std::size_t i = 0; i < it->second.size(); ++i)
+      if (it->second[i].first <= lo && hi <= it->second[i].second) return first_span[k] + static_cast<std::int32_t>(i);
+    return -1;
   };
-  out.solid_local.resize(solid.triangle_count());
-  out.cut_local.resize(cut.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    out.solid_local[t] = is_local(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
-    out.cut_local[t] = is_local(c.corners(cut, t, true));
+  out.solid_span.resize(solid.triangle_count());
+  out.cut_span.resize(cut.triangle_count());
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t) out.solid_span[t] = span_of(c.corners(solid, t, false));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t) out.cut_span[t] = span_of(c.corners(cut, t, true));
   return out;
 }
 
@@ -1112,6 +1127,57 @@ void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
   solid_dirty.assign(marks.begin(), marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
   cut_dirty.assign(cut.triangle_count(), false);
   for (std::size_t i = 0; i < discs.size(); ++i) cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
+}
+
+// Spans whose triangles (caps included) have overlapping bounding boxes are carved together;
+// the groups are numbered by their smallest span. Returns each span's cluster.
+std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::size_t span_count) {
+  std::vector<CGAL::Bbox_3> boxes(span_count);
+  for (const Soup* soup : {&hull, &cut})
+    for (std::size_t t = 0; t < soup->triangles.size(); ++t)
+      for (std::uint32_t v : soup->triangles[t])
+        boxes[static_cast<std::size_t>(soup->spans[t])] += soup->points[v].bbox();
+  std::vector<std::size_t> parent(span_count);
+  for (std::size_t i = 0; i < span_count; ++i) parent[i] = i;
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t i = 0; i < span_count; ++i)
+    for (std::size_t j = i + 1; j < span_count; ++j)
+      if (CGAL::do_overlap(boxes[i], boxes[j])) parent[std::max(find(i), find(j))] = std::min(find(i), find(j));
+  std::vector<std::int32_t> cluster(span_count, -1), number(span_count, -1);
+  std::int32_t next = 0;
+  for (std::size_t i = 0; i < span_count; ++i) {
+    const std::size_t root = find(i);
+    if (number[root] < 0) number[root] = next++;
+    cluster[i] = number[root];
+  }
+  return cluster;
+}
+
+// The soup's triangles by cluster, each part on its own compact numbering.
+void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster, std::vector<Soup>& parts) {
+  const std::int32_t count = cluster.empty() ? 0 : *std::max_element(cluster.begin(), cluster.end()) + 1;
+  parts.assign(static_cast<std::size_t>(count), Soup{});
+  std::vector<std::unordered_map<std::uint32_t, std::uint32_t>> local(parts.size());
+  for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
+    const auto k = static_cast<std::size_t>(cluster[static_cast<std::size_t>(soup.spans[t])]);
+    Soup& part = parts[k];
+    Tri tri;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t v = soup.triangles[t][i];
+      auto [it, is_new] = local[k].try_emplace(v, static_cast<std::uint32_t>(part.points.size()));
+      if (is_new) {
+        part.points.push_back(soup.points[v]);
+        part.keys.push_back(soup.keys[v]);
+      }
+      tri[i] = it->second;
+    }
+    part.triangles.push_back(tri);
+    part.origins.push_back(soup.origins[t]);
+    part.spans.push_back(soup.spans[t]);
+  }
 }
 
 // The localised route; nothing when it does not apply (no sections, nothing cancelled, caps
@@ -1137,12 +1203,15 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
     if (!spans) return std::nullopt;
     Soup hull_soup, cut_soup;
     SoupBuilder hull_builder(c, hull_soup), cut_builder(c, cut_soup);
-    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-      if (spans->solid_local[t] && !c.solid_gone[t]) hull_builder.add(c.corners(solid, t, false), make_origin(t, false));
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
+      const std::int32_t span = spans->solid_span[t];
+      if (span >= 0 && !c.solid_gone[t]) hull_builder.add(c.corners(solid, t, false), make_origin(t, false), span);
+    }
     for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
-      if (!spans->cut_local[t]) continue;
-      if (c.partner[t] < 0) hull_builder.add(c.corners(cut, t, true), make_origin(t, true));
-      cut_builder.add(c.corners(cut, t, true), make_origin(t, true));
+      const std::int32_t span = spans->cut_span[t];
+      if (span < 0) continue;
+      if (c.partner[t] < 0) hull_builder.add(c.corners(cut, t, true), make_origin(t, true), span);
+      cut_builder.add(c.corners(cut, t, true), make_origin(t, true), span);
     }
     Pieces pieces;
     if (cut_soup.triangles.empty() != hull_soup.triangles.empty()) return std::nullopt;
@@ -1152,13 +1221,32 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       auto cut_border = close_with_caps(cut_soup, false, next_key);
       if (!hull_border || !cut_border) return std::nullopt;
       if (!caps_are_clear(hull_soup, cut_soup)) continue;  // try a wider margin
-      SurfaceMesh s, k;
-      if (!to_closed_mesh(hull_soup, s) || !to_closed_mesh(cut_soup, k)) return std::nullopt;
-      BooleanStats local = stats;
-      local.solid_self_intersections = 0;
-      local.cut_self_intersections = 0;
-      if (carve(s, k, state, local, progress, 0.2, 0.85)) return std::nullopt;
-      if (!append_carved(s, solid, cut, c, pieces.carved)) return std::nullopt;
+      const auto clusters = cluster_spans(hull_soup, cut_soup, spans->span_count);
+      std::vector<Soup> hull_parts, cut_parts;
+      split_by_cluster(hull_soup, clusters, hull_parts);
+      split_by_cluster(cut_soup, clusters, cut_parts);
+      // Clusters touch nothing of each other's: carved on their own, in parallel. Each result
+      // only depends on its own inputs; they are joined in cluster order.
+      std::vector<std::vector<CornerTriangle>> carved(hull_parts.size());
+      std::vector<BooleanStats> local(hull_parts.size());
+      std::vector<char> is_done(hull_parts.size(), 0);
+      tbb::parallel_for(std::size_t{0}, hull_parts.size(), [&](std::size_t k) {
+        TrackingState cluster_state;
+        cluster_state.params = state.params;
+        cluster_state.face_budget = state.face_budget;
+        SurfaceMesh sk, kk;
+        if (!to_closed_mesh(hull_parts[k], sk) || !to_closed_mesh(cut_parts[k], kk)) return;
+        if (carve(sk, kk, cluster_state, local[k], nullptr, 0, 0)) return;
+        is_done[k] = append_carved(sk, solid, cut, c, carved[k]) ? 1 : 0;
+      });
+      progress(0.85);
+      for (std::size_t k = 0; k < carved.size(); ++k) {
+        if (!is_done[k]) return std::nullopt;
+        pieces.carved.insert(pieces.carved.end(), carved[k].begin(), carved[k].end());
+        stats.solid_self_intersections += local[k].solid_self_intersections;
+        stats.cut_self_intersections += local[k].cut_self_intersections;
+      }
+      stats.carved_clusters = carved.size();
       // The carved spans must end exactly on the rings they were cut from: the hull's border
       // edges as they were, the cut's reversed (its faces face the passage in the result).
       std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected, found;
@@ -1171,9 +1259,9 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       std::map<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>, int> edges;
       for (const CornerTriangle& t : pieces.carved) {
         for (int j = 0; j < 3; ++j) {
-          const Corner& a = t[j];
-          const Corner& b = t[(j + 1) % 3];
-          ++edges[{{a[0], a[1], a[2]}, {b[0], b[1], b[2]}}];
+          const Corner& e0 = t[j];
+          const Corner& e1 = t[(j + 1) % 3];
+          ++edges[{{e0[0], e0[1], e0[2]}, {e1[0], e1[1], e1[2]}}];
         }
       }
       for (const auto& [edge, count] : edges)
@@ -1183,11 +1271,9 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       if (expected != found) return std::nullopt;
       for (const auto* border : {&*hull_border, &*cut_border})
         for (const auto& [u, v] : *border) pieces.seam.push_back(u);
-      stats.solid_self_intersections = local.solid_self_intersections;
-      stats.cut_self_intersections = local.cut_self_intersections;
     }
     for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-      if (!spans->solid_local[t]) pieces.copied.push_back(static_cast<std::uint32_t>(t));
+      if (spans->solid_span[t] < 0) pieces.copied.push_back(static_cast<std::uint32_t>(t));
     stats.localised_spans = spans->span_count;
     stats.carved_input_triangles = hull_soup.triangles.size() + cut_soup.triangles.size();
     stats.copied_triangles = pieces.copied.size();

@@ -410,3 +410,29 @@ TEST(BooleanSealed, SealedCrossingCaveIsAnOuterSkinAndOneCavity) {
   const auto g = grotto::kernels::diagnose_mesh(c.global.mesh);
   EXPECT_NEAR(l.volume, g.volume, 1e-6 * g.volume);
 }
+
+TEST(BooleanLocalised, FarApartCrossingsAreCarvedAsSeparateClustersAndGiveTheSameCave) {
+  // Two junctions 100 m apart: their spans never touch, so they are carved independently (in
+  // parallel); the result equals carving everything at once, and is the same on every run.
+  const SweepResult a = swept({{-1500, 0, 0}, {0, 0, 0}, {1500, 0, 0}});
+  const SweepResult b = swept({{0, 40, -1500}, {0, 40, 0}, {0, 40, 1500}});
+  const SweepResult c = swept({{8500, 0, 0}, {10000, 0, 0}, {11500, 0, 0}});
+  const SweepResult d = swept({{10000, -30, -1500}, {10000, -30, 0}, {10000, -30, 1500}});
+  auto solid = grotto::kernels::concatenate_meshes({&a.tube, &b.tube, &c.tube, &d.tube});
+  auto cut = grotto::kernels::concatenate_meshes({&a.tunnel, &b.tunnel, &c.tunnel, &d.tunnel});
+  ASSERT_TRUE(solid.ok() && cut.ok());
+  const Carved both = carve_both_ways(solid.value(), cut.value());
+  const auto l = grotto::kernels::diagnose_mesh(both.local.mesh);
+  const auto g = grotto::kernels::diagnose_mesh(both.global.mesh);
+  EXPECT_TRUE(l.is_closed);
+  EXPECT_FALSE(l.has_self_intersections);
+  EXPECT_EQ(l.component_count, 2u);  // two separate caves
+  EXPECT_NEAR(l.volume, g.volume, 1e-6 * g.volume);
+  EXPECT_NEAR(l.area, g.area, 1e-6 * g.area);
+  EXPECT_EQ(both.local.stats.localised_spans, 4u);
+  EXPECT_EQ(both.local.stats.carved_clusters, 2u);
+  auto again = grotto::kernels::subtract_meshes(solid.value(), cut.value(), {});
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again.value().mesh.positions, both.local.mesh.positions);
+  EXPECT_EQ(again.value().mesh.indices, both.local.mesh.indices);
+}
