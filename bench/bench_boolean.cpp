@@ -48,12 +48,14 @@ Inputs inputs(const char* name) {
   return {kernels::displace_mesh(*tube, np).value(), kernels::displace_mesh(*tunnel, np).value()};
 }
 
-void carve(benchmark::State& state, const char* name) {
+void carve(benchmark::State& state, const char* name, bool is_localised) {
   const Inputs in = inputs(name);
+  kernels::BooleanParams params;
+  params.is_localised = is_localised;
   std::size_t triangles = 0;
   kernels::BooleanStats stats;
   for (auto _ : state) {
-    auto r = kernels::subtract_meshes(in.tube, in.tunnel, {});
+    auto r = kernels::subtract_meshes(in.tube, in.tunnel, params);
     if (!r.ok()) {
       state.SkipWithError(r.error().message.c_str());
       return;
@@ -75,6 +77,10 @@ void carve(benchmark::State& state, const char* name) {
 // One crossing near the start, then a tail of `tail` 15 m segments that meets nothing: with the
 // work confined to the crossing, the cost should grow with the tail only through the linear
 // passes (validation, copying, checks), not through CGAL.
+void carve_global(benchmark::State& state, const char* name, bool is_localised) {
+  carve(state, name, is_localised);
+}
+
 void carve_one_crossing(benchmark::State& state) {
   kernels::SplineParams sp;
   for (const auto& p : std::vector<glm::dvec3>{{0, 0, 0}, {2000, 0, 0}, {2000, 20, 1500},
@@ -101,7 +107,10 @@ void carve_one_crossing(benchmark::State& state) {
 
 BENCHMARK(carve_one_crossing)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json", true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+// The global route (every triangle through CGAL), for comparison.
+BENCHMARK_CAPTURE(carve_global, paper_default, "paper-default.json", false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(carve_global, long_cave_128, "long-cave-128.json", false)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

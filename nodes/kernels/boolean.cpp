@@ -1198,7 +1198,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
   find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats);
   state.poll();
   progress(0.15);
-  for (std::uint32_t margin : {2u, 4u, 8u}) {
+  for (std::uint32_t margin : {1u, 2u, 4u, 8u}) {
     auto spans = find_spans(solid, cut, c, solid_dirty, cut_dirty, margin);
     if (!spans) return std::nullopt;
     Soup hull_soup, cut_soup;
