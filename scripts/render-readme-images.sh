@@ -24,3 +24,9 @@ for name in paper-default self-crossing branching; do
   "$grotto" render "$graph" -o "$frames_dir/$name.png" --frames 8 --width 320 --height 180 \
     --contact-sheet "$out/$name-flythrough.png" --quiet
 done
+
+# Tunnel ends: the last metres of self-crossing looking at the end, open and sealed.
+for ends in open sealed; do
+  "$grotto" render "$root/graphs/self-crossing.json" --set "sweep.ends=$ends" --camera along:0.97 \
+    -o "$out/self-crossing-end-$ends.png" --width 320 --height 180 --quiet
+done
