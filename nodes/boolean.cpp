@@ -17,7 +17,7 @@ graph::NodeDecl declaration() {
   d.category = "Mesh";
   d.doc = "Subtracts the passage volume from the tube solid so crossing passages open into each "
           "other: a closed, self-intersection-free cave with normals and UVs";
-  d.version = 1;
+  d.version = 2;  // 2: carved span by span (same cave, different triangles)
   d.inputs = {
       {"solid", kMeshType, true, false,
        "Closed solid to carve; may cross itself (e.g. Noise's mesh from Sweep's tube, or Merge)"},
