@@ -613,8 +613,15 @@ bool build_hull(const Combined& c, const Mesh& solid, const Mesh& cut, SurfaceMe
   return to_closed_mesh(soup, hull);
 }
 
+// The stores are volatile on purpose: GCC 12 at -O3 (with CGAL's -frounding-math) dropped the
+// double -> float -> double round trip in round_to_float's loop, so new vertices were never
+// rounded there and the checks below saw double positions (found by comparing with the float
+// mesh the output is made of).
 std::array<float, 3> rounded(const Point& p) {
-  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+  volatile float x = static_cast<float>(p.x());
+  volatile float y = static_cast<float>(p.y());
+  volatile float z = static_cast<float>(p.z());
+  return {x, y, z};
 }
 
 // Rounds every vertex to float32 (the Mesh and glTF type). Edges whose ends round to one point
@@ -640,6 +647,72 @@ bool round_to_float(SurfaceMesh& m) {
     m.point(v) = Point(r[0], r[1], r[2]);
   }
   return true;
+}
+
+// Rounds to float32 (round_to_float), and where that makes triangles intersect or go flat —
+// slivers thinner than a float step flip over — collapses the shortest edge of each offending
+// triangle in the double-precision mesh and rounds again, up to 8 times. Only edges shorter than
+// 0.1 mm are collapsed, and none at a vertex of a temporary cap (the rings the carved spans are
+// sewn back on). What cannot be snapped this way is left for the caller's checks to report.
+// Returns false when rounding breaks the manifold; counts the collapsed edges in `snapped`.
+bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
+  constexpr double kMaxSnapSquared = 0.01 * 0.01;  // cm^2
+  for (int pass = 0; pass < 8; ++pass) {
+    m.collect_garbage();
+    SurfaceMesh trial = m;
+    if (!round_to_float(trial)) return false;
+    // Face indices of `m` survive in `trial` until its own garbage collection: keep them.
+    auto source = trial.add_property_map<FaceIndex, std::uint32_t>("f:snap_source", 0).first;
+    for (FaceIndex f : trial.faces()) source[f] = static_cast<std::uint32_t>(f);
+    trial.collect_garbage();
+    std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+    PMP::self_intersections<CGAL::Sequential_tag>(trial, std::back_inserter(pairs));
+    if (pairs.empty()) {
+      trial.remove_property_map(source);
+      m = std::move(trial);
+      return true;
+    }
+    std::vector<std::uint32_t> faces;
+    for (const auto& [f, g] : pairs) {
+      faces.push_back(source[f]);
+      faces.push_back(source[g]);
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    const OriginMap origin = m.property_map<FaceIndex, std::int64_t>("f:origin").first;
+    auto touches_cap = [&](VertexIndex v) {
+      for (FaceIndex f : m.faces_around_target(m.halfedge(v)))
+        if (f != SurfaceMesh::null_face() && origin[f] == kCapOrigin) return true;
+      return false;
+    };
+    bool is_changed = false;
+    for (std::uint32_t i : faces) {
+      const FaceIndex f(i);
+      if (m.is_removed(f)) continue;
+      SurfaceMesh::Halfedge_index shortest;
+      double best = kMaxSnapSquared;
+      for (auto h : m.halfedges_around_face(m.halfedge(f))) {
+        const double d = CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)));
+        if (d <= best) {
+          best = d;
+          shortest = h;
+        }
+      }
+      if (shortest == SurfaceMesh::null_halfedge()) continue;
+      if (touches_cap(m.source(shortest)) || touches_cap(m.target(shortest))) continue;
+      const auto e = m.edge(shortest);
+      if (!CGAL::Euler::does_satisfy_link_condition(e, m)) continue;
+      CGAL::Euler::collapse_edge(e, m);
+      ++snapped;
+      is_changed = true;
+    }
+    if (!is_changed) {
+      trial.remove_property_map(source);
+      m = std::move(trial);
+      return true;
+    }
+  }
+  return round_to_float(m);
 }
 
 KernelError unresolved(const char* what) {
@@ -690,7 +763,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
                        "The difference of solid and cut is not a valid solid (CGAL refused it); "
                        "check that the cut is not exactly touching the solid's outside."};
   }
-  if (!round_to_float(s)) {
+  if (!round_to_float_cleanly(s, stats.snapped_edges)) {
     return KernelError{KernelErrc::kFailed, "",
                        "The carved cave cannot be rounded to float32 without breaking its "
                        "surface; move the cave closer to the origin or change the noise."};
@@ -1244,6 +1317,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
         if (!is_done[k]) return std::nullopt;
         pieces.carved.insert(pieces.carved.end(), carved[k].begin(), carved[k].end());
         stats.solid_self_intersections += local[k].solid_self_intersections;
+        stats.snapped_edges += local[k].snapped_edges;
         stats.cut_self_intersections += local[k].cut_self_intersections;
       }
       stats.carved_clusters = carved.size();

@@ -47,6 +47,7 @@ struct BooleanStats {
   double removed_fragment_area = 0;          // their total area, cm^2
   std::size_t rounding_self_intersections = 0;  // triangles intersecting another after rounding
   std::size_t rounding_degenerate_count = 0;    // triangles made collinear by that rounding
+  std::size_t snapped_edges = 0;  // sliver edges (< 0.1 mm) collapsed so rounding stays clean
   std::size_t localised_spans = 0;         // spans carved on their own; 0: carved globally
   std::size_t carved_clusters = 0;         // groups of spans carved independently, in parallel
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)

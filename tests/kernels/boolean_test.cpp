@@ -56,8 +56,6 @@ SweepResult noisy(const SweepResult& s, double amplitude, int octaves = 3) {
 
 // The passage from (1000, 37, 1500) to (1000, 37, -1500) runs back through the first segment
 // near (1000, 0, 0), at almost the same height: both tubes' walls cross each other's passages.
-// (At exactly the same height, with mirror-symmetric rings, rounding to float32 can make two
-// carved vertices touch; the kernel reports that in rounding_self_intersections.)
 const std::vector<glm::dvec3> kCrossing = {
     {0, 0, 0}, {2000, 0, 0}, {2000, 20, 1500}, {1000, 37, 1500}, {1000, 37, -1500}};
 
@@ -435,4 +433,42 @@ TEST(BooleanLocalised, FarApartCrossingsAreCarvedAsSeparateClustersAndGiveTheSam
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again.value().mesh.positions, both.local.mesh.positions);
   EXPECT_EQ(again.value().mesh.indices, both.local.mesh.indices);
+}
+
+TEST(BooleanRounding, ExactlySymmetricCrossingStaysCleanInFloat32) {
+  // Both passages at exactly the same height, mirror-image rings: the carve makes slivers
+  // thinner than a float step, which flipped over when rounded (8 intersecting triangles before
+  // snapping). Their shortest edges are collapsed before rounding, on both routes.
+  const SweepResult s = swept({{0, 0, 0}, {2000, 0, 0}, {2000, 0, 1500}, {1000, 0, 1500}, {1000, 0, -1500}});
+  const Carved c = carve_both_ways(s.tube, s.tunnel);
+  expect_same_cave(c);
+  EXPECT_GT(c.local.stats.snapped_edges + c.global.stats.snapped_edges, 0u);
+}
+
+TEST(BooleanRounding, PaperCaveUnder80CmOfNoiseKeepsTheGuarantees) {
+  // The paper's self-crossing cave with 80 cm of noise on its 50 cm wall: the inner wall breaks
+  // through the outer one in many places (several clusters), and rounding the carve to float32
+  // needs snapping; the result keeps every guarantee and equals the global route.
+  grotto::kernels::SplineParams sp;
+  for (const auto& q : std::vector<glm::dvec3>{{0, 0, 0}, {1500, 0, 0}, {3000, 100, 800}, {3300, 200, 2400},
+                                               {2100, 250, 3300}, {900, 150, 2700}, {1200, 60, 1200},
+                                               {1700, 0, -1200}, {3000, -100, -2400}, {4600, -200, -2100}})
+    sp.points.push_back({q, std::nullopt, 1.0});
+  sp.subdivisions = 16;
+  auto curve = grotto::kernels::sample_spline(sp);
+  ASSERT_TRUE(curve.ok());
+  auto plain = grotto::kernels::sweep_annulus(curve.value(), {});
+  ASSERT_TRUE(plain.ok());
+  grotto::kernels::NoiseParams np;
+  np.amplitude = 80;
+  np.scale = 0.01;
+  np.octaves = 3;
+  np.seed = 1;
+  auto tube = grotto::kernels::displace_mesh(plain.value().tube, np);
+  auto tunnel = grotto::kernels::displace_mesh(plain.value().tunnel, np);
+  ASSERT_TRUE(tube.ok() && tunnel.ok());
+  const Carved c = carve_both_ways(tube.value(), tunnel.value());
+  expect_same_cave(c);
+  EXPECT_GT(c.local.stats.carved_clusters, 1u);
+  EXPECT_GT(c.local.stats.snapped_edges, 0u);
 }
