@@ -613,10 +613,9 @@ bool build_hull(const Combined& c, const Mesh& solid, const Mesh& cut, SurfaceMe
   return to_closed_mesh(soup, hull);
 }
 
-// The stores are volatile on purpose: GCC 12 at -O3 (with CGAL's -frounding-math) dropped the
-// double -> float -> double round trip in round_to_float's loop, so new vertices were never
-// rounded there and the checks below saw double positions (found by comparing with the float
-// mesh the output is made of).
+// The stores are volatile on purpose: without them the double -> float -> double round trip in
+// round_to_float's loop did not take effect in the -O3 build (GCC 12, -frounding-math; observed
+// by comparing with the float mesh the output is made of), so new vertices stayed in double.
 std::array<float, 3> rounded(const Point& p) {
   volatile float x = static_cast<float>(p.x());
   volatile float y = static_cast<float>(p.y());
