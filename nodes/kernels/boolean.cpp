@@ -19,6 +19,7 @@
 
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -731,26 +732,36 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
                 {&c, c.property_map<FaceIndex, std::int64_t>("f:origin").first}};
   // Self-union first: corefining self-intersecting inputs returns true with a wrong,
   // self-intersecting result on CGAL 5.5.1 (issue 3), so the difference only ever sees
-  // intersection-free meshes. Sequential on purpose: running the two in parallel changed the
-  // face order of the result from run to run (CGAL orders some work by address).
-  const std::pair<SurfaceMesh*, std::size_t*> repairs[] = {
-      {&s, &stats.solid_self_intersections}, {&c, &stats.cut_self_intersections}};
-  double done = from;
-  for (auto [mesh, count] : repairs) {
-    state.poll();
-    *count += count_self_intersections(*mesh);
-    if (*count != 0) {
-      OriginVisitor v;
-      v.state = &state;
-      const bool is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(
-          *mesh, PMP::parameters::visitor(v));
-      if (!is_fixed || PMP::does_self_intersect<CGAL::Sequential_tag>(*mesh)) {
-        return unresolved(mesh == &s ? "solid" : "cut");
-      }
-    }
-    done += 0.3 * (to - from);
-    if (progress) progress(done);
+  // intersection-free meshes. The two meshes are repaired at the same time, each with its own
+  // tracking state; the output's canonical order (finish) makes the bytes independent of CGAL's
+  // face order, which can change from run to run.
+  state.poll();
+  struct Repair {
+    SurfaceMesh* mesh;
+    std::size_t* count;
+    const char* name;
+    TrackingState tracking;
+    bool is_fixed = true;
+  };
+  Repair repairs[2] = {{&s, &stats.solid_self_intersections, "solid", {}},
+                       {&c, &stats.cut_self_intersections, "cut", {}}};
+  for (Repair& r : repairs) {
+    r.tracking.params = state.params;
+    r.tracking.face_budget = state.face_budget;
+    r.tracking.maps = {{r.mesh, r.mesh->property_map<FaceIndex, std::int64_t>("f:origin").first}};
   }
+  auto repair = [](Repair& r) {
+    *r.count += count_self_intersections(*r.mesh);
+    if (*r.count == 0) return;
+    OriginVisitor v;
+    v.state = &r.tracking;
+    r.is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(*r.mesh, PMP::parameters::visitor(v)) &&
+                 !PMP::does_self_intersect<CGAL::Sequential_tag>(*r.mesh);
+  };
+  tbb::parallel_invoke([&] { repair(repairs[0]); }, [&] { repair(repairs[1]); });
+  for (const Repair& r : repairs)
+    if (!r.is_fixed) return unresolved(r.name);
+  if (progress) progress(from + 0.6 * (to - from));
   OriginVisitor visitor;
   visitor.state = &state;
   state.poll();
