@@ -1334,10 +1334,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       // The carved spans must end exactly on the rings they were cut from: the hull's border
       // edges as they were, the cut's reversed (its faces face the passage in the result).
       std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected, found;
-      auto position = [&](std::uint32_t group) {
-        const glm::vec3& p = c.group_position[group];
-        return std::array<std::uint32_t, 3>{bits_of(p.x), bits_of(p.y), bits_of(p.z)};
-      };
+      auto position = [&](std::uint32_t group) { return position_bits(c.group_position[group]); };
       for (const auto& [u, v] : *hull_border) expected.emplace_back(position(u), position(v));
       for (const auto& [u, v] : *cut_border) expected.emplace_back(position(v), position(u));
       std::map<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>, int> edges;
