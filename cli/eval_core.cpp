@@ -173,6 +173,7 @@ json outcome_json(const Outcome& o, const graph::CacheStats& cache, const graph:
                 {"outputs", std::move(outputs)}};
       if (n.status == graph::NodeStatus::kFailed || n.status == graph::NodeStatus::kUpstreamFailed)
         j["error"] = n.error.to_string();
+      if (!n.warnings.empty()) j["warnings"] = n.warnings;
       nodes.push_back(std::move(j));
     }
   json errors = json::array();

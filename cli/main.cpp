@@ -95,6 +95,8 @@ int run_eval(const std::string& graph_path, const std::string& out_path,
     std::printf("  %-16s %-12s %-10s %9.3f  %s\n", n.id.c_str(), n.type.c_str(),
                 graph::node_status_name(n.status), n.ms, outs.c_str());
   }
+  for (const auto& n : o.result->nodes)
+    for (const auto& w : n.warnings) std::printf("  warning: node \"%s\": %s\n", n.id.c_str(), w.c_str());
   std::printf("  %zu nodes evaluated (%d computed) in %.2f ms; wrote %lld vertices, %lld triangles, "
               "%lld glTF nodes, %zu bytes\n",
               o.result->nodes.size(), computed, o.ms, static_cast<long long>(o.vertices),

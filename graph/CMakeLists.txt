@@ -4,6 +4,7 @@ add_library(grotto_graph STATIC
   disk_cache.cpp
   error.cpp
   evaluator.cpp
+  format.cpp
   graph.cpp
   hash.cpp
   memory.cpp

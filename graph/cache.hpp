@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "graph/hash.hpp"
@@ -17,6 +18,7 @@ namespace grotto::graph {
 
 struct CachedOutputs {
   std::vector<Value> outputs;  // one per declared output port, in declaration order
+  std::vector<std::string> warnings;  // ExecContext::warn, in order
   std::size_t byte_size = 0;   // approximate memory held
 };
 

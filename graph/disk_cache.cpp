@@ -116,6 +116,17 @@ std::shared_ptr<const CachedOutputs> DiskCache::load(const Hash128& key) {
     if (type->byte_size) outputs->byte_size += type->byte_size(value.get());
     outputs->outputs.push_back(Value{type, std::move(value)});
   }
+  // Entries written before warnings existed end here.
+  if (!r.at_end()) {
+    std::uint32_t warning_count = 0;
+    if (!r.get(warning_count) || warning_count > 1024) return damaged();
+    for (std::uint32_t i = 0; i < warning_count; ++i) {
+      std::uint32_t size = 0;
+      std::string_view text;
+      if (!r.get(size) || !r.get(text, size)) return damaged();
+      outputs->warnings.emplace_back(text);
+    }
+  }
   if (!r.at_end()) return damaged();
   ++stats_.hits;
   std::error_code ec;
@@ -136,6 +147,13 @@ bool DiskCache::store(const Hash128& key, const CachedOutputs& outputs) {
     put(payload, static_cast<std::uint64_t>(data.size()));
     payload += data;
     if (payload.size() > kMaxEntryBytes) return false;
+  }
+  if (!outputs.warnings.empty()) {
+    put(payload, static_cast<std::uint32_t>(outputs.warnings.size()));
+    for (const std::string& w : outputs.warnings) {
+      put(payload, static_cast<std::uint32_t>(w.size()));
+      put(payload, w.data(), w.size());
+    }
   }
   std::string entry;
   entry.reserve(kHeaderBytes + payload.size());

@@ -133,6 +133,7 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
       produced[i] = cached;
       report.status = NodeStatus::kCached;
       report.outputs = summarize(decl, *cached);
+      report.warnings = cached->warnings;
       return finish();
     }
 
@@ -222,6 +223,8 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     }
     auto outputs = std::make_shared<CachedOutputs>();
     outputs->outputs = std::move(ctx.outputs());
+    outputs->warnings = ctx.warnings();
+    report.warnings = outputs->warnings;
     for (const auto& v : outputs->outputs)
       if (v && v.type && v.type->byte_size) outputs->byte_size += v.type->byte_size(v.data.get());
     report.outputs = summarize(decl, *outputs);

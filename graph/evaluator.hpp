@@ -40,6 +40,7 @@ struct NodeReport {
   Error error;          // set when kFailed / kUpstreamFailed
   Hash128 key;          // cache key
   std::vector<PortSummary> outputs;
+  std::vector<std::string> warnings;  // ExecContext::warn, also on a cache hit
 };
 
 struct EvalOptions {

@@ -125,6 +125,11 @@ class ExecContext {
   void fail_param(std::string param, std::string message);
   // An input value is unusable (an evaluation failure).
   void fail_input(std::string port, std::string message);
+  // The node succeeded but changed or limited something the user should know about (e.g. a bend
+  // too tight for the tube, eased). Kept with the outputs in the cache, shown by --stats and the
+  // editor. A sentence for a level designer: what happened and what to change.
+  void warn(std::string message) { warnings_.push_back(std::move(message)); }
+  const std::vector<std::string>& warnings() const { return warnings_; }
   bool is_cancelled() const { return cancel_ != nullptr && cancel_->load(); }
   // Long nodes (Boolean, rendering) report how far they are, 0..1, for progress bars. Cheap;
   // call it from any thread of the node, as often as is natural.
@@ -147,6 +152,7 @@ class ExecContext {
   std::vector<Value> outputs_;
   const std::atomic<bool>* cancel_;
   std::optional<Failure> failure_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace grotto::graph

@@ -1,6 +1,7 @@
 // Sweep: an annular circular profile swept along oriented samples (paper §3.2).
-#include "graph/registry.hpp"
 #include "nodes/kernels/sweep.hpp"
+#include "graph/format.hpp"
+#include "graph/registry.hpp"
 #include "nodes/port_types.hpp"
 #include "nodes/register_all.hpp"
 
@@ -12,9 +13,10 @@ graph::NodeDecl declaration() {
   graph::NodeDecl d;
   d.type_id = "Sweep";
   d.category = "Mesh";
-  d.doc = "Sweeps an annular circular profile along a curve: a closed thick-walled tube whose "
-          "inner wall is the walkable cave surface, plus the passage volume for Boolean";
-  d.version = 2;  // 2: meshes carry sections
+  d.doc =
+      "Sweeps an annular circular profile along a curve: a closed thick-walled tube whose "
+      "inner wall is the walkable cave surface, plus the passage volume for Boolean";
+  d.version = 3;  // 2: meshes carry sections; 3: tight bends eased instead of folded
   d.inputs = {{"curve", kCurveType, true, false, "Oriented samples to sweep along"}};
   d.outputs = {
       {"tube", kMeshType, true, false,
@@ -50,7 +52,8 @@ kernels::SweepParams unpack(const graph::ParamSet& ps) {
 }
 
 std::optional<graph::ParamIssue> validate(const graph::ParamSet& ps) {
-  if (auto e = kernels::check_sweep_params(unpack(ps))) return graph::ParamIssue{e->field, e->message};
+  if (auto e = kernels::check_sweep_params(unpack(ps)))
+    return graph::ParamIssue{e->field, e->message};
   return std::nullopt;
 }
 
@@ -60,6 +63,14 @@ void execute(graph::ExecContext& ctx) {
   auto swept = kernels::sweep_annulus(*curve, unpack(ctx.params()));
   if (!swept.ok()) return fail_from_kernel(ctx, swept.error());
   kernels::SweepResult result = std::move(swept).value();
+  if (result.eased_section_count > 0) {
+    ctx.warn(std::to_string(result.eased_section_count) +
+             " cross-sections lie on bends tighter than the tube (the first " +
+             graph::format_number(result.first_eased_arc_length) +
+             " cm along the curve); their inside was pinched so the wall does not fold through "
+             "itself. For a round passage there, move the control points apart or lower "
+             "outer_radius.");
+  }
   output_as(ctx, "tube", std::move(result.tube));
   output_as(ctx, "tunnel", std::move(result.tunnel));
 }

@@ -21,6 +21,7 @@ endfunction()
 grotto_test(grotto_kernel_tests
   kernels/assets_test.cpp
   kernels/boolean_test.cpp
+  kernels/boolean_robustness_test.cpp
   kernels/frames_test.cpp
   kernels/gltf_test.cpp
   kernels/noise_test.cpp

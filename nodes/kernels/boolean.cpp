@@ -17,9 +17,10 @@
 #include <unordered_map>
 #include <utility>
 
-#include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -100,8 +101,9 @@ Converted to_surface_mesh(const Mesh& m) {
     }
   }
   if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) {
-    out.problem = "it is not a consistently oriented 2-manifold (an edge is shared by more than "
-                  "two triangles, or two triangles disagree on their winding)";
+    out.problem =
+        "it is not a consistently oriented 2-manifold (an edge is shared by more than "
+        "two triangles, or two triangles disagree on their winding)";
     return out;
   }
   PMP::polygon_soup_to_polygon_mesh(points, triangles, out.mesh);
@@ -135,7 +137,9 @@ struct TrackingState {
 struct OriginVisitor : PMP::Corefinement::Default_visitor<SurfaceMesh> {
   TrackingState* state = nullptr;
 
-  void before_subface_creations(FaceIndex f, SurfaceMesh& m) { state->current = state->map_of(m)[f]; }
+  void before_subface_creations(FaceIndex f, SurfaceMesh& m) {
+    state->current = state->map_of(m)[f];
+  }
   void after_subface_created(FaceIndex f, SurfaceMesh& m) {
     state->map_of(m)[f] = state->current;
     if (++state->created > state->face_budget) throw std::length_error("face budget");
@@ -288,11 +292,11 @@ using Tri = std::array<std::uint32_t, 3>;
 // CGAL no longer corefines thousands of coplanar pairs.
 struct Combined {
   std::vector<glm::vec3> positions;  // the solid's vertices, then the cut's
-  Weld weld;                         // over `positions`
-  std::uint32_t cut_base = 0;        // index of the cut's first vertex in `positions`
-  std::vector<glm::vec3> group_position;   // per weld group
-  std::vector<std::int64_t> partner;       // per cut triangle: the solid triangle it cancels, or -1
-  std::vector<bool> solid_gone;            // per solid triangle: cancelled by a cut triangle
+  Weld weld;  // over `positions`
+  std::uint32_t cut_base = 0;  // index of the cut's first vertex in `positions`
+  std::vector<glm::vec3> group_position;  // per weld group
+  std::vector<std::int64_t> partner;  // per cut triangle: the solid triangle it cancels, or -1
+  std::vector<bool> solid_gone;  // per solid triangle: cancelled by a cut triangle
   std::size_t cancelled = 0;
 
   Tri corners(const Mesh& m, std::size_t t, bool is_cut) const {
@@ -309,13 +313,15 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
   c.weld = weld_identical_positions(c.positions);
   c.cut_base = static_cast<std::uint32_t>(solid.positions.size());
   c.group_position.resize(c.weld.group_count);
-  for (std::size_t v = 0; v < c.positions.size(); ++v) c.group_position[c.weld.group[v]] = c.positions[v];
+  for (std::size_t v = 0; v < c.positions.size(); ++v)
+    c.group_position[c.weld.group[v]] = c.positions[v];
   // Solid triangles listed by their smallest corner (CSR); a cut triangle looks in its own
   // smallest corner's list for the same three corners in the opposite order.
   auto smallest = [](const Tri& t) { return std::min({t[0], t[1], t[2]}); };
   const std::uint32_t groups = c.weld.group_count;
   std::vector<std::uint32_t> offsets(groups + 1, 0), listed(solid.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t) ++offsets[smallest(c.corners(solid, t, false)) + 1];
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    ++offsets[smallest(c.corners(solid, t, false)) + 1];
   for (std::uint32_t g = 0; g < groups; ++g) offsets[g + 1] += offsets[g];
   {
     std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
@@ -332,7 +338,8 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
       const std::uint32_t candidate = listed[i];
       if (c.solid_gone[candidate]) continue;
       const Tri s = c.corners(solid, candidate, false);
-      const bool is_opposite = (s == reversed) || (s == Tri{reversed[1], reversed[2], reversed[0]}) ||
+      const bool is_opposite = (s == reversed) ||
+                               (s == Tri{reversed[1], reversed[2], reversed[0]}) ||
                                (s == Tri{reversed[2], reversed[0], reversed[1]});
       if (!is_opposite) continue;
       c.solid_gone[candidate] = true;
@@ -354,7 +361,7 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
 struct EdgeTable {
   std::vector<std::uint32_t> offsets;  // per vertex: first entry in `corners`
   std::vector<std::uint32_t> corners;  // corner ids, grouped by start vertex
-  std::vector<std::uint32_t> twin;     // per corner: the corner of the reverse edge
+  std::vector<std::uint32_t> twin;  // per corner: the corner of the reverse edge
 };
 
 // A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
@@ -373,7 +380,8 @@ std::string manifold_problem(const std::vector<Tri>& triangles, std::uint32_t ve
   table.corners.resize(n);
   {
     std::vector<std::uint32_t> cursor(table.offsets.begin(), table.offsets.end() - 1);
-    for (std::size_t c = 0; c < n; ++c) table.corners[cursor[triangles[c / 3][c % 3]]++] = static_cast<std::uint32_t>(c);
+    for (std::size_t c = 0; c < n; ++c)
+      table.corners[cursor[triangles[c / 3][c % 3]]++] = static_cast<std::uint32_t>(c);
   }
   auto head = [&](std::uint32_t c) { return triangles[c / 3][(c % 3 + 1) % 3]; };
   table.twin.assign(n, 0);
@@ -517,15 +525,43 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
   return count;
 }
 
+// Predicts the intersection work before doing it: the boxes of a fixed sample of triangles (every
+// k-th) are collided with all boxes, giving the mean number of other boxes a triangle's box
+// touches. Linear in the triangle count for any geometry (the sample is at most kOverlapSample
+// triangles, and Embree's collision is output-sensitive).
+constexpr std::size_t kOverlapSample = 256;
+constexpr double kMaxMeanOverlaps = 80;
+double mean_box_overlaps(const std::vector<Box3>& boxes) {
+  if (boxes.empty()) return 0;
+  const std::size_t stride = std::max<std::size_t>(1, boxes.size() / kOverlapSample);
+  std::vector<std::uint32_t> sample;
+  for (std::size_t t = 0; t < boxes.size(); t += stride)
+    sample.push_back(static_cast<std::uint32_t>(t));
+  std::atomic<std::uint64_t> touching{0};
+  auto count = [&](std::uint32_t s, std::uint32_t t) {
+    const Box3& a = boxes[s];
+    const Box3& b = boxes[t];
+    if (a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+        a.lo.z <= b.hi.z && b.lo.z <= a.hi.z) {
+      touching.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+  auto done = for_each_overlapping_pair(boxes, &sample, count);
+  if (!done.ok()) throw std::runtime_error(done.error().message);
+  return static_cast<double>(touching.load()) / static_cast<double>(sample.size());
+}
+
 // One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
 // degenerate triangles.
-std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cut, const char* port) {
+std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cut,
+                                    const char* port) {
   std::vector<Tri> triangles(m.triangle_count());
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     triangles[t] = c.corners(m, t, is_cut);
     if (triangles[t][0] == triangles[t][1] || triangles[t][1] == triangles[t][2] ||
         triangles[t][0] == triangles[t][2]) {
-      return input_error(port, "triangle " + std::to_string(t) + " has two corners at one position");
+      return input_error(port,
+                         "triangle " + std::to_string(t) + " has two corners at one position");
     }
   }
   EdgeTable table;
@@ -538,13 +574,21 @@ std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cu
     const glm::vec3& b = c.group_position[triangles[t][1]];
     const glm::vec3& d = c.group_position[triangles[t][2]];
     if (CGAL::collinear(Point(a.x, a.y, a.z), Point(b.x, b.y, b.z), Point(d.x, d.y, d.z))) {
-      return input_error(port, "triangle " + std::to_string(t) +
-                                   " is degenerate (its corners are collinear)");
+      return input_error(
+          port, "triangle " + std::to_string(t) + " is degenerate (its corners are collinear)");
     }
     volume += glm::dot(glm::dvec3(a) - origin,
-                       glm::cross(glm::dvec3(b) - origin, glm::dvec3(d) - origin)) / 6.0;
+                       glm::cross(glm::dvec3(b) - origin, glm::dvec3(d) - origin)) /
+              6.0;
   }
-  if (!(volume > 0)) return input_error(port, "it is inside out (its volume is not positive)");
+  if (!(volume > 0)) {
+    return KernelError{KernelErrc::kInvalidInput, port,
+                       std::string("The ") + port +
+                           " mesh is inside out (its volume is not positive): its walls have "
+                           "been pushed through each other, e.g. by a Noise amplitude far above "
+                           "the wall thickness (outer_radius - inner_radius). Lower the Noise "
+                           "amplitude, or connect a closed solid."};
+  }
   return std::nullopt;
 }
 
@@ -560,7 +604,8 @@ struct Soup {
 // Adds triangles given on weld groups, numbering the groups they use as they come.
 class SoupBuilder {
  public:
-  SoupBuilder(const Combined& c, Soup& soup) : c_(c), soup_(soup), local_(c.weld.group_count, kNone) {}
+  SoupBuilder(const Combined& c, Soup& soup)
+      : c_(c), soup_(soup), local_(c.weld.group_count, kNone) {}
   void add(const Tri& groups, std::int64_t origin, std::int32_t span = -1) {
     Tri t;
     for (int k = 0; k < 3; ++k) {
@@ -649,6 +694,46 @@ bool round_to_float(SurfaceMesh& m) {
   return true;
 }
 
+// A cap sliver (one angle near 180 degrees, none of its edges short) thinner than rounding can
+// keep: its longest edge is flipped when the triangle across it comes from the same input
+// triangle (the two are coplanar, so the flip changes no geometry) and the flip gives two
+// triangles facing the same way. True when it flipped.
+bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin) {
+  constexpr double kMaxSliverHeightSquared = 0.005 * 0.005;  // cm^2
+  SurfaceMesh::Halfedge_index longest = m.halfedge(f);
+  double best = -1;
+  for (auto h : m.halfedges_around_face(m.halfedge(f))) {
+    const double d = CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)));
+    if (d > best) {
+      best = d;
+      longest = h;
+    }
+  }
+  const VertexIndex a = m.source(longest), b = m.target(longest), c = m.target(m.next(longest));
+  if (m.point(a) == m.point(b) ||
+      CGAL::squared_distance(m.point(c), K::Line_3(m.point(a), m.point(b))) >
+          kMaxSliverHeightSquared) {
+    return false;
+  }
+  const auto across = m.opposite(longest);
+  const FaceIndex g = m.face(across);
+  if (g == SurfaceMesh::null_face() || origin[g] != origin[f] || origin[f] < 0) return false;
+  const VertexIndex d = m.target(m.next(across));
+  if (c == d || CGAL::halfedge(c, d, m).second) return false;
+  auto at = [&](VertexIndex v) {
+    return glm::dvec3(m.point(v).x(), m.point(v).y(), m.point(v).z());
+  };
+  // The quad is a, d, b, c counter-clockwise; the new diagonal c-d gives (a, d, c) and (d, b, c).
+  const glm::dvec3 facing = glm::cross(at(a) - at(b), at(d) - at(b));
+  if (!(glm::dot(facing, facing) > 0)) return false;
+  if (!(glm::dot(glm::cross(at(d) - at(a), at(c) - at(a)), facing) > 0) ||
+      !(glm::dot(glm::cross(at(b) - at(d), at(c) - at(d)), facing) > 0)) {
+    return false;
+  }
+  CGAL::Euler::flip_edge(longest, m);
+  return true;
+}
+
 // Rounds to float32 (round_to_float), and where that makes triangles intersect or go flat —
 // slivers thinner than a float step flip over — collapses the shortest edge of each offending
 // triangle in the double-precision mesh and rounds again, up to 8 times. Only edges shorter than
@@ -667,12 +752,19 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
     trial.collect_garbage();
     std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
     PMP::self_intersections<CGAL::Sequential_tag>(trial, std::back_inserter(pairs));
-    if (pairs.empty()) {
+    std::vector<std::uint32_t> faces;
+    for (FaceIndex f : trial.faces()) {
+      const auto h = trial.halfedge(f);
+      if (CGAL::collinear(trial.point(trial.source(h)), trial.point(trial.target(h)),
+                          trial.point(trial.target(trial.next(h))))) {
+        faces.push_back(source[f]);
+      }
+    }
+    if (pairs.empty() && faces.empty()) {
       trial.remove_property_map(source);
       m = std::move(trial);
       return true;
     }
-    std::vector<std::uint32_t> faces;
     for (const auto& [f, g] : pairs) {
       faces.push_back(source[f]);
       faces.push_back(source[g]);
@@ -698,7 +790,13 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
           shortest = h;
         }
       }
-      if (shortest == SurfaceMesh::null_halfedge()) continue;
+      if (shortest == SurfaceMesh::null_halfedge()) {
+        if (flip_sliver(m, f, origin)) {
+          ++snapped;
+          is_changed = true;
+        }
+        continue;
+      }
       if (touches_cap(m.source(shortest)) || touches_cap(m.target(shortest))) continue;
       const auto e = m.edge(shortest);
       if (!CGAL::Euler::does_satisfy_link_condition(e, m)) continue;
@@ -715,12 +813,47 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
   return round_to_float(m);
 }
 
-KernelError unresolved(const char* what) {
+// "(x, y, z) cm": the centre of a bounding box, for messages; place_of says "around" it.
+std::string centre_text(const CGAL::Bbox_3& box) {
+  auto number = [](double x) { return std::to_string(static_cast<long long>(std::llround(x))); };
+  return "(" + number((box.xmin() + box.xmax()) / 2) + ", " +
+         number((box.ymin() + box.ymax()) / 2) + ", " + number((box.zmin() + box.zmax()) / 2) +
+         ") cm";
+}
+std::string place_of(const SurfaceMesh& m) {
+  CGAL::Bbox_3 box;
+  for (VertexIndex v : m.vertices()) box += m.point(v).bbox();
+  return "around " + centre_text(box);
+}
+
+KernelError unresolved(const char* what, const std::string& place) {
   return KernelError{KernelErrc::kFailed, what,
-                     std::string("The ") + what +
-                         " crosses itself in a way that could not be resolved (e.g. three "
-                         "surfaces meeting along one line); move the spline points or change "
-                         "the noise slightly."};
+                     std::string("The ") + what + " crosses itself " + place +
+                         " in a way that could not be resolved (e.g. three surfaces meeting "
+                         "along one line, or walls squeezed together by a bend tighter than the "
+                         "tube); move the spline points there apart, lower the Noise amplitude, "
+                         "or make the tube narrower."};
+}
+
+// A valid halfedge structure (CGAL::is_valid_polygon_mesh), closed, triangles only, with every
+// connected piece enclosing a positive volume when `is_outward` (a union; a difference may hold
+// cavities): what CGAL's corefinement requires of its inputs and its outputs are checked against.
+bool is_sound(SurfaceMesh& m, bool is_outward) {
+  if (m.number_of_faces() == 0 || !CGAL::is_valid_polygon_mesh(m) || !CGAL::is_closed(m) ||
+      !CGAL::is_triangle_mesh(m)) {
+    return false;
+  }
+  if (!is_outward) return true;
+  auto piece = m.add_property_map<FaceIndex, std::size_t>("f:sound_piece", 0).first;
+  std::vector<double> volumes(PMP::connected_components(m, piece), 0.0);
+  const Point origin = m.point(*m.vertices().begin());
+  for (FaceIndex f : m.faces()) {
+    const auto h = m.halfedge(f);
+    volumes[piece[f]] += CGAL::volume(origin, m.point(m.source(h)), m.point(m.target(h)),
+                                      m.point(m.target(m.next(h))));
+  }
+  m.remove_property_map(piece);
+  return std::all_of(volumes.begin(), volumes.end(), [](double v) { return v > 0; });
 }
 
 // s := self-union(s) - self-union(c), then rounded to float32. Both closed, outward, with
@@ -755,12 +888,17 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
     if (*r.count == 0) return;
     OriginVisitor v;
     v.state = &r.tracking;
-    r.is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(*r.mesh, PMP::parameters::visitor(v)) &&
+    // CGAL 5.5's autorefinement can return true with a mesh that is not a valid halfedge
+    // structure (seen on folded sweeps, issue 11); the difference then corrupts memory. Its
+    // output is checked before anything else reads it.
+    r.is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(
+                     *r.mesh, PMP::parameters::visitor(v)) &&
+                 is_sound(*r.mesh, true) &&
                  !PMP::does_self_intersect<CGAL::Sequential_tag>(*r.mesh);
   };
   tbb::parallel_invoke([&] { repair(repairs[0]); }, [&] { repair(repairs[1]); });
   for (const Repair& r : repairs)
-    if (!r.is_fixed) return unresolved(r.name);
+    if (!r.is_fixed) return unresolved(r.name, place_of(*r.mesh));
   if (progress) progress(from + 0.6 * (to - from));
   OriginVisitor visitor;
   visitor.state = &state;
@@ -768,7 +906,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
   const bool is_done = PMP::corefine_and_compute_difference(
       s, c, s, PMP::parameters::visitor(visitor), PMP::parameters::default_values(),
       PMP::parameters::default_values());
-  if (!is_done) {
+  if (!is_done || (s.number_of_faces() > 0 && !is_sound(s, false))) {
     return KernelError{KernelErrc::kFailed, "",
                        "The difference of solid and cut is not a valid solid (CGAL refused it); "
                        "check that the cut is not exactly touching the solid's outside."};
@@ -794,8 +932,8 @@ float as_float(std::uint32_t b) {
 }
 
 Corner make_corner(const glm::vec3& p, const Attributes& a) {
-  return {bits_of(p.x), bits_of(p.y), bits_of(p.z), bits_of(a.normal.x), bits_of(a.normal.y),
-          bits_of(a.normal.z), bits_of(a.uv.x), bits_of(a.uv.y)};
+  return {bits_of(p.x),        bits_of(p.y),        bits_of(p.z),    bits_of(a.normal.x),
+          bits_of(a.normal.y), bits_of(a.normal.z), bits_of(a.uv.x), bits_of(a.uv.y)};
 }
 
 // Appends the faces of a carved mesh (skipping temporary caps) as corners whose normals and UVs
@@ -842,7 +980,9 @@ struct Pieces {
   std::vector<std::uint32_t> seam;  // weld groups where carved and copied triangles meet
 };
 
-std::array<std::uint32_t, 3> position_bits(const glm::vec3& p) { return {bits_of(p.x), bits_of(p.y), bits_of(p.z)}; }
+std::array<std::uint32_t, 3> position_bits(const glm::vec3& p) {
+  return {bits_of(p.x), bits_of(p.y), bits_of(p.z)};
+}
 
 struct BitsHash {
   template <std::size_t N>
@@ -860,8 +1000,8 @@ struct BitsHash {
 // triangles are put in a canonical order (each rotated to its smallest corner, then sorted:
 // CGAL's face order can change from run to run for the same geometry) ahead of the copied ones
 // in input order, and vertices are numbered by first use.
-KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c, bool has_uvs,
-                                   const BooleanParams& params, BooleanStats stats) {
+KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
+                                   bool has_uvs, const BooleanParams& params, BooleanStats stats) {
   // Point ids: the combined weld groups for copied triangles (and carved corners on the seam),
   // fresh ids past them for every other carved position.
   const std::size_t carved_count = pieces.carved.size();
@@ -876,21 +1016,26 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   for (std::size_t t = 0; t < carved_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       const Corner& corner = pieces.carved[t][k];
-      auto [it, is_new] = ids.try_emplace({corner[0], corner[1], corner[2]}, static_cast<std::uint32_t>(points.size()));
-      if (is_new) points.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+      auto [it, is_new] = ids.try_emplace({corner[0], corner[1], corner[2]},
+                                          static_cast<std::uint32_t>(points.size()));
+      if (is_new)
+        points.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
       welded[t][k] = it->second;
     }
   }
-  for (std::size_t i = 0; i < pieces.copied.size(); ++i) welded[carved_count + i] = c.corners(solid, pieces.copied[i], false);
+  for (std::size_t i = 0; i < pieces.copied.size(); ++i)
+    welded[carved_count + i] = c.corners(solid, pieces.copied[i], false);
   std::vector<bool> is_carved(count, false);
   std::fill_n(is_carved.begin(), carved_count, true);
 
   EdgeTable table;
-  const std::string problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table);
+  const std::string problem =
+      manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table);
   if (!problem.empty()) {
     return KernelError{KernelErrc::kFailed, "",
                        "The carved cave is not a closed surface after rounding to float32 (" +
-                           problem + "); move the cave closer to the origin or change the noise "
+                           problem +
+                           "); move the cave closer to the origin or change the noise "
                            "slightly."};
   }
   if (params.check_rounding && carved_count > 0) {
@@ -898,7 +1043,8 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
     stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
     for (std::size_t t = 0; t < carved_count; ++t) {
       const Tri& w = welded[t];
-      if (CGAL::collinear(points[w[0]], points[w[1]], points[w[2]])) ++stats.rounding_degenerate_count;
+      if (CGAL::collinear(points[w[0]], points[w[1]], points[w[2]]))
+        ++stats.rounding_degenerate_count;
     }
   }
 
@@ -937,7 +1083,9 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
                        "piece is smaller than min_fragment. Check that solid and cut are the "
                        "tube and tunnel of the same sweep, or lower min_fragment."};
   }
-  auto is_kept = [&](std::size_t t) { return areas[find(static_cast<std::uint32_t>(t))] >= params.min_fragment; };
+  auto is_kept = [&](std::size_t t) {
+    return areas[find(static_cast<std::uint32_t>(t))] >= params.min_fragment;
+  };
   std::vector<CornerTriangle> carved;
   carved.reserve(carved_count);
   for (std::size_t t = 0; t < carved_count; ++t) {
@@ -954,7 +1102,8 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   corners.reserve(2 * carved.size());
   out.indices.reserve(3 * count);
   auto emit = [&](const Corner& corner) {
-    auto [it, is_new] = corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
+    auto [it, is_new] =
+        corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
     if (is_new) {
       out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
       out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
@@ -1016,7 +1165,10 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
   auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
   for (std::size_t t = 0; t < soup.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)
-      if (!directed.emplace(key(soup.triangles[t][k], soup.triangles[t][(k + 1) % 3]), static_cast<std::uint32_t>(t)).second)
+      if (!directed
+               .emplace(key(soup.triangles[t][k], soup.triangles[t][(k + 1) % 3]),
+                        static_cast<std::uint32_t>(t))
+               .second)
         return std::nullopt;
   std::map<std::uint32_t, std::uint32_t> next;  // border edge u -> v, ordered for determinism
   for (const auto& [edge, triangle] : directed) {
@@ -1084,7 +1236,8 @@ bool caps_are_clear(const Soup& hull, const Soup& cut) {
       Tri tri;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t v = soup->triangles[t][k];
-        auto [it, is_new] = index.try_emplace(soup->keys[v], static_cast<std::uint32_t>(points.size()));
+        auto [it, is_new] =
+            index.try_emplace(soup->keys[v], static_cast<std::uint32_t>(points.size()));
         if (is_new) points.push_back(soup->points[v]);
         tri[k] = it->second;
       }
@@ -1098,7 +1251,7 @@ bool caps_are_clear(const Soup& hull, const Soup& cut) {
 
 struct Localisation {
   std::vector<std::int32_t> solid_span;  // per solid triangle: the carved span it is in, or -1
-  std::vector<std::int32_t> cut_span;    // per cut triangle
+  std::vector<std::int32_t> cut_span;  // per cut triangle
   std::size_t span_count = 0;
 };
 
@@ -1182,13 +1335,16 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
     if (it == spans.end()) return -1;
     const auto [lo, hi] = stations_of(t);
     for (std::size_t i = 0; i < it->second.size(); ++i)
-      if (it->second[i].first <= lo && hi <= it->second[i].second) return first_span[k] + static_cast<std::int32_t>(i);
+      if (it->second[i].first <= lo && hi <= it->second[i].second)
+        return first_span[k] + static_cast<std::int32_t>(i);
     return -1;
   };
   out.solid_span.resize(solid.triangle_count());
   out.cut_span.resize(cut.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t) out.solid_span[t] = span_of(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t) out.cut_span[t] = span_of(c.corners(cut, t, true));
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    out.solid_span[t] = span_of(c.corners(solid, t, false));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
+    out.cut_span[t] = span_of(c.corners(cut, t, true));
   return out;
 }
 
@@ -1198,7 +1354,8 @@ void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
                 std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats) {
   Soup all;
   SoupBuilder builder(c, all);
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t) builder.add(c.corners(solid, t, false), 0);
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    builder.add(c.corners(solid, t, false), 0);
   std::vector<std::size_t> discs;
   for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
     if (c.partner[t] >= 0) continue;
@@ -1207,9 +1364,11 @@ void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
   }
   std::vector<bool> marks;
   stats.solid_self_intersections = mark_intersecting(all.points, all.triangles, nullptr, marks);
-  solid_dirty.assign(marks.begin(), marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
+  solid_dirty.assign(marks.begin(),
+                     marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
   cut_dirty.assign(cut.triangle_count(), false);
-  for (std::size_t i = 0; i < discs.size(); ++i) cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
+  for (std::size_t i = 0; i < discs.size(); ++i)
+    cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
 }
 
 // Spans whose triangles (caps included) have overlapping bounding boxes are carved together;
@@ -1228,7 +1387,8 @@ std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::
   };
   for (std::size_t i = 0; i < span_count; ++i)
     for (std::size_t j = i + 1; j < span_count; ++j)
-      if (CGAL::do_overlap(boxes[i], boxes[j])) parent[std::max(find(i), find(j))] = std::min(find(i), find(j));
+      if (CGAL::do_overlap(boxes[i], boxes[j]))
+        parent[std::max(find(i), find(j))] = std::min(find(i), find(j));
   std::vector<std::int32_t> cluster(span_count, -1), number(span_count, -1);
   std::int32_t next = 0;
   for (std::size_t i = 0; i < span_count; ++i) {
@@ -1239,9 +1399,18 @@ std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::
   return cluster;
 }
 
+// "(x, y, z) cm": the centre of a soup's bounding box, for messages.
+std::string soup_place(const Soup& soup) {
+  CGAL::Bbox_3 box;
+  for (const Point& p : soup.points) box += p.bbox();
+  return centre_text(box);
+}
+
 // The soup's triangles by cluster, each part on its own compact numbering.
-void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster, std::vector<Soup>& parts) {
-  const std::int32_t count = cluster.empty() ? 0 : *std::max_element(cluster.begin(), cluster.end()) + 1;
+void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster,
+                      std::vector<Soup>& parts) {
+  const std::int32_t count =
+      cluster.empty() ? 0 : *std::max_element(cluster.begin(), cluster.end()) + 1;
   parts.assign(static_cast<std::size_t>(count), Soup{});
   std::vector<std::unordered_map<std::uint32_t, std::uint32_t>> local(parts.size());
   for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
@@ -1266,11 +1435,10 @@ void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster
 // The localised route; nothing when it does not apply (no sections, nothing cancelled, caps
 // that would touch the geometry at every margin tried, or a carved span that does not sew back
 // onto its rings), and the caller then carves globally.
-std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, const Mesh& cut,
-                                                         const Combined& c,
-                                                         const BooleanParams& params,
-                                                         TrackingState& state,
-                                                         const std::function<void(double)>& progress) {
+std::optional<KernelResult<BooleanResult>> carve_locally(
+    const Mesh& solid, const Mesh& cut, const Combined& c, const BooleanParams& params,
+    TrackingState& state, const std::function<void(double)>& progress,
+    std::optional<KernelError>& failure) {
   if (c.cancelled == 0 || solid.sections.size() != solid.vertex_count() ||
       cut.sections.size() != cut.vertex_count()) {
     return std::nullopt;
@@ -1288,7 +1456,8 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
     SoupBuilder hull_builder(c, hull_soup), cut_builder(c, cut_soup);
     for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
       const std::int32_t span = spans->solid_span[t];
-      if (span >= 0 && !c.solid_gone[t]) hull_builder.add(c.corners(solid, t, false), make_origin(t, false), span);
+      if (span >= 0 && !c.solid_gone[t])
+        hull_builder.add(c.corners(solid, t, false), make_origin(t, false), span);
     }
     for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
       const std::int32_t span = spans->cut_span[t];
@@ -1308,23 +1477,47 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       std::vector<Soup> hull_parts, cut_parts;
       split_by_cluster(hull_soup, clusters, hull_parts);
       split_by_cluster(cut_soup, clusters, cut_parts);
+      // CGAL's cost grows with a cluster's triangles (~20 us each, more where they intersect):
+      // a cluster past the global route's limit is refused before any work, as the whole
+      // cave would be.
+      for (std::size_t k = 0; k < hull_parts.size(); ++k) {
+        const std::size_t size = hull_parts[k].triangles.size() + cut_parts[k].triangles.size();
+        if (size <= params.max_global_triangle_count) continue;
+        failure = KernelError{KernelErrc::kFailed, "solid",
+                              "Carving the passages that meet near " + soup_place(hull_parts[k]) +
+                                  " needs " + std::to_string(size) +
+                                  " triangles at once, over the limit of " +
+                                  std::to_string(params.max_global_triangle_count) +
+                                  "; lower the sweep resolution or the spline subdivisions, or "
+                                  "move passages that run side by side apart."};
+        return std::nullopt;
+      }
       // Clusters touch nothing of each other's: carved on their own, in parallel. Each result
       // only depends on its own inputs; they are joined in cluster order.
       std::vector<std::vector<CornerTriangle>> carved(hull_parts.size());
       std::vector<BooleanStats> local(hull_parts.size());
       std::vector<char> is_done(hull_parts.size(), 0);
+      std::vector<std::optional<KernelError>> errors(hull_parts.size());
       tbb::parallel_for(std::size_t{0}, hull_parts.size(), [&](std::size_t k) {
         TrackingState cluster_state;
         cluster_state.params = state.params;
-        cluster_state.face_budget = state.face_budget;
+        cluster_state.face_budget =
+            std::min(state.face_budget,
+                     4 * (hull_parts[k].triangles.size() + cut_parts[k].triangles.size()) + 65536);
         SurfaceMesh sk, kk;
         if (!to_closed_mesh(hull_parts[k], sk) || !to_closed_mesh(cut_parts[k], kk)) return;
-        if (carve(sk, kk, cluster_state, local[k], nullptr, 0, 0)) return;
+        if (auto e = carve(sk, kk, cluster_state, local[k], nullptr, 0, 0)) {
+          errors[k] = std::move(e);
+          return;
+        }
         is_done[k] = append_carved(sk, solid, cut, c, carved[k]) ? 1 : 0;
       });
       progress(0.85);
       for (std::size_t k = 0; k < carved.size(); ++k) {
-        if (!is_done[k]) return std::nullopt;
+        if (!is_done[k]) {
+          failure = errors[k];
+          return std::nullopt;
+        }
         pieces.carved.insert(pieces.carved.end(), carved[k].begin(), carved[k].end());
         stats.solid_self_intersections += local[k].solid_self_intersections;
         stats.snapped_edges += local[k].snapped_edges;
@@ -1333,7 +1526,8 @@ std::optional<KernelResult<BooleanResult>> carve_locally(const Mesh& solid, cons
       stats.carved_clusters = carved.size();
       // The carved spans must end exactly on the rings they were cut from: the hull's border
       // edges as they were, the cut's reversed (its faces face the passage in the result).
-      std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected, found;
+      std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected,
+          found;
       auto position = [&](std::uint32_t group) { return position_bits(c.group_position[group]); };
       for (const auto& [u, v] : *hull_border) expected.emplace_back(position(u), position(v));
       for (const auto& [u, v] : *cut_border) expected.emplace_back(position(v), position(u));
@@ -1388,7 +1582,10 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   };
   TrackingState state;
   state.params = &params;
-  state.face_budget = 4 * params.max_triangle_count;
+  // CGAL's refinement creates faces in proportion to the intersections; a few times the input
+  // is far more than any cave needs, and stops runaway refinement long before it costs minutes.
+  state.face_budget = std::min(4 * params.max_triangle_count,
+                               4 * (solid.triangle_count() + cut.triangle_count()) + 65536);
   state.poll();
 
   if (auto error = check_arrays(solid, "solid")) return *error;
@@ -1396,10 +1593,47 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   const Combined combined = combine(solid, cut);
   if (auto error = validate(solid, combined, false, "solid")) return *error;
   if (auto error = validate(cut, combined, true, "cut")) return *error;
+  {
+    std::vector<Box3> boxes;
+    boxes.reserve(solid.triangle_count() + cut.triangle_count());
+    auto add = [&](const Tri& t) {
+      const glm::vec3& a = combined.group_position[t[0]];
+      const glm::vec3& b = combined.group_position[t[1]];
+      const glm::vec3& d = combined.group_position[t[2]];
+      boxes.push_back(Box3{glm::min(a, glm::min(b, d)), glm::max(a, glm::max(b, d))});
+    };
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+      if (!combined.solid_gone[t]) add(combined.corners(solid, t, false));
+    for (std::size_t t = 0; t < cut.triangle_count(); ++t) add(combined.corners(cut, t, true));
+    // A swept cave's triangle touches the boxes of 10 to 60 others (its neighbours, and the
+    // other passage at a crossing); walls shredded by noise far above the wall thickness, or a
+    // tube far wider than its bends, touch hundreds to thousands, and CGAL would take minutes.
+    const double overlaps = mean_box_overlaps(boxes);
+    if (overlaps > kMaxMeanOverlaps) {
+      return KernelError{KernelErrc::kFailed, "solid",
+                         "The walls pass through each other almost everywhere (each triangle "
+                         "touches about " +
+                             std::to_string(std::lround(overlaps)) +
+                             " others; a cave's touch under 60), so carving would take far too "
+                             "long. Lower the Noise amplitude (keep it near the wall thickness, "
+                             "outer_radius - inner_radius) or make the tube narrower than its "
+                             "bends."};
+    }
+  }
+  std::optional<KernelError> local_failure;
   if (params.is_localised) {
-    if (auto local = carve_locally(solid, cut, combined, params, state, progress)) {
+    if (auto local = carve_locally(solid, cut, combined, params, state, progress, local_failure)) {
       return std::move(*local);
     }
+  }
+  if (solid.triangle_count() + cut.triangle_count() > params.max_global_triangle_count) {
+    if (local_failure) return *local_failure;
+    return KernelError{KernelErrc::kFailed, "solid",
+                       "The crossings of this cave could not be carved one by one, and carving "
+                       "it whole (" +
+                           std::to_string(solid.triangle_count() + cut.triangle_count()) +
+                           " triangles) would take too long; lower the sweep resolution or "
+                           "spline subdivisions, or move passages that run side by side apart."};
   }
 
   // Global route: every triangle through CGAL.
@@ -1448,7 +1682,8 @@ KernelResult<BooleanResult> subtract_meshes(const Mesh& solid, const Mesh& cut,
 
 KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
                                       std::size_t max_triangle_count) {
-  if (meshes.empty()) return invalid_input("meshes", "Nothing is connected to meshes; connect one or more meshes.");
+  if (meshes.empty())
+    return invalid_input("meshes", "Nothing is connected to meshes; connect one or more meshes.");
   std::size_t vertices = 0, triangles = 0, with_normals = 0, with_uvs = 0, with_sections = 0;
   for (const Mesh* m : meshes) {
     assert(m && "concatenate_meshes: null mesh");
@@ -1464,8 +1699,9 @@ KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
                                    " triangles, over the limit; merge fewer or lighter meshes.");
   }
   if (with_normals != 0 && with_normals != meshes.size()) {
-    return invalid_input("meshes", "Some merged meshes have normals and some do not; connect "
-                                   "meshes of the same kind (e.g. all from Noise or Sweep).");
+    return invalid_input("meshes",
+                         "Some merged meshes have normals and some do not; connect "
+                         "meshes of the same kind (e.g. all from Noise or Sweep).");
   }
   Mesh out;
   out.positions.reserve(vertices);

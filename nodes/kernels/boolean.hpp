@@ -31,6 +31,10 @@ struct BooleanParams {
   // the solid is copied unchanged. When it does not apply, the whole meshes are carved. Off:
   // always carve the whole meshes (slower; the reference the tests compare against).
   bool is_localised = true;
+  // The whole meshes go through CGAL only up to this many triangles (solid + cut, ~20 us each);
+  // larger inputs that cannot be carved span by span fail with a message instead of running
+  // for minutes.
+  std::size_t max_global_triangle_count = 120000;
   // Polled between steps and inside CGAL's corefinement; returning true stops the kernel with
   // kFailed ("cancelled"). May be empty.
   std::function<bool()> is_cancelled;
@@ -39,19 +43,20 @@ struct BooleanParams {
 };
 
 struct BooleanStats {
-  std::size_t cancelled_face_pairs = 0;      // cut triangles equal to a solid triangle reversed
-  std::size_t solid_self_intersections = 0;  // intersecting triangle pairs CGAL resolved in the solid
-  std::size_t cut_self_intersections = 0;    // ... in the cut
-  std::size_t component_count = 0;           // connected surfaces in the output
-  std::size_t removed_fragment_count = 0;    // pieces dropped by min_fragment
-  double removed_fragment_area = 0;          // their total area, cm^2
+  std::size_t cancelled_face_pairs = 0;  // cut triangles equal to a solid triangle reversed
+  std::size_t solid_self_intersections =
+      0;  // intersecting triangle pairs CGAL resolved in the solid
+  std::size_t cut_self_intersections = 0;  // ... in the cut
+  std::size_t component_count = 0;  // connected surfaces in the output
+  std::size_t removed_fragment_count = 0;  // pieces dropped by min_fragment
+  double removed_fragment_area = 0;  // their total area, cm^2
   std::size_t rounding_self_intersections = 0;  // triangles intersecting another after rounding
-  std::size_t rounding_degenerate_count = 0;    // triangles made collinear by that rounding
+  std::size_t rounding_degenerate_count = 0;  // triangles made collinear by that rounding
   std::size_t snapped_edges = 0;  // sliver edges (< 0.1 mm) collapsed so rounding stays clean
-  std::size_t localised_spans = 0;         // spans carved on their own; 0: carved globally
-  std::size_t carved_clusters = 0;         // groups of spans carved independently, in parallel
+  std::size_t localised_spans = 0;  // spans carved on their own; 0: carved globally
+  std::size_t carved_clusters = 0;  // groups of spans carved independently, in parallel
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
-  std::size_t copied_triangles = 0;        // solid triangles copied unchanged
+  std::size_t copied_triangles = 0;  // solid triangles copied unchanged
 };
 
 struct BooleanResult {
@@ -89,15 +94,15 @@ KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
 
 // What CGAL's own predicates say about a mesh, after welding bit-identical positions.
 struct MeshDiagnosis {
-  bool is_polygon_mesh = false;     // the triangles form an oriented 2-manifold (maybe open)
-  bool is_closed = false;           // and no border edges
-  bool is_valid = false;            // CGAL::is_valid_polygon_mesh
+  bool is_polygon_mesh = false;  // the triangles form an oriented 2-manifold (maybe open)
+  bool is_closed = false;  // and no border edges
+  bool is_valid = false;  // CGAL::is_valid_polygon_mesh
   bool has_self_intersections = true;
   bool is_outward_oriented = false;  // every component: CGAL::is_outward_oriented
   std::size_t degenerate_face_count = 0;
   std::size_t component_count = 0;
   double volume = 0;  // CGAL::Polygon_mesh_processing::volume, cm^3 (only when closed)
-  double area = 0;    // cm^2
+  double area = 0;  // cm^2
 };
 MeshDiagnosis diagnose_mesh(const Mesh& mesh);
 

@@ -7,6 +7,8 @@
 #include <string>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
 
 #include "nodes/kernels/frames.hpp"
 
@@ -227,12 +229,39 @@ Curve sample_checked(const SplineParams& params) {
   return curve;
 }
 
+// A curve that runs backwards between two samples (its direction at either end points away from
+// the next sample) has a cusp there: a tube swept along it would turn inside out. Tangents far
+// longer than their segment (a neighbour moved far away) or pointing back cause it.
+std::optional<KernelError> find_cusp(const Curve& c, const SplineParams& params) {
+  const auto subdivisions = static_cast<std::size_t>(params.subdivisions);
+  const std::size_t segment_count = params.points.size() - 1;
+  for (std::size_t i = 0; i + 1 < c.positions.size(); ++i) {
+    const glm::dvec3 step = glm::dvec3(c.positions[i + 1]) - glm::dvec3(c.positions[i]);
+    const glm::dvec3 a = glm::mat3_cast(glm::dquat(c.rotations[i]))[2];
+    const glm::dvec3 b = glm::mat3_cast(glm::dquat(c.rotations[i + 1]))[2];
+    if (glm::dot(step, a) > 0 && glm::dot(step, b) > 0) continue;
+    const std::size_t k = std::min(i / subdivisions, segment_count - 1);
+    return invalid_input(point_field(k + 1, "position"),
+                         "The curve between control points " + std::to_string(k) + " and " +
+                             std::to_string(k + 1) +
+                             " turns back on itself (a cusp): the tangents there are much "
+                             "longer than the distance between the points, or point backwards. "
+                             "Move point " +
+                             std::to_string(k + 1) +
+                             " or its neighbours so the spacing is more even, or shorten their "
+                             "tangents.");
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 KernelResult<Curve> sample_spline(const SplineParams& params) {
   if (auto error = check_spline_params(params)) return *error;
   try {
-    return sample_checked(params);
+    Curve curve = sample_checked(params);
+    if (auto error = find_cusp(curve, params)) return *error;
+    return curve;
   } catch (const std::bad_alloc&) {
     return too_large("subdivisions",
                      "Not enough memory for the samples; lower the "

@@ -64,7 +64,9 @@ struct SplineParams {
 // al. 2008): no twist or flip through loops or vertical stretches. Radius scale is interpolated
 // with the h01 smoothstep between control points. Arc length is the cumulative chord length.
 // Errors: kInvalidInput naming "points", "points[i].position", "points[i].tangent",
-// "points[i].radius_scale", "subdivisions" or "up" (zero or not finite); kTooLarge naming
+// "points[i].radius_scale", "subdivisions" or "up" (zero or not finite), or
+// "points[i].position" when the curve turns back on itself before point i (a cusp: a swept
+// tube would turn inside out there); kTooLarge naming
 // "subdivisions".
 KernelResult<Curve> sample_spline(const SplineParams& params);
 

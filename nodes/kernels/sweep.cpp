@@ -161,11 +161,82 @@ Profile make_profile(std::size_t r, const SweepParams& p) {
   return profile;
 }
 
+// Where a bend is tighter than the tube is wide, consecutive cross-sections would cross on the
+// inside of the bend and the wall would turn inside out there (a fold no Boolean can carve). Ring
+// i must stay behind the plane of ring i + 1 and ahead of the plane of ring i - 1: in ring i's
+// plane each neighbour gives a direction (towards the bend's centre) and a distance along it
+// that no ring vertex may reach. Offsets past half that distance are eased (tanh) towards 0.9 of
+// it, so the inside of a tight bend is pinched instead of folded; both radii are eased by the
+// same increasing function, so the wall keeps a positive thickness.
+struct FoldLimit {
+  glm::vec3 direction[2];  // unit, in the ring's plane
+  float distance[2];  // cm from the sample position, along direction
+  int count = 0;
+};
+
+constexpr float kFoldKnee = 0.5f;  // offsets below this fraction of the limit are untouched
+constexpr float kFoldReach = 0.9f;  // and none reaches past this fraction
+
+struct FoldPlan {
+  std::vector<FoldLimit> limits;  // per sample
+  std::optional<std::size_t> cusp;  // a sample where the curve runs backwards past its neighbour
+};
+
+FoldPlan plan_folds(const Curve& c) {
+  const std::size_t n = c.positions.size();
+  FoldPlan plan;
+  plan.limits.resize(n);
+  auto tangent = [&](std::size_t i) { return glm::dvec3(glm::mat3_cast(c.rotations[i])[2]); };
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 t = tangent(i);
+    const glm::dvec3 p(c.positions[i]);
+    for (int side = 0; side < 2; ++side) {
+      if ((side == 0 && i == 0) || (side == 1 && i + 1 == n)) continue;
+      const std::size_t k = side == 0 ? i - 1 : i + 1;
+      const glm::dvec3 tk = tangent(k);
+      const glm::dvec3 pk(c.positions[k]);
+      // Ring i stays behind ring i+1's plane (side 1) or ahead of ring i-1's (side 0).
+      const double sign = side == 0 ? -1.0 : 1.0;
+      const double ahead = sign * glm::dot(pk - p, tk);
+      const glm::dvec3 w = sign * (tk - glm::dot(tk, t) * t);
+      const double tilt = glm::length(w);
+      if (!(ahead > 0)) {
+        if (!plan.cusp) plan.cusp = i;
+        continue;
+      }
+      if (!(tilt > 1e-9)) continue;
+      FoldLimit& limit = plan.limits[i];
+      limit.direction[limit.count] = glm::vec3(w / tilt);
+      limit.distance[limit.count] = static_cast<float>(ahead / tilt);
+      ++limit.count;
+    }
+  }
+  return plan;
+}
+
+// The offset from the sample position, eased where it would reach a fold limit; true if eased.
+bool ease_fold(glm::vec3& offset, const FoldLimit& limit) {
+  bool is_eased = false;
+  for (int k = 0; k < limit.count; ++k) {
+    const float along = glm::dot(offset, limit.direction[k]);
+    const float knee = kFoldKnee * limit.distance[k];
+    if (!(along > knee)) continue;
+    const float room = (kFoldReach - kFoldKnee) * limit.distance[k];
+    const float eased = knee + room * std::tanh((along - knee) / room);
+    offset += (eased - along) * limit.direction[k];
+    is_eased = true;
+  }
+  return is_eased;
+}
+
 class Sweeper {
  public:
-  Sweeper(const Curve& c, const SweepParams& p, const Layout& l, SweepResult& out)
+  Sweeper(const Curve& c, const SweepParams& p, const Layout& l, const FoldPlan& folds,
+          std::vector<char>& eased, SweepResult& out)
       : curve_(c),
         layout_(l),
+        folds_(folds),
+        eased_(eased),
         profile_(make_profile(l.resolution, p)),
         tube_(out.tube),
         tunnel_(out.tunnel),
@@ -189,8 +260,14 @@ class Sweeper {
     const std::size_t in = layout_.tube_inner + o;
     for (std::size_t j = 0; j < r; ++j) {
       const glm::vec3 d = profile_.cos[j] * normal + profile_.sin[j] * binormal;
-      const glm::vec3 inner_position = centre + inner * d;
-      tube_.positions[o + j] = centre + outer * d;
+      glm::vec3 outer_offset = outer * d;
+      glm::vec3 inner_offset = inner * d;
+      if (ease_fold(outer_offset, folds_.limits[i])) {
+        ease_fold(inner_offset, folds_.limits[i]);
+        eased_[i] = 1;
+      }
+      const glm::vec3 inner_position = centre + inner_offset;
+      tube_.positions[o + j] = centre + outer_offset;
       tube_.normals[o + j] = d;
       tube_.uvs[o + j] = glm::vec2(u, profile_.v_outer[j]);
       tube_.positions[in + j] = inner_position;
@@ -297,6 +374,8 @@ class Sweeper {
 
   const Curve& curve_;
   const Layout& layout_;
+  const FoldPlan& folds_;
+  std::vector<char>& eased_;  // per sample, written only by the task that sweeps it
   const Profile profile_;
   Mesh& tube_;
   Mesh& tunnel_;
@@ -367,40 +446,50 @@ std::optional<KernelError> seal_ends(const Curve& curve, const SweepParams& p, c
   const std::size_t s = l.samples, r = l.resolution;
   const double total = curve.arc_lengths.back();
   std::size_t k0 = 0, k1 = s - 1;
-  while (k0 < s && curve.arc_lengths[k0] < (p.outer_radius - p.inner_radius) * curve.scales[k0]) ++k0;
-  while (k1 > 0 && total - curve.arc_lengths[k1] < (p.outer_radius - p.inner_radius) * curve.scales[k1]) --k1;
+  while (k0 < s && curve.arc_lengths[k0] < (p.outer_radius - p.inner_radius) * curve.scales[k0])
+    ++k0;
+  while (k1 > 0 &&
+         total - curve.arc_lengths[k1] < (p.outer_radius - p.inner_radius) * curve.scales[k1])
+    --k1;
   if (k0 >= k1) {
-    return invalid_input("ends", "Sealed ends need a passage longer than twice the wall thickness (" +
-                                     std::to_string(2 * (p.outer_radius - p.inner_radius)) +
-                                     " cm); this one is " + std::to_string(total) +
-                                     " cm. Lengthen the spline or use open ends.");
+    return invalid_input(
+        "ends", "Sealed ends need a passage longer than twice the wall thickness (" +
+                    std::to_string(2 * (p.outer_radius - p.inner_radius)) + " cm); this one is " +
+                    std::to_string(total) + " cm. Lengthen the spline or use open ends.");
   }
   const std::size_t wall = (s - 1) * r * 6;
   auto frame_tangent = [&](std::size_t i) { return glm::mat3_cast(curve.rotations[i])[2]; };
-  auto inner_radius = [&](std::size_t i) { return static_cast<float>(p.inner_radius * curve.scales[i]); };
-  auto outer_radius = [&](std::size_t i) { return static_cast<float>(p.outer_radius * curve.scales[i]); };
+  auto inner_radius = [&](std::size_t i) {
+    return static_cast<float>(p.inner_radius * curve.scales[i]);
+  };
+  auto outer_radius = [&](std::size_t i) {
+    return static_cast<float>(p.outer_radius * curve.scales[i]);
+  };
 
   Mesh tube = out.tube, tunnel = out.tunnel;
-  tube.indices.assign(out.tube.indices.begin(), out.tube.indices.begin() + static_cast<std::ptrdiff_t>(wall));
-  const auto inner_begin = out.tube.indices.begin() + static_cast<std::ptrdiff_t>(l.tube_inner_indices);
+  tube.indices.assign(out.tube.indices.begin(),
+                      out.tube.indices.begin() + static_cast<std::ptrdiff_t>(wall));
+  const auto inner_begin =
+      out.tube.indices.begin() + static_cast<std::ptrdiff_t>(l.tube_inner_indices);
   tube.indices.insert(tube.indices.end(), inner_begin + static_cast<std::ptrdiff_t>(k0 * r * 6),
                       inner_begin + static_cast<std::ptrdiff_t>(k1 * r * 6));
   tunnel.indices.assign(out.tunnel.indices.begin() + static_cast<std::ptrdiff_t>(k0 * r * 6),
                         out.tunnel.indices.begin() + static_cast<std::ptrdiff_t>(k1 * r * 6));
   const auto first = static_cast<std::uint32_t>(0), last = static_cast<std::uint32_t>(s - 1);
-  add_disc(tube, out.tube, 0, r, curve.positions[0], -frame_tangent(0), outer_radius(0), p.texture_size, first, true);
-  add_disc(tube, out.tube, (s - 1) * l.ring, r, curve.positions[s - 1], frame_tangent(s - 1), outer_radius(s - 1),
-           p.texture_size, last, false);
+  add_disc(tube, out.tube, 0, r, curve.positions[0], -frame_tangent(0), outer_radius(0),
+           p.texture_size, first, true);
+  add_disc(tube, out.tube, (s - 1) * l.ring, r, curve.positions[s - 1], frame_tangent(s - 1),
+           outer_radius(s - 1), p.texture_size, last, false);
   // The cavity's discs face into the passage: the tunnel's discs reversed.
   const auto a = static_cast<std::uint32_t>(k0), b = static_cast<std::uint32_t>(k1);
-  add_disc(tube, out.tube, l.tube_inner + k0 * l.ring, r, curve.positions[k0], frame_tangent(k0), inner_radius(k0),
-           p.texture_size, a, false);
-  add_disc(tube, out.tube, l.tube_inner + k1 * l.ring, r, curve.positions[k1], -frame_tangent(k1), inner_radius(k1),
-           p.texture_size, b, true);
-  add_disc(tunnel, out.tunnel, k0 * l.ring, r, curve.positions[k0], -frame_tangent(k0), inner_radius(k0),
-           p.texture_size, a, true);
-  add_disc(tunnel, out.tunnel, k1 * l.ring, r, curve.positions[k1], frame_tangent(k1), inner_radius(k1),
-           p.texture_size, b, false);
+  add_disc(tube, out.tube, l.tube_inner + k0 * l.ring, r, curve.positions[k0], frame_tangent(k0),
+           inner_radius(k0), p.texture_size, a, false);
+  add_disc(tube, out.tube, l.tube_inner + k1 * l.ring, r, curve.positions[k1], -frame_tangent(k1),
+           inner_radius(k1), p.texture_size, b, true);
+  add_disc(tunnel, out.tunnel, k0 * l.ring, r, curve.positions[k0], -frame_tangent(k0),
+           inner_radius(k0), p.texture_size, a, true);
+  add_disc(tunnel, out.tunnel, k1 * l.ring, r, curve.positions[k1], frame_tangent(k1),
+           inner_radius(k1), p.texture_size, b, false);
   compact(tube);
   compact(tunnel);
   out.tube = std::move(tube);
@@ -436,7 +525,15 @@ KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams&
                                        " tube vertices; lower the resolution or the spline "
                                        "subdivisions.");
   }
-  const Sweeper sweeper(samples, params, layout, out);
+  const FoldPlan folds = plan_folds(samples);
+  if (folds.cusp) {
+    return invalid_input("samples", "The curve runs backwards at " +
+                                        std::to_string(samples.arc_lengths[*folds.cusp]) +
+                                        " cm along it (a cusp: a control point's tangent is "
+                                        "zero or points back); move that point or its tangent.");
+  }
+  std::vector<char> eased(s, 0);
+  const Sweeper sweeper(samples, params, layout, folds, eased, out);
   // Rings are independent and each is written by exactly one task, so the output does not
   // depend on the thread count or the partition.
   if (s * layout.ring >= kParallelRingVertices) {
@@ -450,6 +547,10 @@ KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams&
   }
   if (params.is_sealed) {
     if (auto error = seal_ends(samples, params, layout, out)) return *error;
+  }
+  for (std::size_t i = 0; i < s; ++i) {
+    if (!eased[i]) continue;
+    if (out.eased_section_count++ == 0) out.first_eased_arc_length = samples.arc_lengths[i];
   }
   return out;
 }

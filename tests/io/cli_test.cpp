@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -152,4 +153,34 @@ TEST(Cli, UsageErrorsAreExit2) {
   EXPECT_EQ(tests::run_grotto("eval graphs/paper-default.json").exit_code, 2);  // no -o
   EXPECT_EQ(tests::run_grotto("eval missing.json -o x.glb").exit_code, 2);
   EXPECT_EQ(tests::run_grotto("--version").exit_code, 0);
+}
+
+TEST(Cli, TightBendWarningShowsInStatsAndSurvivesTheDiskCache) {
+  // Issue 11's hairpin: self-crossing.json with point 3 moved to z = 0. Sweep eases the inside
+  // of the bend and says so; a second run with another noise seed loads Sweep from the disk
+  // cache and says it again.
+  const auto dir = tests::scratch_dir("bend_warning");
+  json g = json::parse(tests::read_text(tests::source_dir() + "/graphs/self-crossing.json"));
+  g["nodes"]["spline"]["params"]["points"][3]["position"] = {3300.0, 200.0, 0.0};
+  const auto graph = dir / "hairpin.json";
+  {
+    std::ofstream f(graph);
+    f << g.dump(2);
+  }
+  const std::string args = "eval '" + graph.string() + "' -o '" + (dir / "c.glb").string() +
+                           "' --stats --cache '" + (dir / "cache").string() + "'";
+  for (int run = 0; run < 2; ++run) {
+    const auto r = tests::run_grotto(args + (run == 1 ? " --set noise.seed=1" : ""));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json stats = json::parse(r.out);
+    const json* sweep = nullptr;
+    for (const auto& n : stats["nodes"])
+      if (n["id"] == "sweep") sweep = &n;
+    ASSERT_NE(sweep, nullptr);
+    EXPECT_EQ((*sweep)["cache_hit"].get<bool>(), run == 1);
+    ASSERT_TRUE(sweep->contains("warnings")) << sweep->dump();
+    EXPECT_NE((*sweep)["warnings"][0].get<std::string>().find("tighter than the tube"),
+              std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -340,7 +340,20 @@ TEST(Spline, ExactSampleLimitIsAccepted) {
 
 TEST(Spline, NearbyButDistinctPointsAreAccepted) {
   // 1 mm apart, 10 m from the origin: well above float resolution, so not a coincidence.
+  // Evenly spaced, so the curve does not overshoot and turn back (a cusp, refused below).
   SplineParams p;
-  p.points = points_at({{1000, 0, 0}, {1000.1, 0, 0}, {1100, 0, 0}});
+  p.points = points_at({{1000, 0, 0}, {1000.1, 0, 0}, {1000.2, 0, 0}});
   EXPECT_TRUE(grotto::kernels::sample_spline(p).ok());
+}
+
+TEST(Spline, CurveThatTurnsBackOnItselfIsRefusedNamingThePoint) {
+  // Issue 11: point 2 dragged to x = 65536 gives point 1 a Catmull-Rom tangent 20 times the
+  // first segment, and the curve runs backwards between points 0 and 1 (a cusp): a tube swept
+  // along it would turn inside out.
+  SplineParams p;
+  p.points = points_at({{0, 0, 0}, {1500, 0, 0}, {65536, 100, 800}, {3300, 200, 2400}});
+  const auto result = grotto::kernels::sample_spline(p);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.error().field, "points[1].position");
+  EXPECT_NE(result.error().message.find("turns back"), std::string::npos);
 }

@@ -9,8 +9,8 @@
 #include <limits>
 #include <numbers>
 #include <set>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -108,10 +108,12 @@ TEST(Sweep, LargerTubeHasExactCounts) {
 
 TEST(Sweep, WallsSitAtTheScaledRadii) {
   // Rings tilt with the curve and scale between 0.7 and 1.6: a ring built in world axes or
-  // with the nominal radius misses.
+  // with the nominal radius misses. Radii well inside the bends, so no ring is eased.
   const Curve c = curved_curve();
   SweepParams p;
   p.resolution = 12;
+  p.outer_radius = 120;
+  p.inner_radius = 100;
   const SweepResult r = sweep(c, p);
   const std::size_t ring = 13, s = c.positions.size();
   for (std::size_t i = 0; i < s; ++i) {
@@ -447,12 +449,16 @@ TEST(Sweep, SealedEndsGiveAnOuterSkinAndACavity) {
     std::array<glm::vec3, 3> q = {m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]],
                                   m.positions[m.indices[3 * t + 2]]};
     if (reverse) std::swap(q[1], q[2]);
-    std::rotate(q.begin(), std::min_element(q.begin(), q.end(), [](const glm::vec3& a, const glm::vec3& b) {
-                  return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
-                }), q.end());
+    std::rotate(q.begin(),
+                std::min_element(q.begin(), q.end(),
+                                 [](const glm::vec3& a, const glm::vec3& b) {
+                                   return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+                                 }),
+                q.end());
     return std::bit_cast<std::array<std::uint32_t, 9>>(q);
   };
-  for (std::size_t t = 0; t < r.tube.triangle_count(); ++t) tube_triangles.insert(key(r.tube, t, false));
+  for (std::size_t t = 0; t < r.tube.triangle_count(); ++t)
+    tube_triangles.insert(key(r.tube, t, false));
   for (std::size_t t = 0; t < r.tunnel.triangle_count(); ++t)
     EXPECT_TRUE(tube_triangles.count(key(r.tunnel, t, true))) << "tunnel triangle " << t;
 }
@@ -463,4 +469,48 @@ TEST(Sweep, SealedEndsNeedRoomForTheWall) {
   auto r = grotto::kernels::sweep_annulus(straight_curve(5, 80.0f), p);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().field, "ends");
+}
+
+TEST(Sweep, BendTighterThanTheTubeIsEasedSoNoRingCrossesItsNeighbour) {
+  // A hairpin whose turn (about 200 cm) is tighter than the outer radius (300 cm): swept as is,
+  // the inside of each ring would cross the next ring's plane and the wall would turn inside
+  // out. Eased, every ring stays behind the next ring's plane and ahead of the previous one's.
+  grotto::kernels::SplineParams sp;
+  sp.points = {{{0, 0, 0}, std::nullopt, 1.0},
+               {{1500, 0, 0}, std::nullopt, 1.0},
+               {{2200, 0, 200}, std::nullopt, 1.0},
+               {{1500, 0, 400}, std::nullopt, 1.0},
+               {{0, 0, 400}, std::nullopt, 1.0}};
+  sp.subdivisions = 8;
+  auto sampled = grotto::kernels::sample_spline(sp);
+  ASSERT_TRUE(sampled.ok());
+  const Curve& c = sampled.value();
+  SweepParams p;
+  p.resolution = 16;
+  const SweepResult r = sweep(c, p);
+  EXPECT_GT(r.eased_section_count, 0u);
+  EXPECT_GT(r.first_eased_arc_length, 0.0f);
+  const std::size_t ring = 17, s = c.positions.size();
+  auto plane_side = [&](std::size_t station, const glm::vec3& v) {
+    const glm::dvec3 tangent(c.rotations[station] * glm::vec3(0, 0, 1));
+    return glm::dot(glm::dvec3(v) - glm::dvec3(c.positions[station]), tangent);
+  };
+  for (std::size_t i = 0; i + 1 < s; ++i) {
+    for (std::size_t j = 0; j < ring; ++j) {
+      for (std::size_t wall : {std::size_t{0}, s * ring}) {
+        EXPECT_LT(plane_side(i + 1, r.tube.positions[wall + i * ring + j]), 0.0) << i << " " << j;
+        EXPECT_GT(plane_side(i, r.tube.positions[wall + (i + 1) * ring + j]), 0.0) << i << " " << j;
+      }
+    }
+  }
+  EXPECT_TRUE(is_closed_manifold(r.tube));
+  EXPECT_TRUE(is_closed_manifold(r.tunnel));
+}
+
+TEST(Sweep, WideBendIsNotEased) {
+  const Curve c = curved_curve();
+  SweepParams p;
+  p.outer_radius = 120;
+  p.inner_radius = 100;
+  EXPECT_EQ(sweep(c, p).eased_section_count, 0u);
 }
