@@ -65,6 +65,35 @@ target_link_libraries(grotto_io_tests PRIVATE grotto_nodes TinyGLTF::TinyGLTF)
 target_compile_definitions(grotto_io_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
 add_dependencies(grotto_io_tests grotto)
 
+# The geometric fuzz harness (docs/fuzz.md): edits of the shipped graphs, each run by grotto eval
+# in a child process and checked with the kernels' mesh diagnosis.
+add_executable(grotto-fuzz
+  fuzz/child_process.cpp
+  fuzz/geometry_fuzz.cpp
+  fuzz/mutate.cpp
+)
+target_include_directories(grotto-fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto-fuzz PRIVATE grotto_kernels nlohmann_json::nlohmann_json CLI11::CLI11
+                                          Threads::Threads grotto_warnings)
+target_compile_options(grotto-fuzz PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+target_compile_definitions(grotto-fuzz PRIVATE GROTTO_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}"
+                                               GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
+add_dependencies(grotto-fuzz grotto)
+
+# A fixed-seed slice (CI): every crash, hang or invalid cave fails it. About 2 minutes on 2 cores.
+set(GROTTO_FUZZ_SLICE_CASES 300 CACHE STRING "Cases in the GeometryFuzz.FixedSeedSlice test")
+add_test(NAME GeometryFuzz.FixedSeedSlice
+         COMMAND grotto-fuzz --cases ${GROTTO_FUZZ_SLICE_CASES} --seed 20261215 --jobs 2
+                 --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/slice
+                 --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-slice-report.json)
+set_tests_properties(GeometryFuzz.FixedSeedSlice PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# Every case that ever failed, replayed as stored.
+add_test(NAME GeometryFuzz.Regressions
+         COMMAND grotto-fuzz --regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions --jobs 2
+                 --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/regressions
+                 --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-regressions-report.json)
+set_tests_properties(GeometryFuzz.Regressions PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
 add_test(NAME GnuParallel.ShardedWedgeAsDocumented
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/gnu_parallel_test.sh $<TARGET_FILE:grotto> ${PROJECT_SOURCE_DIR})
 
