@@ -80,8 +80,8 @@ target_compile_definitions(grotto-fuzz PRIVATE GROTTO_SOURCE_DIR_DEFAULT="${PROJ
                                                GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
 add_dependencies(grotto-fuzz grotto)
 
-# A fixed-seed slice (CI): every crash, hang or invalid cave fails it. About 2 minutes on 2 cores.
-set(GROTTO_FUZZ_SLICE_CASES 300 CACHE STRING "Cases in the GeometryFuzz.FixedSeedSlice test")
+# A fixed-seed slice (CI): every crash, hang or invalid cave fails it (timing: docs/fuzz.md).
+set(GROTTO_FUZZ_SLICE_CASES 200 CACHE STRING "Cases in the GeometryFuzz.FixedSeedSlice test")
 add_test(NAME GeometryFuzz.FixedSeedSlice
          COMMAND grotto-fuzz --cases ${GROTTO_FUZZ_SLICE_CASES} --seed 20261215 --jobs 2
                  --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/slice

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -78,6 +79,8 @@ struct Options {
   std::string report_path;
   std::string work_dir;
   bool is_keeping_work = false;
+  bool is_minimising = true;
+  bool is_listing = false;
 };
 
 struct Case {
@@ -85,6 +88,9 @@ struct Case {
   std::string graph_name;  // stem of the source graph file
   json graph;
   std::vector<std::string> edits;
+  std::vector<json> patches;  // one per edit (fuzz::FuzzCase::patches); empty for replays
+  std::shared_ptr<const json> source;  // the unedited graph; null for replays
+  std::string suffix;  // failure folder name suffix ("-edit2" for a minimised case)
 };
 
 struct CaseResult {
@@ -94,6 +100,7 @@ struct CaseResult {
   int signal = 0;
   double seconds = 0;
   std::string stderr_text;
+  std::string minimised_edit;  // the one edit that fails alone, when a multi-edit case was cut down
 };
 
 std::string read_text(const fs::path& p) {
@@ -110,6 +117,12 @@ void write_text(const fs::path& p, const std::string& text) {
 std::string first_line(const std::string& text) {
   std::string line = text.substr(0, text.find('\n'));
   return line.size() > 300 ? line.substr(0, 300) + "..." : line;
+}
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
 }
 
 std::string signal_name(int sig) {
@@ -232,7 +245,7 @@ class Runner {
       r.detail = "could not start " + o_.grotto_path;
     } else if (out.is_timed_out) {
       r.verdict = Verdict::kHang;
-      r.detail = "no answer after " + std::to_string(o_.time_bound_s) + " s; killed";
+      r.detail = "no answer after " + seconds_text(o_.time_bound_s) + " s; killed";
     } else if (out.signal != 0) {
       r.verdict = says_oom ? Verdict::kOutOfMemory : Verdict::kCrash;
       r.detail = "killed by " + signal_name(out.signal) + ": " + first_line(r.stderr_text);
@@ -329,17 +342,23 @@ std::vector<Case> make_cases(const Options& o, const fuzz::NodeDecls& decls) {
   if (!o.regressions.empty()) {
     std::uint64_t i = 0;
     for (const std::string& f : regression_files(o.regressions)) {
-      cases.push_back({i++, fs::path(f).stem().string(), load_json(f), {"as stored in " + f}});
+      Case c;
+      c.index = i++;
+      c.graph_name = fs::path(f).stem().string();
+      c.graph = load_json(f);
+      c.edits = {"as stored in " + f};
+      cases.push_back(std::move(c));
     }
     return cases;
   }
-  std::vector<std::pair<std::string, json>> sources;
+  std::vector<std::pair<std::string, std::shared_ptr<const json>>> sources;
   for (const std::string& g : o.graphs)
-    sources.emplace_back(fs::path(g).stem().string(), load_json(g));
+    sources.emplace_back(fs::path(g).stem().string(), std::make_shared<const json>(load_json(g)));
   for (std::uint64_t i = o.first_case; i < o.first_case + o.case_count; ++i) {
     const auto& [name, graph] = sources[i % sources.size()];
-    fuzz::FuzzCase fc = fuzz::mutate_graph(graph, decls, o.seed, i);
-    cases.push_back({i, name, std::move(fc.graph), std::move(fc.edits)});
+    fuzz::FuzzCase fc = fuzz::mutate_graph(*graph, decls, o.seed, i);
+    cases.push_back(
+        {i, name, std::move(fc.graph), std::move(fc.edits), std::move(fc.patches), graph, ""});
   }
   return cases;
 }
@@ -355,7 +374,7 @@ void keep_failure(const Options& o, const Case& c, const CaseResult& r) {
       c.graph_name +
       (o.regressions.empty() ? "-s" + std::to_string(o.seed) + "-c" + std::to_string(c.index)
                              : "") +
-      "-" + verdict_name(r.verdict);
+      "-" + verdict_name(r.verdict) + c.suffix;
   const fs::path dir = fs::path(o.failure_dir) / name;
   fs::create_directories(dir);
   write_text(dir / "graph.json", c.graph.dump(2) + "\n");
@@ -366,12 +385,36 @@ void keep_failure(const Options& o, const Case& c, const CaseResult& r) {
                                    std::to_string(c.index) + "\n");
 }
 
+// A failing case with several edits: each edit alone on the source graph, in order, until one
+// fails too. That case is kept beside the whole one, and its edit is returned ("" if none fails).
+std::string minimise(const Options& o, const Runner& runner, const Case& c, const fs::path& dir) {
+  if (!c.source || c.patches.size() < 2) return "";
+  for (std::size_t k = 0; k < c.patches.size(); ++k) {
+    Case single = c;
+    try {
+      single.graph = c.source->patch(c.patches[k]);
+    } catch (const json::exception&) {
+      continue;  // the edit needs an earlier one (e.g. clearing a tangent that edit set)
+    }
+    single.edits = {c.edits[k]};
+    single.patches = {c.patches[k]};
+    single.suffix = "-edit" + std::to_string(k);
+    const CaseResult r = runner.run(single, dir / ("edit-" + std::to_string(k)));
+    if (is_failure(r.verdict)) {
+      keep_failure(o, single, r);
+      return c.edits[k] + " (" + verdict_name(r.verdict) + " alone)";
+    }
+  }
+  return "";
+}
+
 json case_json(const Options& o, const Case& c, const CaseResult& r) {
   json j = {{"index", c.index},   {"graph", c.graph_name},
             {"edits", c.edits},   {"verdict", verdict_name(r.verdict)},
             {"detail", r.detail}, {"exit_code", r.exit_code},
             {"signal", r.signal}, {"seconds", r.seconds}};
   if (!o.regressions.empty()) j.erase("index");
+  if (!r.minimised_edit.empty()) j["minimised_to"] = r.minimised_edit;
   return j;
 }
 
@@ -389,6 +432,13 @@ int run(const Options& o) {
                          : fs::path(o.work_dir);
   fs::create_directories(work);
   const std::vector<Case> cases = make_cases(o, node_decls(o, work));
+  if (o.is_listing) {
+    for (const Case& c : cases)
+      std::printf("%llu %s: %s\n", static_cast<unsigned long long>(c.index), c.graph_name.c_str(),
+                  edits_line(c).c_str());
+    if (!o.is_keeping_work) fs::remove_all(work);
+    return 0;
+  }
   const Runner runner(o);
   std::vector<CaseResult> results(cases.size());
   std::atomic<std::size_t> next{0};
@@ -405,7 +455,10 @@ int run(const Options& o) {
       const Case& c = cases[k];
       const fs::path dir = work / ("case-" + std::to_string(k));
       CaseResult r = runner.run(c, dir);
-      if (is_failure(r.verdict)) keep_failure(o, c, r);
+      if (is_failure(r.verdict)) {
+        keep_failure(o, c, r);
+        if (o.is_minimising) r.minimised_edit = minimise(o, runner, c, dir);
+      }
       if (!o.is_keeping_work) fs::remove_all(dir);
       std::lock_guard<std::mutex> lock(mu);
       ++done;
@@ -500,6 +553,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--report", o.report_path, "JSON report: settings, summary, every case");
   app.add_option("--work", o.work_dir, "Scratch folder (default: a new one under $TMPDIR)");
+  app.add_flag("--list", o.is_listing, "Print each case's edits and exit, running nothing");
+  app.add_flag("!--no-minimise", o.is_minimising,
+               "Do not re-run each edit of a failing multi-edit case alone");
   app.add_flag("--keep-work", o.is_keeping_work, "Keep every case's folder in the scratch folder");
 
   auto* check = app.add_subcommand("check-glb", "Check one .glb's cave mesh (exit 0 valid, 3 not)");

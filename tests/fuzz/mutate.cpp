@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <utility>
 
 namespace grotto::fuzz {
@@ -46,6 +47,13 @@ std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
+}
+
+// Four significant digits: what a slider shows, and regression files stay readable.
+double round_to_display(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return std::strtod(buf, nullptr);
 }
 
 std::string text_of(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
@@ -99,6 +107,7 @@ class Mutator {
     edits.push_back(param_edit());
   }
 
+  const json& graph() const { return graph_; }
   json take() && { return std::move(graph_); }
 
  private:
@@ -149,7 +158,7 @@ class Mutator {
     } else {
       v = 65536;  // issue 11: Noise amplitude 65536 on branching.json ran for minutes
     }
-    v = std::clamp(v, lo, hi);
+    v = std::clamp(is_int ? v : round_to_display(v), lo, hi);
     return is_int ? std::round(v) : v;
   }
 
@@ -163,8 +172,11 @@ class Mutator {
     if (kind == "bool") {
       after = !before.get<bool>();
     } else if (kind == "enum") {
-      const json& choices = decl.at("choices");
-      after = choices[rng_.below(choices.size())];
+      std::vector<json> others;  // never the current choice: every edit changes something
+      for (const json& choice : decl.at("choices")) {
+        if (choice != before) others.push_back(choice);
+      }
+      after = others.empty() ? before : others[rng_.below(others.size())];
     } else if (kind == "range") {
       const double lo = decl.at("min").get<double>(), hi = decl.at("max").get<double>();
       double a = slide(before[0].get<double>(), lo, hi, false);
@@ -174,7 +186,10 @@ class Mutator {
     } else {
       const bool is_int = kind == "int";
       const double lo = decl.at("min").get<double>(), hi = decl.at("max").get<double>();
-      const double v = slide(before.get<double>(), lo, hi, is_int);
+      double v = before.get<double>();
+      // A nudge of 0 below its min, or a pick that lands on the value, is not an edit.
+      for (int attempt = 0; attempt < 4 && v == before.get<double>(); ++attempt)
+        v = slide(before.get<double>(), lo, hi, is_int);
       if (is_int) {
         after = static_cast<std::int64_t>(v);
       } else {
@@ -295,7 +310,11 @@ FuzzCase mutate_graph(const json& graph, const NodeDecls& decls, std::uint64_t s
   if (m.has_targets()) {
     const double pick = rng.uniform();
     const int edit_count = pick < 0.5 ? 1 : pick < 0.8 ? 2 : 3;
-    for (int k = 0; k < edit_count; ++k) m.edit_once(c.edits);
+    for (int k = 0; k < edit_count; ++k) {
+      const json before = m.graph();
+      m.edit_once(c.edits);
+      c.patches.push_back(json::diff(before, m.graph()));
+    }
   }
   c.graph = std::move(m).take();
   return c;

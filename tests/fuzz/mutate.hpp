@@ -35,8 +35,11 @@ NodeDecls parse_node_decls(const nlohmann::json& nodes_json);
 
 struct FuzzCase {
   nlohmann::json graph;  // the edited graph, in the graph file format
-  std::vector<std::string>
-      edits;  // one line per edit, e.g. `spline: points[3].position z 2400 -> 0`
+  // One line per edit, e.g. `spline: points[3].position z 2400 -> 0`.
+  std::vector<std::string> edits;
+  // Per edit, its JSON patch (RFC 6902) against the graph as it was before that edit, so each
+  // edit can be applied alone to the source graph to find which one fails.
+  std::vector<nlohmann::json> patches;
 };
 
 // Applies 1 to 3 edits to `graph`, chosen from (seed, case_index) alone: the same three values
