@@ -83,7 +83,7 @@ add_dependencies(grotto-fuzz grotto)
 # A fixed-seed slice (CI): every crash, hang or invalid cave fails it (timing: docs/fuzz.md).
 set(GROTTO_FUZZ_SLICE_CASES 200 CACHE STRING "Cases in the GeometryFuzz.FixedSeedSlice test")
 add_test(NAME GeometryFuzz.FixedSeedSlice
-         COMMAND grotto-fuzz --cases ${GROTTO_FUZZ_SLICE_CASES} --seed 20261215 --jobs 2
+         COMMAND grotto-fuzz --cases ${GROTTO_FUZZ_SLICE_CASES} --seed 20261215 --jobs 2 --no-minimise
                  --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/slice
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-slice-report.json)
 set_tests_properties(GeometryFuzz.FixedSeedSlice PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
