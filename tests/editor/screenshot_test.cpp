@@ -18,8 +18,9 @@ std::string source_dir() {
 }
 
 TEST(EditorScreenshot, ViewportShowsTheCave) {
-  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs it)";
+  // The README's set-up installs xvfb-run, so its absence is a broken set-up, never a pass.
+  ASSERT_EQ(std::system("command -v xvfb-run >/dev/null 2>&1"), 0)
+      << "xvfb-run is not installed: run scripts/install-deps.sh (package xvfb)";
   const std::string out = ::testing::TempDir() + "grotto_editor_screenshot.png";
   std::remove(out.c_str());
   const std::string cmd = std::string("xvfb-run -a -s '-screen 0 1600x900x24' ") +

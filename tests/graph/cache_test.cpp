@@ -191,7 +191,17 @@ TEST_F(EvaluatorTest, SerialAndParallelGiveTheSameResults) {
   graph::Cache other;
   auto a = graph::evaluate(g, cache);
   auto b = graph::evaluate(g, other, serial);
-  for (const char* id : {"s1", "s2", "s3"}) EXPECT_EQ(value_of(a, g, id), value_of(b, g, id));
+  ASSERT_TRUE(a.ok());
+  ASSERT_TRUE(b.ok());
+  // value_of reads a missing output as -1e300 on both sides; each output must exist first.
+  for (const char* id : {"s1", "s2", "s3"}) {
+    ASSERT_TRUE(a.output(id, "out", g)) << id << ": no output from the parallel evaluation";
+    ASSERT_TRUE(b.output(id, "out", g)) << id << ": no output from the serial evaluation";
+    EXPECT_EQ(value_of(a, g, id), value_of(b, g, id)) << id;
+  }
+  EXPECT_EQ(value_of(b, g, "s1"), 11.0);
+  EXPECT_EQ(value_of(b, g, "s2"), 11.0);
+  EXPECT_EQ(value_of(b, g, "s3"), 3.0);
 }
 
 TEST_F(EvaluatorTest, CancelledEvaluationRunsNothing) {

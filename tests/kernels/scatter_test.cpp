@@ -216,6 +216,8 @@ TEST(Scatter, ChangingCeilingParamsLeavesFloorInstancesAlone) {
   p.ceiling.density = 0.9;
   p.ceiling.scale_min = 0.1;
   const auto b = kernels::scatter(cave.tube, cave.curve, assets, p).value();
+  // Two empty lists are equal too: there must be floor instances to leave alone.
+  ASSERT_FALSE(floors(a).empty());
   EXPECT_EQ(floors(a), floors(b));
 }
 

@@ -51,8 +51,13 @@ TEST(ExportGltfNode, SameGraphGivesSameBytes) {
   graph::EvalOptions serial;
   serial.is_parallel = false;
   auto rb = graph::evaluate(g, b, serial);
-  EXPECT_EQ(tests::output_of<kernels::GlbDocument>(ra, g, "export", "glb")->bytes,
-            tests::output_of<kernels::GlbDocument>(rb, g, "export", "glb")->bytes);
+  ASSERT_TRUE(ra.ok());
+  ASSERT_TRUE(rb.ok());
+  const auto* glb_a = tests::output_of<kernels::GlbDocument>(ra, g, "export", "glb");
+  const auto* glb_b = tests::output_of<kernels::GlbDocument>(rb, g, "export", "glb");
+  ASSERT_TRUE(glb_a && glb_b) << "the export node gave no .glb";
+  ASSERT_FALSE(glb_a->bytes.empty());
+  EXPECT_EQ(glb_a->bytes, glb_b->bytes);
 }
 
 TEST(ExportGltfNode, UnconnectedMeshNamesThePort) {
