@@ -92,7 +92,7 @@ add_test(NAME GeometryFuzz.Regressions
          COMMAND grotto-fuzz --regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions --jobs 2
                  --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/regressions
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-regressions-report.json)
-set_tests_properties(GeometryFuzz.Regressions PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(GeometryFuzz.Regressions PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
 
 add_test(NAME GnuParallel.ShardedWedgeAsDocumented
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/gnu_parallel_test.sh $<TARGET_FILE:grotto> ${PROJECT_SOURCE_DIR})

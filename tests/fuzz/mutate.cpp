@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <utility>
 
 namespace grotto::fuzz {
@@ -120,6 +121,14 @@ class Mutator {
   const json& decl_of(const std::string& node_id, const std::string& param) const {
     const std::string type = graph_.at("nodes").at(node_id).at("type").get<std::string>();
     return decls_.at(type).at(param);
+  }
+
+  // The declaration of one column of the Spline's `points` table.
+  const json& column_of(const std::string& spline_id, const std::string& name) const {
+    for (const json& col : decl_of(spline_id, "points").at("columns")) {
+      if (col.at("name") == name) return col;
+    }
+    throw std::runtime_error("Spline points have no column \"" + name + "\"");
   }
 
   // The param's value in the graph, else its declared default.
@@ -266,7 +275,7 @@ class Mutator {
              "] positions swapped";
     }
     if (pick < 0.86) {  // local radius
-      const json& col = decl_of(id, "points").at("columns")[2];
+      const json& col = column_of(id, "radius_scale");
       const double lo = col.at("min").get<double>(), hi = col.at("max").get<double>();
       const double now = point.contains("radius_scale") ? point["radius_scale"].get<double>() : 1.0;
       const double v = slide(now, lo, hi, false);
@@ -278,7 +287,7 @@ class Mutator {
       return at + ".tangent cleared";
     }
     // An explicit tangent: random direction, length from zero to the declared max.
-    const double max_len = decl_of(id, "points").at("columns")[1].at("max").get<double>();
+    const double max_len = column_of(id, "tangent").at("max").get<double>();
     const double lengths[] = {0.0, 1.0, 1000.0, 5000.0, 65536.0, max_len};
     const double len = rng_.chance(0.5) ? lengths[rng_.below(std::size(lengths))] : spread(1, 1e5);
     double d[3] = {rng_.uniform(-1, 1), rng_.uniform(-1, 1), rng_.uniform(-1, 1)};
