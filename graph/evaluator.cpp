@@ -232,10 +232,14 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
   };
 
   ensure = [&](std::size_t i) { std::call_once(once[i], [&] { run_node(i); }); };
-  // Sinks of the evaluated set (nodes nothing in it consumes) drive the evaluation.
+  // Sinks of the evaluated set (nodes nothing in it consumes) and every target drive the
+  // evaluation: a target that feeds another target must produce its output even when the one
+  // it feeds is a cache hit (the editor shows Noise's mesh, which also feeds Scatter).
   std::vector<bool> is_consumed(order.size(), false);
   for (const auto& l : graph.links())
     if (index_of.count(l.from.node) && index_of.count(l.to.node)) is_consumed[index_of.at(l.from.node)] = true;
+  for (const auto& t : options.targets)
+    if (auto it = index_of.find(t); it != index_of.end()) is_consumed[it->second] = false;
   std::vector<std::size_t> sinks;
   for (std::size_t i = 0; i < order.size(); ++i)
     if (!is_consumed[i]) sinks.push_back(i);

@@ -43,7 +43,9 @@ struct NodeReport {
 };
 
 struct EvalOptions {
-  std::vector<std::string> targets;  // evaluate these and what feeds them; empty = every node
+  // Evaluate these and what feeds them; empty = every node. Every target's outputs are in the
+  // result (cached or computed), even when a target it feeds is a cache hit.
+  std::vector<std::string> targets;
   bool is_parallel = true;           // run independent nodes concurrently
   const std::atomic<bool>* cancel = nullptr;  // checked between nodes and by nodes that poll
   // Called once per node as it finishes (possibly from a worker thread, never concurrently).

@@ -156,6 +156,26 @@ TEST_F(EvaluatorTest, TargetsEvaluateOnlyWhatFeedsThem) {
   EXPECT_EQ(counter.runs["Const"], 1);
 }
 
+// The editor's case (paper-default: the viewport shows Noise's mesh, which also feeds Scatter):
+// a target that feeds another target must have its output in the result even when the one it
+// feeds is a cache hit. Returning to a state evaluated before used to leave s1 "not needed".
+TEST_F(EvaluatorTest, EveryTargetHasItsOutputWhenWhatItFeedsIsCached) {
+  graph::EvalOptions options;
+  options.targets = {"s1", "s2"};
+  ASSERT_TRUE(graph::evaluate(g, cache, options).ok());
+  ASSERT_TRUE(g.set_param("c1", "value", 20.0));
+  ASSERT_TRUE(graph::evaluate(g, cache, options).ok());
+  ASSERT_TRUE(g.set_param("c1", "value", 10.0));
+  counter.runs.clear();
+  auto r = graph::evaluate(g, cache, options);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(counter.runs["Const"] + counter.runs["Add"], 0);
+  EXPECT_EQ(r.report("s2")->status, graph::NodeStatus::kCached);
+  EXPECT_EQ(r.report("s1")->status, graph::NodeStatus::kCached);
+  EXPECT_EQ(value_of(r, g, "s1"), 11.0);
+  EXPECT_EQ(value_of(r, g, "s2"), 11.0);
+}
+
 TEST_F(EvaluatorTest, MissingRequiredInputIsAnErrorNamingThePort) {
   ASSERT_TRUE(g.add_node("lonely", "Add"));
   auto r = graph::evaluate(g, cache);
