@@ -92,13 +92,19 @@ void LiveEvaluator::run() {
     options.targets = job->targets;
     options.cancel = job->cancel.get();
     options.on_node_start = [this](const std::string& id, const std::string&) {
-      std::lock_guard lock(mutex_);
-      status_.running_node = id;
-      status_.fraction = 0;
+      {
+        std::lock_guard lock(mutex_);
+        status_.running_node = id;
+        status_.fraction = 0;
+      }
+      if (on_change_) on_change_();
     };
     options.on_progress = [this](const std::string&, double fraction) {
-      std::lock_guard lock(mutex_);
-      status_.fraction = fraction;
+      {
+        std::lock_guard lock(mutex_);
+        status_.fraction = fraction;
+      }
+      if (on_change_) on_change_();
     };
     auto result = std::make_shared<LiveResult>();
     result->revision = job->revision;
@@ -123,6 +129,7 @@ void LiveEvaluator::run() {
       status_.is_busy = pending_ != nullptr;
     }
     idle_.notify_all();
+    if (on_change_) on_change_();
   }
 }
 

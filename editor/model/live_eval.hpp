@@ -8,6 +8,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -54,6 +55,10 @@ class LiveEvaluator {
   // Backs the in-memory cache with a persistent one shared with `grotto eval --cache` (call
   // before the first submit).
   void attach_disk_cache(std::shared_ptr<graph::DiskCache> disk) { cache_.attach_disk(std::move(disk)); }
+  // Called from the worker thread whenever status() or latest() changed (a node started, made
+  // progress or the evaluation finished), so an event-driven UI can wake up. Must be thread-safe
+  // and quick (e.g. glfwPostEmptyEvent). Set before the first submit.
+  void set_on_change(std::function<void()> on_change) { on_change_ = std::move(on_change); }
   // The last finished evaluation, or null before the first one. Cheap; call every frame.
   std::shared_ptr<const LiveResult> latest() const;
   LiveStatus status() const;
@@ -82,7 +87,8 @@ class LiveEvaluator {
   bool has_submitted_ = false;
   std::shared_ptr<const LiveResult> latest_;
   LiveStatus status_;
-  std::thread worker_;
+  std::function<void()> on_change_;
+  std::thread worker_;  // last: it starts running in the constructor
 };
 
 }  // namespace grotto::editor

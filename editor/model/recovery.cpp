@@ -25,20 +25,23 @@ std::string recovery_path(const std::string& document_path) {
 
 graph::Status Autosaver::flush(const Document& doc) {
   const std::string path = recovery_path(doc.path());
-  if (!written_path_.empty() && written_path_ != path) {
-    std::error_code ec;
-    fs::remove(written_path_, ec);  // the document was renamed (Save As)
-  }
-  written_path_ = path;
-  written_revision_ = doc.revision();
+  std::error_code ec;
   if (!doc.is_dirty()) {
-    std::error_code ec;
-    fs::remove(path, ec);
+    if (path == written_path_) fs::remove(path, ec);  // ours, and the file holds the same graph
+    written_path_.clear();
+    written_revision_ = doc.revision();
     return graph::ok_status();
   }
-  std::error_code ec;
+  if (doc.revision() == written_revision_ && path == written_path_) return graph::ok_status();
+  if (!written_path_.empty() && written_path_ != path)
+    fs::remove(written_path_, ec);  // the document was renamed (Save As) while dirty
   fs::create_directories(fs::path(path).parent_path(), ec);
-  return graph::write_file_atomic(path, graph::save_graph(doc.graph()));
+  auto st = graph::write_file_atomic(path, graph::save_graph(doc.graph()));
+  if (st) {
+    written_path_ = path;
+    written_revision_ = doc.revision();
+  }
+  return st;
 }
 
 graph::Status Autosaver::tick(const Document& doc, double now_s) {
@@ -52,8 +55,19 @@ graph::Status Autosaver::tick(const Document& doc, double now_s) {
 void Autosaver::discard(const Document& doc) {
   std::error_code ec;
   fs::remove(recovery_path(doc.path()), ec);
+  if (!written_path_.empty()) fs::remove(written_path_, ec);
   written_path_.clear();
   written_revision_ = doc.revision();
+}
+
+void Autosaver::forget() {
+  written_path_.clear();
+  written_revision_ = ~std::uint64_t{0};
+}
+
+void remove_recovery(const std::string& document_path) {
+  std::error_code ec;
+  fs::remove(recovery_path(document_path), ec);
 }
 
 std::optional<std::string> find_recovery(const std::string& document_path) {

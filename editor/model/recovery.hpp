@@ -1,7 +1,8 @@
 // Autosave and crash recovery. While a document has unsaved changes, the editor writes it every
-// few seconds to a recovery file beside it (or in the user's state folder when untitled). A clean
-// save or a confirmed quit deletes the file; if it is still there at the next start, the last
-// session ended without saving and the editor offers to restore it.
+// few seconds, and whenever an evaluation starts, to a recovery file beside it (or in the user's
+// state folder when untitled). Only a save, or the user choosing to discard the changes, deletes
+// it; if it is still there at the next start (or when the file is opened again), the last session
+// ended without saving and the editor offers to restore it.
 #pragma once
 
 #include <optional>
@@ -22,10 +23,15 @@ class Autosaver {
 
   // Call every frame with a monotonic clock in seconds. Returns an error if writing failed.
   graph::Status tick(const Document& doc, double now_s);
-  // Writes the recovery file now if the document is dirty; removes it if clean.
+  // Writes the recovery file now if the document is dirty and changed since the last write.
+  // When the document is clean (e.g. undone back to its file), removes only a recovery file this
+  // Autosaver wrote: a file left by a crashed session stays until the user decides.
   graph::Status flush(const Document& doc);
-  // Deletes the document's recovery file (after a save, or quitting without saving).
+  // Deletes the document's recovery file and the one last written for it under an earlier name
+  // (after a save or Save As, or when the user discards the changes).
   void discard(const Document& doc);
+  // The document was replaced (New, Open): stop tracking the old one without deleting anything.
+  void forget();
 
  private:
   double interval_s_;
@@ -37,5 +43,7 @@ class Autosaver {
 // The text of a recovery file left for `document_path`, if any is there and is newer than the
 // document itself (or the document does not exist).
 std::optional<std::string> find_recovery(const std::string& document_path);
+// Deletes the recovery file of `document_path` ("" = the untitled one), if any.
+void remove_recovery(const std::string& document_path);
 
 }  // namespace grotto::editor

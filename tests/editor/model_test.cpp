@@ -256,6 +256,54 @@ TEST(EditorRecovery, AutosaveWritesWhileDirtyAndRestoresAsUnsavedWork) {
   fs::remove_all(dir);
 }
 
+// Opens `file`, makes one edit and autosaves it: its recovery file is there.
+Document edit_and_autosave(const fs::path& file, Autosaver& autosaver) {
+  Document doc(nodes::builtin_registry());
+  EXPECT_TRUE(doc.open(file.string()).ok());
+  EXPECT_TRUE(set_param(doc, "noise", "amplitude", 9.0).ok());
+  EXPECT_TRUE(autosaver.flush(doc).ok());
+  EXPECT_TRUE(fs::exists(recovery_path(file.string())));
+  return doc;
+}
+
+// Issue 16: the recovery file goes only after a save or the user discarding. Opening the graph
+// (clean) and autosaving must not delete a file a crashed session left.
+TEST(EditorRecovery, ACrashedSessionsFileStaysUntilTheUserDecides) {
+  const auto dir = temp_dir("recovery_kept");
+  const auto file = dir / "cave.json";
+  fs::copy_file(paper_default(), file);
+  {
+    Autosaver crashed;
+    (void)edit_and_autosave(file, crashed);
+  }
+  Document doc(nodes::builtin_registry());
+  ASSERT_TRUE(doc.open(file.string()).ok());
+  Autosaver autosaver;
+  ASSERT_TRUE(autosaver.tick(doc, 0.0).ok());
+  ASSERT_TRUE(autosaver.flush(doc).ok());
+  EXPECT_TRUE(fs::exists(recovery_path(file.string()))) << "deleted before the user chose";
+  // A new document replacing this one (File > New) keeps it as well.
+  autosaver.forget();
+  doc.reset();
+  ASSERT_TRUE(autosaver.flush(doc).ok());
+  EXPECT_TRUE(fs::exists(recovery_path(file.string())));
+  fs::remove_all(dir);
+}
+
+// Issue 12: re-opening a file saved under another name offered to "recover unsaved work".
+TEST(EditorRecovery, SaveAsRemovesTheRecoveryFileOfTheOldName) {
+  const auto dir = temp_dir("recovery_save_as");
+  const auto a = dir / "a.json", b = dir / "b.json";
+  fs::copy_file(paper_default(), a);
+  Autosaver autosaver;
+  Document doc = edit_and_autosave(a, autosaver);
+  ASSERT_TRUE(doc.save_as(b.string()).ok());
+  autosaver.discard(doc);
+  EXPECT_FALSE(find_recovery(a.string()).has_value());
+  EXPECT_FALSE(find_recovery(b.string()).has_value());
+  fs::remove_all(dir);
+}
+
 TEST(EditorLiveEval, EvaluatesInTheBackgroundAndSkipsViewOnlyChanges) {
   Document doc(nodes::builtin_registry());
   ASSERT_TRUE(doc.open(paper_default()).ok());
