@@ -33,8 +33,18 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
   shown_ = result;
   shown_display_ = display_node;
   shown_revision_ = result->revision;
-  if (next.is_empty && !scene_.is_empty && is_same_display && !result->result.ok())
-    return;  // keep the last good picture while the graph is broken
+  stale_reason_.clear();
+  if (!result->result.ok()) {
+    for (const auto& n : result->result.nodes)
+      if (n.status == graph::NodeStatus::kFailed) {
+        stale_reason_ = n.error.to_string();
+        break;
+      }
+    if (stale_reason_.empty()) stale_reason_ = "the graph does not evaluate";
+    // Keep the last good picture while the graph is broken: a failed evaluation has at most
+    // a part of it (often only the guide curve).
+    if (!scene_.is_empty && is_same_display) return;
+  }
   scene_ = std::move(next);
   ++scene_generation_;
   if (renderer_) renderer_->set_scene(scene_);
@@ -68,6 +78,11 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   ImGui::SameLine();
   ImGui::TextDisabled("%zu tris, %zu inst%s", scene_.triangle_count, scene_.instance_count,
                       is_busy ? "  | evaluating..." : "");
+  if (is_stale()) {
+    ImGui::TextColored({1.0f, 0.55f, 0.3f, 1.0f}, "stale: last good cave shown; %s",
+                       stale_reason_.c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", stale_reason_.c_str());
+  }
 
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImVec2 size = ImGui::GetContentRegionAvail();

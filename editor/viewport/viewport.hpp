@@ -31,8 +31,8 @@ struct ViewportState {
 class Viewport {
  public:
   Viewport() = default;
-  // Uploads a new evaluation result when it differs from the one shown. Keeps the last good
-  // scene when the new result has nothing to draw (a failed or partial evaluation).
+  // Uploads a new evaluation result when it differs from the one shown. When the result failed
+  // the last good scene stays, marked stale (is_stale(), with the first failure's message).
   void update(const Document& doc, const std::shared_ptr<const LiveResult>& result,
               const std::string& display_node);
   // Draws the panel into the current ImGui window and handles its input.
@@ -42,6 +42,9 @@ class Viewport {
   const Scene& scene() const { return scene_; }
   // The revision of the result on screen (for latency measurements).
   std::uint64_t shown_revision() const { return shown_revision_; }
+  // The scene is an older, good evaluation kept because the newest one failed.
+  bool is_stale() const { return !stale_reason_.empty(); }
+  const std::string& stale_reason() const { return stale_reason_; }
 
  private:
   std::unique_ptr<Renderer> renderer_;
@@ -50,6 +53,7 @@ class Viewport {
   std::shared_ptr<const LiveResult> shown_;
   std::string shown_display_;
   std::uint64_t shown_revision_ = 0;
+  std::string stale_reason_;  // why the scene is stale ("" = it is the newest result)
   std::uint64_t scene_generation_ = 0;  // bumped on every uploaded scene
   std::array<float, 16> drawn_key_{};  // camera, options, size, scene of the last render
   unsigned texture_ = 0;

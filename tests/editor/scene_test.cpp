@@ -7,6 +7,7 @@
 #include "editor/model/commands.hpp"
 #include "editor/viewport/camera.hpp"
 #include "editor/viewport/scene.hpp"
+#include "editor/viewport/viewport.hpp"
 #include "graph/evaluator.hpp"
 #include "nodes/register_all.hpp"
 
@@ -69,6 +70,42 @@ TEST(EditorScene, ScatterShowsItsInstancesAndDebugRays) {
   ASSERT_FALSE(s.line_positions.empty());
   EXPECT_EQ(s.line_positions.size() % 2, 0u);
   EXPECT_EQ(s.line_colors.size(), s.line_positions.size());
+}
+
+// Issue 11 item 5: inner > outer radius fails Sweep; the guide curve still evaluates. The cave
+// that was on screen must stay, marked stale with the failure, not be replaced by the curve.
+TEST(EditorViewport, FailedEvaluationKeepsTheLastGoodCaveMarkedStale) {
+  Document doc = chain();
+  graph::Cache cache;
+  auto evaluate = [&] {
+    auto r = std::make_shared<LiveResult>();
+    r->revision = doc.revision();
+    r->graph = doc.snapshot();
+    graph::EvalOptions options;
+    options.targets = {"noise", "spline"};
+    r->result = graph::evaluate(*r->graph, cache, options);
+    return std::shared_ptr<const LiveResult>(r);
+  };
+  Viewport view;
+  view.update(doc, evaluate(), "");
+  ASSERT_EQ(view.scene().meshes.size(), 1u);
+  const std::size_t good_tris = view.scene().triangle_count;
+  EXPECT_FALSE(view.is_stale());
+
+  ASSERT_TRUE(set_param(doc, "sweep", "inner_radius", 900.0).ok());
+  const auto failed = evaluate();
+  ASSERT_FALSE(failed->result.ok());
+  view.update(doc, failed, "");
+  ASSERT_EQ(view.scene().meshes.size(), 1u) << "the cave vanished after a failed evaluation";
+  EXPECT_EQ(view.scene().triangle_count, good_tris);
+  EXPECT_TRUE(view.is_stale());
+  EXPECT_NE(view.stale_reason().find("sweep"), std::string::npos) << view.stale_reason();
+  EXPECT_EQ(view.shown_revision(), doc.revision());
+
+  ASSERT_TRUE(set_param(doc, "sweep", "inner_radius", 250.0).ok());
+  view.update(doc, evaluate(), "");
+  EXPECT_FALSE(view.is_stale());
+  EXPECT_EQ(view.scene().meshes.size(), 1u);
 }
 
 TEST(EditorScene, ControlTablesFindTheSplinePoints) {
