@@ -79,8 +79,20 @@ void draw_link(ImDrawList* dl, ImVec2 a, ImVec2 b, ImU32 color, float zoom) {
   dl->AddBezierCubic(a, {a.x + dx, a.y}, {b.x - dx, b.y}, b, color, 2.5f * std::max(0.6f, zoom));
 }
 
-std::string badge_text(const CanvasEval& eval, const std::string& id, ImU32& color,
-                       const graph::NodeReport*& report) {
+// A node the last evaluation did not report on (not a target, e.g. the export node) whose
+// inputs come from a failed node.
+bool is_fed_by_failure(const graph::Graph& g, const CanvasEval& eval, const std::string& id) {
+  if (!eval.result) return false;
+  for (const auto& up : g.upstream_closure({id}))
+    if (const auto* r = eval.result->report(up);
+        r && (r->status == graph::NodeStatus::kFailed ||
+              r->status == graph::NodeStatus::kUpstreamFailed))
+      return true;
+  return false;
+}
+
+std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std::string& id,
+                       ImU32& color, const graph::NodeReport*& report) {
   report = eval.result ? eval.result->report(id) : nullptr;
   char buf[64];
   if (eval.running_node == id) {
@@ -90,7 +102,12 @@ std::string badge_text(const CanvasEval& eval, const std::string& id, ImU32& col
   }
   if (!report) {
     color = kDimText;
-    return eval.is_stale ? "waiting..." : "not evaluated";
+    if (eval.is_stale) return "waiting...";
+    if (is_fed_by_failure(g, eval, id)) {
+      color = IM_COL32(220, 150, 90, 255);
+      return "upstream failed";
+    }
+    return "not evaluated";
   }
   switch (report->status) {
     case graph::NodeStatus::kComputed:
@@ -160,7 +177,7 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
   }
   ImU32 badge_color = kDimText;
   const graph::NodeReport* report = nullptr;
-  const std::string badge = badge_text(eval, id, badge_color, report);
+  const std::string badge = badge_text(g, eval, id, badge_color, report);
   const ImVec2 bp{a.x + 8 * z, b.y - kBadgeHeight * z};
   if (eval.is_stale && eval.running_node != id)
     badge_color = (badge_color & 0x00ffffff) | 0x90000000;
@@ -202,6 +219,12 @@ void add_node_menu(Document& doc, CanvasState& s) {
     s.is_add_menu_requested = false;
   }
   if (!ImGui::BeginPopup("add_node")) return;
+  // The search field swallows Escape (it only reverts the text): close the popup ourselves.
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) {
+    ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+    return;
+  }
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   const bool is_enter = ImGui::InputTextWithHint(
       "##search", "search nodes", s.search, sizeof s.search, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -231,6 +254,12 @@ void add_node_menu(Document& doc, CanvasState& s) {
 }
 
 }  // namespace
+
+std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id) {
+  ImU32 color = 0;
+  const graph::NodeReport* report = nullptr;
+  return badge_text(graph, eval, id, color, report);
+}
 
 ImVec2 canvas_to_screen(const CanvasState& s, ImVec2 c) {
   return {s.origin.x + s.pan.x + c.x * s.zoom, s.origin.y + s.pan.y + c.y * s.zoom};
@@ -368,6 +397,8 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
         if (!doc.selection().erase(under)) doc.selection().insert(under);
       } else if (!doc.selection().count(under)) {
         doc.selection() = {under};
+      } else {
+        s.click_node = under;  // selected already: a drag moves them all, a click keeps it alone
       }
       s.active_node = under;
       s.drag = CanvasState::Drag::kNodes;
@@ -392,6 +423,10 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
           s.message = st.error().to_string();
       }
       if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        const float dx = mouse.x - s.drag_start.x, dy = mouse.y - s.drag_start.y;
+        if (!s.click_node.empty() && dx * dx + dy * dy < 9 && doc.graph().find_node(s.click_node))
+          doc.selection() = {s.click_node};
+        s.click_node.clear();
         doc.end_coalescing();
         s.drag = CanvasState::Drag::kNone;
       }
@@ -482,7 +517,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   add_node_menu(doc, s);
 }
 
-void handle_shortcuts(Document& doc, CanvasState& s) {
+void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
   ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;
   const bool ctrl = io.KeyCtrl || io.KeySuper;
@@ -492,6 +527,8 @@ void handle_shortcuts(Document& doc, CanvasState& s) {
     if (io.KeyShift ? doc.redo() : doc.undo()) s.hint.clear();
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Y))) {
     doc.redo();
+  } else if (!is_canvas_focused) {
+    return;  // the rest act on the canvas selection
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_C)) && !selected.empty()) {
     ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_X)) && !selected.empty()) {

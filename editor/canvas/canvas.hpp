@@ -4,6 +4,7 @@
 // copy of node data. Pan, zoom, selection and the display flag are view state.
 #pragma once
 
+#include <array>
 #include <map>
 #include <string>
 
@@ -17,7 +18,7 @@ namespace grotto::editor {
 // What the canvas shows about the last evaluation (badges).
 struct CanvasEval {
   const graph::EvalResult* result = nullptr;  // the last finished evaluation, or null
-  bool is_stale = false;  // the graph changed since (an evaluation is pending or running)
+  bool is_stale = false;  // an evaluation of a newer graph is pending or running
   std::string running_node;  // node executing now, "" if none
   double fraction = 0;  // its progress, 0..1
 };
@@ -33,10 +34,14 @@ struct CanvasState {
   std::string active_node;  // the node the inspector shows (last clicked)
   std::string hint;  // why the last connect was refused, shown near the cursor
   std::string message;  // last error (status bar)
+  // Screen rectangle (x0, y0, x1, y1) of each param widget the inspector drew last frame, by
+  // param name: view state, for the editor's --test-dir hook.
+  std::map<std::string, std::array<float, 4>> param_rects;
 
   // Interaction in progress.
   enum class Drag { kNone, kNodes, kLink, kBox, kPan };
   Drag drag = Drag::kNone;
+  std::string click_node;  // a selected node pressed without Shift/Ctrl: alone if not dragged
   std::string link_node, link_port;  // the pin a link drag started from
   bool is_link_from_output = true;
   ImVec2 drag_start{0, 0};
@@ -73,14 +78,21 @@ void frame_nodes(CanvasState& state, const Document& doc, bool is_selection_only
 std::string type_refusal(const graph::Graph& graph, const graph::Endpoint& from,
                          const graph::Endpoint& to);
 
+// The text of a node's badge: its time, "cached", "running N%", "error (hover)", "upstream
+// failed" (also for a node the evaluation did not cover, such as the export node, when what
+// feeds it failed), "waiting..." while a newer evaluation is pending, or "not evaluated".
+std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id);
+
 // Fill colour of a node's title bar for its category.
 ImU32 category_color(const std::string& category);
 
 // The inspector: every param of state.active_node with the widget its declaration implies.
 void draw_inspector(Document& doc, CanvasState& state);
 
-// Keyboard shortcuts shared by the window (undo/redo, copy/paste, delete, duplicate, frame).
-// Call once per frame when no text field has focus.
-void handle_shortcuts(Document& doc, CanvasState& state);
+// Keyboard shortcuts of the window. Call once per frame, whichever panel has focus; it does
+// nothing while a text field takes the keys. Undo/redo (Ctrl+Z, Ctrl+Shift+Z, Ctrl+Y) work
+// everywhere; copy/cut/paste, delete, duplicate, select all and framing act on the canvas and
+// only when `is_canvas_focused`.
+void handle_shortcuts(Document& doc, CanvasState& state, bool is_canvas_focused = true);
 
 }  // namespace grotto::editor

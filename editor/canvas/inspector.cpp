@@ -250,6 +250,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
     ImGui::PopStyleColor();
   }
   ImGui::Separator();
+  s.param_rects.clear();
   for (const auto& p : decl.params) {
     const auto* node = doc.graph().find_node(id);
     if (!node) break;
@@ -257,6 +258,8 @@ void draw_inspector(Document& doc, CanvasState& s) {
     if (it == node->params.end()) continue;
     const graph::ParamValue value = it->second;  // copy: the edit below replaces the graph
     param_widget(doc, s, id, p, value);
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    s.param_rects[p.name] = {a.x, a.y, b.x, b.y};
   }
 }
 

@@ -49,7 +49,7 @@ class CanvasHarness : public ::testing::Test {
     ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
     ImGui::Begin("canvas", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
     draw_canvas(doc, state, eval);
-    handle_shortcuts(doc, state);
+    handle_shortcuts(doc, state, is_canvas_focused);
     ImGui::End();
     ImGui::Render();
     for (auto& k : ImGui::GetIO().KeysDown) k = false;
@@ -85,6 +85,17 @@ class CanvasHarness : public ::testing::Test {
   ImVec2 pin(const std::string& node, const std::string& port, bool is_output) {
     return pin_position(state, doc.graph(), node, port, is_output);
   }
+  // An evaluation report in which Sweep failed on its radii.
+  static graph::EvalResult sweep_failed() {
+    graph::EvalResult result;
+    graph::NodeReport r;
+    r.id = "sweep";
+    r.type = "Sweep";
+    r.status = graph::NodeStatus::kFailed;
+    r.error = graph::param_error("sweep", "inner_radius", "must be less than outer_radius");
+    result.nodes.push_back(r);
+    return result;
+  }
   ImVec2 body(const std::string& node) {
     ImVec2 a, b;
     node_rect(state, doc.graph(), node, a, b);
@@ -99,6 +110,7 @@ class CanvasHarness : public ::testing::Test {
   Document doc{nodes::builtin_registry()};
   CanvasState state;
   CanvasEval eval;
+  bool is_canvas_focused = true;
 };
 
 TEST_F(CanvasHarness, DraggingPinToPinConnectsCompatibleTypes) {
@@ -197,13 +209,7 @@ TEST_F(CanvasHarness, DisplayToggleAndFailedNodeBadge) {
   release(eye);
   EXPECT_EQ(state.display_node, "sweep");
   // A failure report on a node draws without touching the graph.
-  graph::EvalResult result;
-  graph::NodeReport r;
-  r.id = "sweep";
-  r.type = "Sweep";
-  r.status = graph::NodeStatus::kFailed;
-  r.error = graph::param_error("sweep", "inner_radius", "must be less than outer_radius");
-  result.nodes.push_back(r);
+  const graph::EvalResult result = sweep_failed();
   eval.result = &result;
   move({(a.x + b.x) / 2, b.y - 4});
   EXPECT_EQ(doc.undo_count(), 0u);
@@ -237,6 +243,82 @@ TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
     EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 100) << d->type_id;
   }
   EXPECT_TRUE(state.message.empty()) << state.message;
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: after Ctrl+A a plain click on one node used to keep everything selected, so the
+// next Delete removed the whole graph.
+TEST_F(CanvasHarness, PlainClickAfterSelectAllSelectsOnlyThatNode) {
+  move(body("noise"));
+  key(ImGui::GetIO().KeyMap[ImGuiKey_A], true);
+  ASSERT_EQ(doc.selection().size(), 4u);
+  press(body("noise"));
+  release(body("noise"));
+  EXPECT_EQ(doc.selection(), Selection{"noise"});
+  // A drag of a selected node still moves the whole selection.
+  key(ImGui::GetIO().KeyMap[ImGuiKey_A], true);
+  const double x0 = doc.graph().find_node("spline")->ui.x;
+  drag(body("noise"), {body("noise").x + 60, body("noise").y});
+  EXPECT_EQ(doc.selection().size(), 4u);
+  EXPECT_NEAR(doc.graph().find_node("spline")->ui.x, x0 + 60 / state.zoom, 1e-3);
+}
+
+TEST_F(CanvasHarness, EscapeClosesTheAddNodeSearch) {
+  move({600, 600});
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Tab]);
+  frame();
+  EXPECT_TRUE(ImGui::GetIO().WantTextInput) << "the search field has the keys";
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Escape]);
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "Escape closed the search";
+  ImGui::GetIO().AddInputCharactersUTF8("perlin");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  EXPECT_EQ(doc.graph().find_node("noise_2"), nullptr) << "the search was still open";
+}
+
+// Issues 12/16: Ctrl+Z did nothing while the viewport or the inspector had focus.
+TEST_F(CanvasHarness, UndoAndRedoWorkWhenAnotherPanelHasFocus) {
+  ASSERT_TRUE(set_param(doc, "noise", "seed", std::int64_t{1}).ok());
+  is_canvas_focused = false;
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Z], true);
+  EXPECT_EQ(std::get<std::int64_t>(doc.graph().find_node("noise")->params.at("seed")), 0);
+  ImGui::GetIO().KeyShift = true;
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Z], true);
+  ImGui::GetIO().KeyShift = false;
+  EXPECT_EQ(std::get<std::int64_t>(doc.graph().find_node("noise")->params.at("seed")), 1);
+  // Canvas-only shortcuts stay with the canvas: Delete does nothing here.
+  doc.selection() = {"noise"};
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_NE(doc.graph().find_node("noise"), nullptr);
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: the export node is not evaluated while the graph is broken; its badge said
+// "waiting..." for ever instead of saying why.
+TEST_F(CanvasHarness, ExportBadgeSaysUpstreamFailedWhenWhatFeedsItFailed) {
+  graph::EvalResult result = sweep_failed();
+  graph::NodeReport r;
+  r.id = "noise";
+  r.type = "Noise";
+  r.status = graph::NodeStatus::kUpstreamFailed;
+  result.nodes.push_back(r);
+  eval.result = &result;
+  eval.is_stale = false;
+  EXPECT_EQ(node_badge(doc.graph(), eval, "export_gltf"), "upstream failed");
+  EXPECT_EQ(node_badge(doc.graph(), eval, "sweep"), "error (hover)");
+  eval.is_stale = true;  // a newer evaluation is on its way
+  EXPECT_EQ(node_badge(doc.graph(), eval, "export_gltf"), "waiting...");
 }
 
 }  // namespace
