@@ -20,12 +20,15 @@ add_library(grotto_editor_canvas STATIC
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI
                                            PRIVATE grotto_warnings)
 
-# Platform: the GL function loader (through GLFW). With the viewport, the only GL code.
+# Platform: the GL function loader (through GLFW) and the window's input events (GLFW callbacks
+# forwarded to the ImGui backend). With the viewport, the only GL and GLFW code.
 add_library(grotto_editor_platform STATIC
   platform/gl.cpp
+  platform/window_events.cpp
 )
 target_include_directories(grotto_editor_platform PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grotto_editor_platform PUBLIC OpenGL::GL PRIVATE grotto_warnings)
+target_link_libraries(grotto_editor_platform PUBLIC OpenGL::GL PRIVATE glfw PkgConfig::IMGUI
+                                             grotto_warnings)
 
 # Viewport: renders evaluated meshes, curves, instances and lines. It reads port values through
 # viewport/scene.cpp, which includes the plain data headers nodes/kernels/types.hpp and

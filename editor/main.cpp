@@ -1,6 +1,7 @@
-// `grotto-editor [GRAPH] [--screenshot OUT.png [--frames N] [--measure]]`: node canvas,
-// inspector and live 3D viewport. This file is the platform layer's entry: GLFW window, GL
-// loader, ImGui backends, the frame loop and the File menu. Exit 0, or 2 for bad usage.
+// `grotto-editor [GRAPH] [--screenshot OUT.png [--frames N] [--measure]] [--test-dir DIR]`:
+// node canvas, inspector and live 3D viewport. This file is the platform layer's entry: GLFW
+// window, GL loader, ImGui backends, the event-driven frame loop and the File menu. Exit 0, or 2
+// for bad usage.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
@@ -14,10 +15,16 @@
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <functional>
+#include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "editor/canvas/canvas.hpp"
@@ -26,6 +33,7 @@
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
 #include "editor/platform/gl.hpp"
+#include "editor/platform/window_events.hpp"
 #include "editor/viewport/scene.hpp"
 #include "editor/viewport/viewport.hpp"
 #include "graph/serialize.hpp"
@@ -47,6 +55,9 @@ struct Options {
   bool is_measure = false;
   std::string select;  // a node to select at start (for documentation screenshots)
   std::string cache_dir;  // persistent cache shared with `grotto eval --cache`
+  // Test hook: write DIR/state.json whenever the visible state changes, and DIR/shot.png when
+  // F12 is pressed (for the real-input UI test).
+  std::string test_dir;
 };
 
 bool parse_args(int argc, char** argv, Options& o) {
@@ -60,12 +71,14 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.select = argv[++i];
     } else if (a == "--cache" && i + 1 < argc) {
       o.cache_dir = argv[++i];
+    } else if (a == "--test-dir" && i + 1 < argc) {
+      o.test_dir = argv[++i];
     } else if (a == "--measure") {
       o.is_measure = true;
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') || !o.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
-                   "[--measure] [--select NODE]] [--cache DIR]\n");
+                   "[--measure] [--select NODE]] [--cache DIR] [--test-dir DIR]\n");
       return false;
     } else {
       o.graph_path = a;
@@ -74,6 +87,7 @@ bool parse_args(int argc, char** argv, Options& o) {
   return true;
 }
 
+// Atomic like every other output: a reader polling for `path` never sees half a PNG.
 bool write_screenshot(const std::string& path, int w, int h) {
   std::vector<unsigned char> rgb(static_cast<std::size_t>(w) * h * 3);
   gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -82,7 +96,21 @@ bool write_screenshot(const std::string& path, int w, int h) {
   for (int y = 0; y < h; ++y)
     std::memcpy(&flipped[static_cast<std::size_t>(y) * w * 3],
                 &rgb[static_cast<std::size_t>(h - 1 - y) * w * 3], static_cast<std::size_t>(w) * 3);
-  return stbi_write_png(path.c_str(), w, h, 3, flipped.data(), w * 3) != 0;
+  const std::string tmp = path + ".tmp.png";
+  if (!stbi_write_png(tmp.c_str(), w, h, 3, flipped.data(), w * 3)) return false;
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return !ec;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
 }
 
 // The editor's whole UI state besides the document.
@@ -93,9 +121,33 @@ struct App {
   CanvasState canvas;
   Viewport viewport;
   std::string status, path_input, pending_export, recovery_text;
+  std::uint64_t status_revision = 0;  // the status line is cleared by the next change
+  std::string seen_canvas_message;
+  bool is_status_warning = false;
   bool is_open_popup = false, is_save_as_popup = false, is_export_popup = false;
   bool is_quit_popup = false, is_recovery_popup = false, wants_quit = false;
   bool is_screenshot = false;
+  // A pending action that replaces the document (New, Open, drop, restore), held while the user
+  // answers "Discard unsaved changes?".
+  std::function<void()> pending_replace;
+  std::string pending_replace_what;
+  bool is_replace_popup = false;
+  std::string open_modal;  // the modal popup drawn this frame ("" = none), for --test-dir
+  std::string drawn_modal;  // open_modal of the frame before
+  bool is_layout_changing = false;  // a modal opened or closed: it sizes itself over frames
+  // Screen rectangles of the menu items and popup buttons drawn this frame, for --test-dir.
+  std::map<std::string, std::array<float, 4>> item_rects;
+  void note(const std::string& name) {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    item_rects[name] = {a.x, a.y, b.x, b.y};
+  }
+  bool wants_shot = false;  // F12 with --test-dir
+
+  void set_status(std::string text, bool is_warning = false) {
+    status = std::move(text);
+    is_status_warning = is_warning;
+    status_revision = doc.revision();
+  }
 
   std::vector<std::string> targets() const {
     std::vector<std::string> t;
@@ -111,90 +163,167 @@ struct App {
     return t;
   }
 
-  void open(const std::string& path) {
+  // Queues the current graph; a new evaluation first writes the recovery file, so a crash or a
+  // kill during it leaves the work that started it.
+  void submit() {
+    if (live.submit(with_provenance(doc.snapshot()), doc.revision(), targets()) && !is_screenshot)
+      if (auto st = autosaver.flush(doc); !st)
+        set_status("autosave failed: " + st.error().to_string(), true);
+  }
+
+  // Runs `action` (which replaces the document) now if there is nothing unsaved, else after the
+  // user chose to discard or save the changes.
+  void replace_document(const std::string& what, std::function<void()> action) {
+    if (!doc.is_dirty() || is_screenshot) {
+      action();
+      return;
+    }
+    pending_replace = std::move(action);
+    pending_replace_what = what;
+    is_replace_popup = true;
+  }
+  void replaced() {
+    autosaver.forget();  // never delete the old document's recovery file here
+    canvas = CanvasState{};
+    viewport.state().is_framed = false;
+  }
+
+  void open_now(const std::string& path) {
     if (auto st = doc.open(path); !st) {
-      status = "could not open " + path + ": " + st.error().to_string();
+      set_status("could not open " + path + ": " + st.error().to_string(), true);
       std::fprintf(stderr, "error: %s: %s\n", path.c_str(), st.error().to_string().c_str());
       return;
     }
-    canvas = CanvasState{};
-    viewport.state().is_framed = false;
-    status = "opened " + path;
+    replaced();
+    set_status("opened " + path);
+    offer_recovery(path);
+  }
+  void open(const std::string& path) {
+    replace_document("open " + path, [this, path] { open_now(path); });
+  }
+  void offer_recovery(const std::string& path) {
+    if (is_screenshot) return;
+    if (auto text = find_recovery(path)) {
+      recovery_text = *text;
+      is_recovery_popup = true;
+    }
+  }
+  void new_document() {
+    replace_document("start a new graph", [this] {
+      doc.reset();
+      replaced();
+      set_status("new graph");
+    });
   }
 
   void save(const std::string& path) {
+    const std::string before = doc.path();
     auto st = path.empty() ? doc.save() : doc.save_as(path);
     if (!st) {
-      status = "save failed: " + st.error().to_string();
+      set_status("save failed: " + st.error().to_string(), true);
       return;
     }
     autosaver.discard(doc);
-    status = "saved " + doc.path();
+    if (before != doc.path()) remove_recovery(before);  // saved under another name
+    set_status("saved " + doc.path());
+    // A graph that does not evaluate is saved (it is the user's work) but not silently: `grotto
+    // eval` would refuse it.
+    if (const auto r = live.latest(); r && !r->result.ok() && !live.status().is_busy)
+      for (const auto& n : r->result.nodes)
+        if (n.status == graph::NodeStatus::kFailed) {
+          set_status(
+              "saved " + doc.path() +
+                  ", but it does not evaluate (grotto eval will fail): " + n.error.to_string(),
+              true);
+          break;
+        }
   }
 
   // Writes the export node's file once an evaluation of the current graph has produced it.
   void finish_export() {
-    if (pending_export.empty()) return;
+    if (pending_export.empty() || live.status().is_busy) return;
     const auto r = live.latest();
-    if (!r || r->revision != doc.revision()) return;
+    if (!r) return;
     for (const auto& [id, n] : r->graph->nodes())
       for (const auto& p : r->graph->decl(n).outputs) {
         const graph::Value v = r->result.output(id, p.name, *r->graph);
         if (!v || !v.type || !v.type->file_bytes) continue;
+        std::error_code ec;
+        const auto parent = std::filesystem::path(pending_export).parent_path();
+        if (!parent.empty()) std::filesystem::create_directories(parent, ec);
         auto st = graph::write_file_atomic(pending_export, v.type->file_bytes(v.data.get()));
-        status = st ? "exported " + pending_export : "export failed: " + st.error().to_string();
+        if (st)
+          set_status("exported " + pending_export);
+        else
+          set_status("export failed: " + st.error().to_string(), true);
         pending_export.clear();
         return;
       }
     if (!r->result.ok()) {
-      status = "export failed: the graph does not evaluate (see the red nodes)";
+      set_status("export failed: the graph does not evaluate (see the red nodes)", true);
       pending_export.clear();
     }
   }
 
+  // Opens the modal `name` when `is_requested` (and clears it); true while it is drawn.
+  bool begin_modal(const char* name, bool& is_requested) {
+    if (is_requested) {
+      ImGui::OpenPopup(name);
+      is_requested = false;
+    }
+    if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return false;
+    open_modal = name;
+    return true;
+  }
+
   void path_popup(const char* name, bool& is_open, const char* button,
                   void (App::*action)(const std::string&)) {
-    if (is_open) {
-      ImGui::OpenPopup(name);
-      is_open = false;
-    }
-    if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+    if (!begin_modal(name, is_open)) return;
     ImGui::SetNextItemWidth(480);
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     const bool is_enter =
         ImGui::InputText("path", &path_input, ImGuiInputTextFlags_EnterReturnsTrue);
-    if (ImGui::Button(button) || is_enter) {
-      (this->*action)(path_input);
+    note("popup/path");
+    const bool is_pressed = ImGui::Button(button);
+    note(std::string("popup/") + button);
+    if (is_pressed || is_enter) {
       ImGui::CloseCurrentPopup();
+      (this->*action)(path_input);
     }
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    note("popup/Cancel");
     ImGui::EndPopup();
   }
   void start_export(const std::string& path) {
     pending_export = path;
-    status = "exporting " + path + "...";
+    set_status("exporting " + path + "...");
+  }
+  void save_shortcut() {
+    if (doc.path().empty())
+      is_save_as_popup = true, path_input.clear();
+    else
+      save("");
   }
 
   void menu_bar() {
     if (!ImGui::BeginMainMenuBar()) return;
-    if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("New")) {
-        autosaver.flush(doc);
-        doc.reset();
-        canvas = CanvasState{};
-      }
+    const bool is_file_menu = ImGui::BeginMenu("File");
+    note("menu/File");
+    if (is_file_menu) {
+      if (ImGui::MenuItem("New")) new_document();
+      note("menu/New");
       if (ImGui::MenuItem("Open...")) is_open_popup = true, path_input = doc.path();
-      if (ImGui::MenuItem("Save", "Ctrl+S")) {
-        if (doc.path().empty())
-          is_save_as_popup = true;
-        else
-          save("");
-      }
+      note("menu/Open");
+      if (ImGui::MenuItem("Save", "Ctrl+S")) save_shortcut();
+      note("menu/Save");
       if (ImGui::MenuItem("Save As...")) is_save_as_popup = true, path_input = doc.path();
+      note("menu/Save As");
       if (ImGui::MenuItem("Export .glb...")) is_export_popup = true, path_input = "out/cave.glb";
+      note("menu/Export");
       ImGui::Separator();
       if (ImGui::MenuItem("Quit")) wants_quit = true;
+      note("menu/Quit");
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
@@ -218,40 +347,91 @@ struct App {
                   static_cast<int>(st.fraction * 100));
     else if (const auto r = live.latest())
       ImGui::TextDisabled("evaluated in %.1f ms", r->result.total_ms);
-    const std::string& msg = !canvas.message.empty() ? canvas.message : status;
-    if (!msg.empty()) ImGui::TextColored({1.0f, 0.6f, 0.4f, 1.0f}, "%s", msg.c_str());
+    if (!canvas.message.empty())
+      ImGui::TextColored({1.0f, 0.6f, 0.4f, 1.0f}, "%s", canvas.message.c_str());
+    else if (!status.empty())
+      ImGui::TextColored(
+          is_status_warning ? ImVec4{1.0f, 0.6f, 0.4f, 1.0f} : ImVec4{0.7f, 0.8f, 0.7f, 1.0f}, "%s",
+          status.c_str());
     ImGui::EndMainMenuBar();
+  }
+
+  // The menu-bar messages describe the last action: the next change of the graph clears them.
+  void age_messages() {
+    if (canvas.message != seen_canvas_message) {
+      seen_canvas_message = canvas.message;
+      status.clear();  // a newer message from the canvas or inspector
+      status_revision = doc.revision();
+    }
+    if (doc.revision() != status_revision) {
+      status.clear();
+      canvas.message.clear();
+      seen_canvas_message.clear();
+      status_revision = doc.revision();
+    }
   }
 
   void popups() {
     path_popup("Open graph", is_open_popup, "Open", &App::open);
     path_popup("Save graph as", is_save_as_popup, "Save", &App::save);
     path_popup("Export .glb", is_export_popup, "Export", &App::start_export);
-    if (is_recovery_popup) {
-      ImGui::OpenPopup("Recover unsaved work?");
-      is_recovery_popup = false;
-    }
-    if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr,
-                               ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (begin_modal("Recover unsaved work?", is_recovery_popup)) {
       ImGui::Text("The last session of %s ended with unsaved changes.",
                   doc.path().empty() ? "an untitled graph" : doc.path().c_str());
-      if (ImGui::Button("Restore")) {
-        if (auto s = doc.restore(recovery_text, doc.path()); !s)
-          status = "recovery file unreadable: " + s.error().to_string();
+      const bool is_restore = ImGui::Button("Restore");
+      note("popup/Restore");
+      if (is_restore) {
         ImGui::CloseCurrentPopup();
+        replace_document("restore the recovered work", [this, path = doc.path()] {
+          if (auto st = doc.restore(recovery_text, path); !st)
+            set_status("recovery file unreadable: " + st.error().to_string(), true);
+          else
+            set_status("restored the unsaved work of the last session");
+        });
       }
       ImGui::SameLine();
       if (ImGui::Button("Discard")) {
-        autosaver.discard(doc);
+        remove_recovery(doc.path());
         ImGui::CloseCurrentPopup();
       }
+      note("popup/Discard");
       ImGui::EndPopup();
     }
-    if (is_quit_popup) {
-      ImGui::OpenPopup("Unsaved changes");
-      is_quit_popup = false;
+    if (begin_modal("Discard unsaved changes?", is_replace_popup)) {
+      ImGui::Text("%s has unsaved changes. Save them before you %s?",
+                  doc.path().empty() ? "The untitled graph" : doc.path().c_str(),
+                  pending_replace_what.c_str());
+      auto go = [this] {
+        auto action = std::move(pending_replace);
+        pending_replace = nullptr;
+        if (action) action();
+      };
+      if (!doc.path().empty()) {
+        const bool is_save = ImGui::Button("Save");
+        note("popup/Save");
+        if (is_save) {
+          ImGui::CloseCurrentPopup();
+          save("");
+          if (!doc.is_dirty()) go();
+        }
+        ImGui::SameLine();
+      }
+      const bool is_discard = ImGui::Button("Discard changes");
+      note("popup/Discard changes");
+      if (is_discard) {
+        ImGui::CloseCurrentPopup();
+        autosaver.discard(doc);  // the user chose: the recovery file goes too
+        go();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) {
+        pending_replace = nullptr;
+        ImGui::CloseCurrentPopup();
+      }
+      note("popup/Cancel");
+      ImGui::EndPopup();
     }
-    if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (begin_modal("Unsaved changes", is_quit_popup)) {
       ImGui::Text("Save changes to %s before quitting?",
                   doc.path().empty() ? "untitled" : doc.path().c_str());
       if (ImGui::Button("Save")) {
@@ -276,12 +456,25 @@ struct App {
     }
   }
 
+  // Something moves on screen without input: the loop keeps drawing frames.
+  bool is_animating() {
+    const Camera& cam = viewport.state().camera;
+    bool is_flying = false;
+    if (cam.is_fly && !ImGui::GetIO().WantTextInput)
+      for (const int k : {'W', 'A', 'S', 'D', 'Q', 'E'})
+        is_flying = is_flying || ImGui::IsKeyDown(k);
+    return live.status().is_busy || !pending_export.empty() || is_flying;
+  }
+
   void frame(float width, float height) {
-    live.submit(with_provenance(doc.snapshot()), doc.revision(), targets());
+    age_messages();
+    item_rects.clear();
+    submit();
     const auto latest = live.latest();
     viewport.update(doc, latest, canvas.display_node);
     finish_export();
     if (!is_screenshot) (void)autosaver.tick(doc, now_s());
+    open_modal.clear();
 
     menu_bar();
     const float top = ImGui::GetFrameHeight();
@@ -297,7 +490,7 @@ struct App {
     CanvasEval eval;
     const auto st = live.status();
     if (latest) eval.result = &latest->result;
-    eval.is_stale = !latest || latest->revision != doc.revision();
+    eval.is_stale = !latest || st.is_busy;
     eval.running_node = st.running_node;
     eval.fraction = st.fraction;
     draw_canvas(doc, canvas, eval);
@@ -318,19 +511,68 @@ struct App {
     draw_inspector(doc, canvas);
     ImGui::End();
 
-    if (is_canvas_focused) handle_shortcuts(doc, canvas);
+    // Undo/redo from any panel (the viewport, the inspector, or with the mouse over either);
+    // the canvas's own shortcuts only while it has focus or the mouse.
+    if (!ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId))
+      handle_shortcuts(doc, canvas, is_canvas_focused);
     ImGuiIO& io = ImGui::GetIO();
-    if (!io.WantTextInput && (io.KeyCtrl || io.KeySuper) && ImGui::IsKeyPressed('S', false)) {
-      if (doc.path().empty())
-        is_save_as_popup = true;
-      else
-        save("");
-    }
+    if (!io.WantTextInput && (io.KeyCtrl || io.KeySuper) && ImGui::IsKeyPressed('S', false))
+      save_shortcut();
+    if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) wants_shot = true;
     if (!ImGui::IsAnyItemActive() && !ImGui::IsMouseDown(ImGuiMouseButton_Left))
       doc.end_coalescing();
     popups();
+    is_layout_changing = open_modal != drawn_modal;
+    drawn_modal = open_modal;
     // Edits made this frame start evaluating now, not a frame later.
-    live.submit(with_provenance(doc.snapshot()), doc.revision(), targets());
+    submit();
+  }
+
+  // What the --test-dir hook writes: what a test can check without reading pixels.
+  std::string state_json() const {
+    const Scene& sc = viewport.scene();
+    std::string j = "{";
+    j += "\"revision\": " + std::to_string(doc.revision());
+    j += ", \"is_dirty\": " + std::string(doc.is_dirty() ? "true" : "false");
+    j += ", \"path\": " + json_string(doc.path());
+    j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
+    j += ", \"undo_count\": " + std::to_string(doc.undo_count());
+    j += ", \"is_busy\": " + std::string(live.status().is_busy ? "true" : "false");
+    j += ", \"shown_revision\": " + std::to_string(viewport.shown_revision());
+    j += ", \"triangles\": " + std::to_string(sc.triangle_count);
+    j += ", \"instances\": " + std::to_string(sc.instance_count);
+    j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
+    j += ", \"modal\": " + json_string(open_modal);
+    j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
+    j += ", \"active_node\": " + json_string(canvas.active_node);
+    j += ", \"selection\": [";
+    bool is_first = true;
+    for (const auto& id : doc.selection()) {
+      j += (is_first ? "" : ", ") + json_string(id);
+      is_first = false;
+    }
+    auto rects = [&](const char* key, const std::map<std::string, std::array<float, 4>>& m) {
+      j += std::string(", \"") + key + "\": {";
+      bool is_first_rect = true;
+      for (const auto& [name, r] : m) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "[%.0f, %.0f, %.0f, %.0f]", r[0], r[1], r[2], r[3]);
+        j += (is_first_rect ? "" : ", ") + json_string(name) + ": " + buf;
+        is_first_rect = false;
+      }
+      j += "}";
+    };
+    j += "]";
+    std::map<std::string, std::array<float, 4>> nodes;
+    for (const auto& [id, n] : doc.graph().nodes()) {
+      ImVec2 a, b;
+      node_rect(canvas, doc.graph(), id, a, b);
+      nodes[id] = {a.x, a.y, b.x, b.y};
+    }
+    rects("nodes", nodes);
+    rects("params", canvas.param_rects);
+    rects("items", item_rects);
+    return j + "}\n";
   }
 };
 
@@ -363,12 +605,21 @@ int main(int argc, char** argv) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   ImGui::StyleColorsDark();
-  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui::GetIO().ConfigInputTextCursorBlink = false;  // no animation while idle
+  ImGui_ImplGlfw_InitForOpenGL(window, false);  // WindowEvents installs the callbacks
   ImGui_ImplOpenGL3_Init("#version 330 core");
+  grotto::editor::WindowEvents events(window);
 
   int exit_code = 0;
   {
     App app;
+    // The worker wakes the sleeping UI loop when a node starts, progresses or a result is ready;
+    // at most every 10 ms, however often a node reports progress.
+    app.live.set_on_change([] {
+      static std::atomic<std::int64_t> last_ms{0};
+      const auto t = static_cast<std::int64_t>(now_s() * 1000);
+      if (t - last_ms.exchange(t) >= 10) WindowEvents::wake_up();
+    });
     if (!opt.cache_dir.empty()) {
       auto disk = graph::DiskCache::open(opt.cache_dir, nodes::builtin_registry());
       if (!disk) {
@@ -378,19 +629,10 @@ int main(int argc, char** argv) {
       app.live.attach_disk_cache(disk.value());
     }
     app.is_screenshot = !opt.screenshot_path.empty();
-    if (!opt.graph_path.empty()) {
-      app.open(opt.graph_path);
-      if (!app.is_screenshot)
-        if (auto text = find_recovery(app.doc.path().empty() ? "" : app.doc.path())) {
-          app.recovery_text = *text;
-          app.is_recovery_popup = true;
-        }
-    } else if (!app.is_screenshot) {
-      if (auto text = find_recovery("")) {
-        app.recovery_text = *text;
-        app.is_recovery_popup = true;
-      }
-    }
+    if (!opt.graph_path.empty())
+      app.open_now(opt.graph_path);
+    else
+      app.offer_recovery("");
     if (app.doc.graph().find_node(opt.select)) {
       app.doc.selection() = {opt.select};
       app.canvas.active_node = opt.select;
@@ -403,9 +645,38 @@ int main(int argc, char** argv) {
     double edit_time = 0;
     int edit_count = 0;
     double last_frame = now_s();
+    // Event-driven: a frame is drawn after input, while something animates, and for a few
+    // frames after either (ImGui settles hover and focus a frame late). Otherwise the loop sleeps
+    // in glfwWaitEventsTimeout, waking for input, the evaluation worker, or the autosave timer.
+    constexpr double kIdleWakeS = 1.0, kFrameS = 1.0 / 60;
+    constexpr int kSettleFrames = 3;
+    int settle_frames = kSettleFrames;
+    double frame_start = 0;
+    std::shared_ptr<const LiveResult> drawn_result;
+    std::string written_state;
 
     while (true) {
-      glfwPollEvents();
+      if (app.is_screenshot) {
+        glfwPollEvents();
+      } else {
+        const bool is_animating = settle_frames > 0 || app.is_animating() || events.has_deferred();
+        if (is_animating) {
+          // At most 60 frames a second: the evaluation shares the cores.
+          const double wait = frame_start + kFrameS - now_s();
+          if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+        }
+        const bool has_input = events.pump(is_animating ? 0 : kIdleWakeS);
+        const bool has_result = app.live.latest() != drawn_result;
+        if (has_input || has_result) settle_frames = kSettleFrames;
+        if (!has_input && !has_result && !is_animating && !glfwWindowShouldClose(window)) {
+          (void)app.autosaver.tick(app.doc, now_s());
+          continue;  // woken by the timer only: nothing to draw
+        }
+        if (settle_frames > 0) --settle_frames;
+        for (const auto& path : events.take_dropped()) app.open(path);
+      }
+      frame_start = now_s();
+      drawn_result = app.live.latest();
       if (glfwWindowShouldClose(window)) {
         glfwSetWindowShouldClose(window, GLFW_FALSE);
         app.wants_quit = true;
@@ -421,6 +692,7 @@ int main(int argc, char** argv) {
       int w = 0, h = 0;
       glfwGetFramebufferSize(window, &w, &h);
       app.frame(static_cast<float>(w), static_cast<float>(h));
+      if (app.is_layout_changing) settle_frames = kSettleFrames;
       if (!is_framed && app.canvas.size.x > 0) {
         frame_nodes(app.canvas, app.doc, false);
         is_framed = true;
@@ -430,6 +702,17 @@ int main(int argc, char** argv) {
       gl::ClearColor(0.08f, 0.08f, 0.09f, 1.0f);
       gl::Clear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      if (!opt.test_dir.empty()) {
+        if (app.wants_shot) {
+          app.wants_shot = false;
+          if (!write_screenshot(opt.test_dir + "/shot.png", w, h))
+            std::fprintf(stderr, "error: could not write %s/shot.png\n", opt.test_dir.c_str());
+        }
+        if (std::string state = app.state_json(); state != written_state) {
+          (void)graph::write_file_atomic(opt.test_dir + "/state.json", state);
+          written_state = std::move(state);
+        }
+      }
 
       if (app.is_screenshot) {
         const bool is_current =

@@ -85,4 +85,11 @@ if(GROTTO_BUILD_EDITOR)
   target_compile_definitions(grotto_editor_screenshot_tests
     PRIVATE GROTTO_EDITOR_PATH="$<TARGET_FILE:grotto-editor>" STB_IMAGE_IMPLEMENTATION)
   add_dependencies(grotto_editor_screenshot_tests grotto-editor)
+
+  # Real X input (xdotool) into the built editor under xvfb-run.
+  grotto_test(grotto_editor_ui_tests editor/ui_test.cpp)
+  target_link_libraries(grotto_editor_ui_tests PRIVATE PkgConfig::IMGUI nlohmann_json::nlohmann_json)
+  target_compile_definitions(grotto_editor_ui_tests
+    PRIVATE GROTTO_EDITOR_PATH="$<TARGET_FILE:grotto-editor>" STB_IMAGE_IMPLEMENTATION)
+  add_dependencies(grotto_editor_ui_tests grotto-editor)
 endif()

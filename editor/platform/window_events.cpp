@@ -1,0 +1,93 @@
+#include "editor/platform/window_events.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+
+#include <cassert>
+
+namespace grotto::editor {
+
+WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
+  assert(window && !glfwGetWindowUserPointer(window) && "one WindowEvents per window");
+  glfwSetWindowUserPointer(window, this);
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+    from(w)->on_key({key, scancode, action, mods});
+  });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned int c) {
+    from(w)->has_event_ = true;
+    ImGui_ImplGlfw_CharCallback(w, c);
+  });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int button, int action, int mods) {
+    from(w)->has_event_ = true;
+    ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
+  });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double x, double y) {
+    from(w)->has_event_ = true;
+    ImGui_ImplGlfw_ScrollCallback(w, x, y);
+  });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow* w, int focused) {
+    from(w)->has_event_ = true;
+    ImGui_ImplGlfw_WindowFocusCallback(w, focused);
+  });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow* w, int entered) {
+    from(w)->has_event_ = true;
+    ImGui_ImplGlfw_CursorEnterCallback(w, entered);
+  });
+  // The 1.86 backend reads the cursor position itself each frame; only note that it moved.
+  glfwSetCursorPosCallback(window,
+                           [](GLFWwindow* w, double, double) { from(w)->has_event_ = true; });
+  glfwSetFramebufferSizeCallback(window,
+                                 [](GLFWwindow* w, int, int) { from(w)->has_event_ = true; });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { from(w)->has_event_ = true; });
+  glfwSetWindowCloseCallback(window, [](GLFWwindow* w) { from(w)->has_event_ = true; });
+  glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
+    WindowEvents* self = from(w);
+    self->has_event_ = true;
+    for (int i = 0; i < count; ++i) self->dropped_.emplace_back(paths[i]);
+  });
+  glfwSetMonitorCallback(ImGui_ImplGlfw_MonitorCallback);
+}
+
+WindowEvents* WindowEvents::from(GLFWwindow* window) {
+  return static_cast<WindowEvents*>(glfwGetWindowUserPointer(window));
+}
+
+void WindowEvents::on_key(const KeyEvent& e) {
+  has_event_ = true;
+  // After a press, every release of this pump waits for the next frame, so that the frame sees
+  // the pressed key with the modifiers held with it (xdotool's ctrl+z releases Ctrl first, and
+  // Ctrl may have been pressed a frame earlier).
+  if ((e.action == GLFW_RELEASE && has_press_this_pump_) || !deferred_.empty()) {
+    deferred_.push_back(e);  // keep the order of everything after a held-back release
+    return;
+  }
+  if (e.action == GLFW_PRESS) has_press_this_pump_ = true;
+  ImGui_ImplGlfw_KeyCallback(window_, e.key, e.scancode, e.action, e.mods);
+}
+
+bool WindowEvents::pump(double timeout_s) {
+  has_event_ = false;
+  has_press_this_pump_ = false;
+  // Releases (and what followed them) held back from the last pump reach ImGui one frame after
+  // their press. A press among them starts a new frame's worth of taps.
+  std::vector<KeyEvent> replay;
+  replay.swap(deferred_);
+  for (const auto& e : replay) on_key(e);
+  const bool had_replay = !replay.empty();
+  if (had_replay || timeout_s <= 0)
+    glfwPollEvents();
+  else
+    glfwWaitEventsTimeout(timeout_s);
+  return has_event_ || had_replay;
+}
+
+void WindowEvents::wake_up() { glfwPostEmptyEvent(); }
+
+std::vector<std::string> WindowEvents::take_dropped() {
+  std::vector<std::string> out;
+  out.swap(dropped_);
+  return out;
+}
+
+}  // namespace grotto::editor

@@ -1,0 +1,52 @@
+// GLFW input for the editor window, event-driven. It installs the window's GLFW callbacks itself
+// and forwards them to the Dear ImGui GLFW backend (initialised with install_callbacks = false),
+// so that it can
+// - tell whether anything happened since the last frame (the loop sleeps in
+//   glfwWaitEventsTimeout while nothing changes: no input, no evaluation, no camera motion);
+// - keep quick key taps: a key pressed and released between two frames reaches ImGui as a press
+//   in one frame and a release in the next (ImGui 1.86 only samples io.KeysDown per frame), with
+//   the modifiers that were held when it went down;
+// - collect files dropped on the window.
+// The only other GLFW code is editor/main.cpp's window set-up.
+#pragma once
+
+#include <string>
+#include <vector>
+
+struct GLFWwindow;
+
+namespace grotto::editor {
+
+class WindowEvents {
+ public:
+  // Installs the callbacks on `window`; one WindowEvents per window, living as long as it.
+  explicit WindowEvents(GLFWwindow* window);
+  WindowEvents(const WindowEvents&) = delete;
+  WindowEvents& operator=(const WindowEvents&) = delete;
+
+  // Delivers deferred key releases, then processes events: waits up to `timeout_s` for one
+  // (0 = just poll). Returns true if any input or window event arrived, or a deferred release
+  // was delivered: the next frame may look different. (A wake_up() only ends the wait.)
+  bool pump(double timeout_s);
+  // Thread-safe: makes a pump() waiting in another thread return (glfwPostEmptyEvent).
+  static void wake_up();
+  // Key releases are waiting for the next pump(): the loop must not sleep.
+  bool has_deferred() const { return !deferred_.empty(); }
+  // Paths dropped on the window since the last call.
+  std::vector<std::string> take_dropped();
+
+ private:
+  struct KeyEvent {
+    int key, scancode, action, mods;
+  };
+  static WindowEvents* from(GLFWwindow* window);
+  void on_key(const KeyEvent& e);
+
+  GLFWwindow* window_;
+  bool has_event_ = false;
+  bool has_press_this_pump_ = false;  // a key went down since the last pump() began
+  std::vector<KeyEvent> deferred_;  // releases held back for the next frame
+  std::vector<std::string> dropped_;
+};
+
+}  // namespace grotto::editor

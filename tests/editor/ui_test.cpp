@@ -1,0 +1,327 @@
+// The whole editor under xvfb-run with Mesa's software OpenGL, driven by real X input events from
+// xdotool (clicks, key taps), as a designer would. The editor's --test-dir hook writes
+// state.json (revision, dirty flag, what the viewport shows, open modal, widget rectangles)
+// whenever it changes and shot.png on F12; the test reads those and the files the editor writes.
+// It fails, never skips, when xvfb-run or xdotool is missing (scripts/install-deps.sh installs
+// both). Every wait is a bounded poll.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <stb_image.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string source_dir() {
+  const char* env = std::getenv("GROTTO_SOURCE_DIR");
+  return env && *env ? env : GROTTO_SOURCE_DIR_DEFAULT;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool has_tool(const char* name) {
+  return std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+// One editor process in its own X server.
+class EditorUi : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(has_tool("xvfb-run")) << "xvfb-run is missing: run scripts/install-deps.sh";
+    ASSERT_TRUE(has_tool("xdotool")) << "xdotool is missing: run scripts/install-deps.sh";
+    dir_ = fs::path(::testing::TempDir()) /
+           ("grotto_ui_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "hook");
+    graph_ = dir_ / "cave.json";
+    fs::copy_file(source_dir() + "/graphs/paper-default.json", graph_);
+  }
+  void TearDown() override {
+    stop();
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  // Starts the editor on the copy of paper-default; waits for its window and the first cave.
+  void start(const std::string& args = "") {
+    fs::remove(dir_ / "hook" / "state.json");
+    fs::remove(dir_ / "env");
+    // The inner shell records its pid and the display and auth file xvfb-run chose (the env file
+    // last: it says both are there), then becomes the editor (same pid).
+    const std::string inner = "echo $$ > '" + (dir_ / "pid").string() + "' && echo \"$DISPLAY " +
+                              "$XAUTHORITY\" > '" + (dir_ / "env.tmp").string() + "' && mv '" +
+                              (dir_ / "env.tmp").string() + "' '" + (dir_ / "env").string() +
+                              "' && exec " + GROTTO_EDITOR_PATH + " --test-dir '" +
+                              (dir_ / "hook").string() + "' " + args + " '" + graph_.string() + "'";
+    const std::string cmd = "cd '" + dir_.string() +
+                            "' && xvfb-run -a -s '-screen 0 1600x900x24' sh -c \"" + escape(inner) +
+                            "\" >'" + (dir_ / "editor.log").string() + "' 2>&1 &";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    ASSERT_TRUE(poll([&] { return fs::exists(dir_ / "env"); }, 30)) << log();
+    std::istringstream env(read_file(dir_ / "env"));
+    env >> display_ >> xauth_;
+    ASSERT_FALSE(display_.empty());
+    pid_ = std::stoi(read_file(dir_ / "pid"));
+    window_ = xdo_output("search --sync --name '^Grotto$'");
+    ASSERT_FALSE(window_.empty()) << log();
+    xdo("windowfocus --sync " + window_);
+    ASSERT_TRUE(wait_idle()) << "the first evaluation did not reach the screen\n" << log();
+  }
+  void stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      poll([&] { return ::kill(pid_, 0) != 0; }, 10);
+      pid_ = 0;
+    }
+  }
+  bool is_running() const { return pid_ > 0 && ::kill(pid_, 0) == 0; }
+
+  static std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      if (c == '"' || c == '$' || c == '\\' || c == '`') out += '\\';
+      out += c;
+    }
+    return out;
+  }
+  // Every xdotool call is bounded: `search --sync` waits at most 30 s.
+  std::string xdo_prefix() const {
+    return "DISPLAY='" + display_ + "' XAUTHORITY='" + xauth_ + "' timeout 30 xdotool ";
+  }
+  void xdo(const std::string& args) {
+    const std::string cmd = xdo_prefix() + args + " >/dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  std::string xdo_output(const std::string& args) {
+    const std::string out = (dir_ / "xdo.out").string();
+    const std::string cmd = xdo_prefix() + args + " > '" + out + "' 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) return "";
+    std::string text = read_file(out);
+    const auto nl = text.find('\n');
+    return nl == std::string::npos ? text : text.substr(0, nl);
+  }
+  std::string log() const { return "editor log:\n" + read_file(dir_ / "editor.log"); }
+
+  static bool poll(const std::function<bool()>& ok, double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (ok()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return ok();
+  }
+  json state() const {
+    const std::string text = read_file(dir_ / "hook" / "state.json");
+    return json::parse(text, nullptr, false);
+  }
+  // state.json once it stopped changing for 200 ms (a popup sizes and centres itself over a few
+  // frames; its buttons' rectangles are final then).
+  json settled_state() {
+    std::string last = read_file(dir_ / "hook" / "state.json");
+    poll(
+        [&] {
+          std::this_thread::sleep_for(std::chrono::milliseconds(150));
+          std::string now = read_file(dir_ / "hook" / "state.json");
+          const bool is_same = now == last;
+          last = std::move(now);
+          return is_same;
+        },
+        5);
+    return json::parse(last, nullptr, false);
+  }
+  // Clicks the middle of the widget `name` of state.json's `group` ("items", "params", "nodes").
+  void click_widget(const std::string& group, const std::string& name) {
+    const json r = settled_state()[group][name];
+    ASSERT_TRUE(r.is_array()) << "state.json has no " << group << " " << name;
+    click((r[0].get<double>() + r[2].get<double>()) / 2,
+          (r[1].get<double>() + r[3].get<double>()) / 2);
+  }
+  // Polls state.json until `ok` holds for it.
+  bool wait_state(const std::function<bool(const json&)>& ok, double timeout_s = 60) {
+    return poll(
+        [&] {
+          const json s = state();
+          return !s.is_discarded() && s.is_object() && ok(s);
+        },
+        timeout_s);
+  }
+  // No evaluation running or queued, and the viewport shows the current graph's result.
+  bool wait_idle(double timeout_s = 90) {
+    return wait_state(
+        [](const json& s) {
+          return !s["is_busy"].get<bool>() && s["shown_revision"] == s["revision"];
+        },
+        timeout_s);
+  }
+
+  void move_to(double x, double y) {
+    xdo("mousemove --window " + window_ + " " + std::to_string(static_cast<int>(x)) + " " +
+        std::to_string(static_cast<int>(y)));
+  }
+  void click(double x, double y) {
+    move_to(x, y);
+    xdo("click 1");
+  }
+  void key(const std::string& keys) { xdo("key --clearmodifiers " + keys); }
+  // Ctrl+click on an inspector number field turns it into a text field; type `value`, Enter.
+  void type_param(const std::string& param, const std::string& value) {
+    const json r = settled_state()["params"][param];
+    ASSERT_TRUE(r.is_array()) << "the inspector shows no param " << param;
+    move_to((r[0].get<double>() + r[2].get<double>()) / 2,
+            (r[1].get<double>() + r[3].get<double>()) / 2);
+    xdo("keydown ctrl click 1 keyup ctrl");
+    key("ctrl+a");
+    xdo("type --delay 20 " + value);
+    key("Return");
+  }
+  // A point of the viewport away from the control points: its bottom-right corner.
+  void click_viewport() { click(1590, 540); }
+
+  // F12 makes the editor write shot.png; returns the number of distinct colours in the
+  // viewport (as screenshot_test.cpp measures it), or -1 when no picture came.
+  int viewport_colours() {
+    const fs::path shot = dir_ / "hook" / "shot.png";
+    fs::remove(shot);
+    key("F12");
+    if (!poll([&] { return fs::exists(shot); }, 20)) return -1;
+    int w = 0, h = 0, n = 0;
+    unsigned char* px = stbi_load(shot.string().c_str(), &w, &h, &n, 3);
+    if (!px) return -1;
+    std::set<int> colours;
+    for (int y = h / 8; y < h / 2; ++y)
+      for (int x = w / 2; x < w - 10; ++x) {
+        const unsigned char* p = px + (static_cast<std::size_t>(y) * w + x) * 3;
+        colours.insert((p[0] >> 2) << 12 | (p[1] >> 2) << 6 | (p[2] >> 2));
+      }
+    stbi_image_free(px);
+    return static_cast<int>(colours.size());
+  }
+
+  fs::path dir_, graph_;
+  std::string display_, xauth_, window_;
+  int pid_ = 0;
+};
+
+// Issue 12: seed 1 -> 0 (and undo/redo, a return to a state computed before) used to leave the
+// viewport with "0 tris, 296 inst": only the rocks. Also: Ctrl+Z works from the viewport, and a
+// quick key tap (xdotool presses and releases within one frame) is not dropped.
+TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewport) {
+  start("--select noise");
+  const json first = state();
+  const auto tris = first["triangles"].get<int>();
+  ASSERT_GT(tris, 1000);
+  ASSERT_GT(first["instances"].get<int>(), 0) << "paper-default scatters rocks";
+
+  type_param("seed", "1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 20))
+      << "typing the seed made no edit\n"
+      << state().dump();
+  ASSERT_TRUE(wait_idle());
+  EXPECT_EQ(state()["triangles"], tris);
+
+  type_param("seed", "0");  // back to the state evaluated first: all cache hits
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20));
+  ASSERT_TRUE(wait_idle());
+  EXPECT_EQ(state()["triangles"], tris) << "the cave vanished on seed 1 -> 0";
+
+  click_viewport();
+  key("ctrl+z");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 20))
+      << "Ctrl+Z with the viewport focused did nothing";
+  ASSERT_TRUE(wait_idle());
+  EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after undo";
+  key("ctrl+shift+z");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20))
+      << "Ctrl+Shift+Z with the viewport focused did nothing";
+  ASSERT_TRUE(wait_idle());
+  EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after redo";
+  EXPECT_GT(viewport_colours(), 40) << "the viewport looks blank";
+  EXPECT_TRUE(is_running());
+}
+
+// Issue 11 item 5: an error (inner > outer radius) shows on its node and the last good cave stays
+// on screen, marked stale; a kill during an evaluation leaves a recovery file the next start
+// offers.
+TEST_F(EditorUi, AFailedEvaluationKeepsTheCaveAndAKillLeavesARecoveryFile) {
+  start("--select sweep");
+  const auto tris = state()["triangles"].get<int>();
+  ASSERT_GT(tris, 1000);
+  type_param("inner_radius", "900");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["is_stale"].get<bool>(); }, 60))
+      << state().dump();
+  EXPECT_EQ(state()["triangles"], tris) << "the viewport went blank after an error";
+  EXPECT_GT(viewport_colours(), 40);
+  EXPECT_TRUE(state()["is_dirty"].get<bool>());
+
+  // The recovery file is written when the evaluation starts, not after seconds of idling.
+  type_param("inner_radius", "200");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20));
+  stop();  // SIGKILL, whether or not the evaluation finished
+  const fs::path recovery = graph_.string() + ".recovery.json";
+  ASSERT_TRUE(fs::exists(recovery)) << "no recovery file after a kill";
+  EXPECT_NE(read_file(recovery).find("200"), std::string::npos) << "the last edit is not in it";
+
+  start();
+  EXPECT_TRUE(wait_state([](const json& s) { return s["modal"] == "Recover unsaved work?"; }, 20))
+      << state().dump();
+}
+
+// Issues 12 and 16: File > New with unsaved changes asks first; Cancel keeps the work and its
+// recovery file; "Discard changes" replaces the document and removes the recovery file.
+TEST_F(EditorUi, NewWithUnsavedChangesAsksFirst) {
+  start("--select noise");
+  const auto nodes = state()["node_count"].get<int>();
+  move_to(300, 850);  // the canvas, away from the nodes
+  key("Delete");  // removes the selected Noise node
+  ASSERT_TRUE(wait_state([&](const json& s) { return s["node_count"] == nodes - 1; }, 20))
+      << "Delete on the canvas did nothing";
+  ASSERT_TRUE(wait_state([](const json& s) { return s["is_dirty"].get<bool>(); }));
+  const fs::path recovery = graph_.string() + ".recovery.json";
+  ASSERT_TRUE(poll([&] { return fs::exists(recovery); }, 20));
+
+  click_widget("items", "menu/File");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/New"); }, 10));
+  click_widget("items", "menu/New");
+  ASSERT_TRUE(
+      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 10))
+      << "File > New did not ask\n"
+      << state().dump();
+  EXPECT_EQ(state()["node_count"], nodes - 1) << "the work was replaced before the answer";
+  click_widget("items", "popup/Cancel");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == ""; }, 10));
+  EXPECT_EQ(state()["node_count"], nodes - 1);
+  EXPECT_TRUE(fs::exists(recovery)) << "Cancel must keep the recovery file";
+
+  click_widget("items", "menu/File");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/New"); }, 10));
+  click_widget("items", "menu/New");
+  ASSERT_TRUE(
+      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 10));
+  click_widget("items", "popup/Discard changes");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 0; }, 10));
+  EXPECT_FALSE(state()["is_dirty"].get<bool>());
+  EXPECT_FALSE(fs::exists(recovery)) << "the user discarded: the recovery file goes";
+}
+
+}  // namespace
