@@ -545,6 +545,8 @@ struct App {
     j += ", \"modal\": " + json_string(open_modal);
     j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
     j += ", \"active_node\": " + json_string(canvas.active_node);
+    j += ", \"display_node\": " + json_string(canvas.display_node);
+    j += ", \"zoom\": " + std::to_string(canvas.zoom);
     j += ", \"selection\": [";
     bool is_first = true;
     for (const auto& id : doc.selection()) {

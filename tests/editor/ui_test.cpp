@@ -83,9 +83,10 @@ class EditorUi : public ::testing::Test {
     env >> display_ >> xauth_;
     ASSERT_FALSE(display_.empty());
     pid_ = std::stoi(read_file(dir_ / "pid"));
-    window_ = xdo_output("search --sync --name '^Grotto$'");
+    window_ = xdo_output("search --sync --onlyvisible --name '^Grotto$'");
     ASSERT_FALSE(window_.empty()) << log();
-    xdo("windowfocus --sync " + window_);
+    // Focus fails with BadMatch until the window is viewable; retry for a bounded time.
+    ASSERT_TRUE(poll([&] { return try_xdo("windowfocus --sync " + window_); }, 20)) << log();
     ASSERT_TRUE(wait_idle()) << "the first evaluation did not reach the screen\n" << log();
   }
   void stop() {
@@ -109,9 +110,13 @@ class EditorUi : public ::testing::Test {
   std::string xdo_prefix() const {
     return "DISPLAY='" + display_ + "' XAUTHORITY='" + xauth_ + "' timeout 30 xdotool ";
   }
+  bool try_xdo(const std::string& args) {
+    return std::system((xdo_prefix() + args + " >/dev/null 2>&1").c_str()) == 0;
+  }
   void xdo(const std::string& args) {
-    const std::string cmd = xdo_prefix() + args + " >/dev/null 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string err = (dir_ / "xdo.err").string();
+    const std::string cmd = xdo_prefix() + args + " >/dev/null 2>'" + err + "'";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_file(err);
   }
   std::string xdo_output(const std::string& args) {
     const std::string out = (dir_ / "xdo.out").string();
@@ -260,6 +265,63 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
   EXPECT_TRUE(is_running());
 }
 
+// Issue 16: more ways back to a state computed before, each of which made the cave vanish:
+// toggling a node's show-output ring on and off, Ctrl+D, Ctrl+C/Ctrl+V, File > Open of a file with
+// the same content. Also: after Ctrl+A a plain click selects only that node.
+TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
+  start();
+  const auto tris = state()["triangles"].get<int>();
+  ASSERT_GT(tris, 1000);
+  auto cave_is_drawn = [&](const char* what) {
+    ASSERT_TRUE(wait_idle()) << what;
+    EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after " << what;
+  };
+  // The ring at the right of Noise's title bar.
+  const json noise = settled_state()["nodes"]["noise"];
+  const double zoom = state()["zoom"].get<double>();
+  const double ring_x = noise[2].get<double>() - 12 * zoom,
+               ring_y = noise[1].get<double>() + 12 * zoom;
+  click(ring_x, ring_y);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "noise"; }, 10));
+  cave_is_drawn("showing Noise's output");
+  click(ring_x, ring_y);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 10));
+  cave_is_drawn("toggling the show-output ring off");
+
+  move_to(300, 850);
+  key("ctrl+a");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 7; }, 10));
+  click_widget("nodes", "noise");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"] == json{"noise"}; }, 10))
+      << "a click after Ctrl+A kept the selection: " << state()["selection"].dump();
+
+  key("ctrl+d");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 8; }, 10));
+  cave_is_drawn("Ctrl+D");
+  key("ctrl+c");
+  key("ctrl+v");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 10));
+  cave_is_drawn("Ctrl+V");
+
+  // File > Open of a file with the same content as the one already evaluated.
+  fs::copy_file(graph_, dir_ / "same.json");
+  click_widget("items", "menu/File");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 10));
+  click_widget("items", "menu/Open");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Open graph"; }, 10));
+  key("ctrl+a");
+  xdo("type --delay 10 '" + (dir_ / "same.json").string() + "'");
+  key("Return");
+  ASSERT_TRUE(
+      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 10))
+      << "Open with unsaved changes did not ask";
+  click_widget("items", "popup/Discard changes");
+  ASSERT_TRUE(wait_state([&](const json& s) {
+    return s["path"] == (dir_ / "same.json").string() && s["node_count"] == 7;
+  }));
+  cave_is_drawn("File > Open of the same content");
+}
+
 // Issue 11 item 5: an error (inner > outer radius) shows on its node and the last good cave stays
 // on screen, marked stale; a kill during an evaluation leaves a recovery file the next start
 // offers.
@@ -273,10 +335,18 @@ TEST_F(EditorUi, AFailedEvaluationKeepsTheCaveAndAKillLeavesARecoveryFile) {
   EXPECT_EQ(state()["triangles"], tris) << "the viewport went blank after an error";
   EXPECT_GT(viewport_colours(), 40);
   EXPECT_TRUE(state()["is_dirty"].get<bool>());
+  // Saving it keeps the user's work but says it does not evaluate.
+  move_to(300, 850);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 10));
+  EXPECT_NE(state()["status"].get<std::string>().find("does not evaluate"), std::string::npos)
+      << state()["status"];
 
   // The recovery file is written when the evaluation starts, not after seconds of idling.
   type_param("inner_radius", "200");
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20));
+  EXPECT_TRUE(wait_state([](const json& s) { return s["status"] == ""; }, 10))
+      << "the menu-bar message outlived the next edit: " << state()["status"];
   stop();  // SIGKILL, whether or not the evaluation finished
   const fs::path recovery = graph_.string() + ".recovery.json";
   ASSERT_TRUE(fs::exists(recovery)) << "no recovery file after a kill";
@@ -285,6 +355,20 @@ TEST_F(EditorUi, AFailedEvaluationKeepsTheCaveAndAKillLeavesARecoveryFile) {
   start();
   EXPECT_TRUE(wait_state([](const json& s) { return s["modal"] == "Recover unsaved work?"; }, 20))
       << state().dump();
+}
+
+// Issue 12: Export .glb's default out/cave.glb failed when out/ did not exist.
+TEST_F(EditorUi, ExportToTheDefaultPathCreatesItsFolder) {
+  start();
+  ASSERT_FALSE(fs::exists(dir_ / "out"));
+  click_widget("items", "menu/File");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Export"); }, 10));
+  click_widget("items", "menu/Export");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Export .glb"; }, 10));
+  key("Return");  // the default path, relative to the editor's folder (dir_)
+  ASSERT_TRUE(poll([&] { return fs::exists(dir_ / "out" / "cave.glb"); }, 60)) << state()["status"];
+  EXPECT_GT(fs::file_size(dir_ / "out" / "cave.glb"), 10000u);
+  EXPECT_TRUE(wait_state([](const json& s) { return s["status"] == "exported out/cave.glb"; }, 10));
 }
 
 // Issues 12 and 16: File > New with unsaved changes asks first; Cancel keeps the work and its
