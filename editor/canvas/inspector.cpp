@@ -12,6 +12,10 @@
 namespace grotto::editor {
 namespace {
 
+// The printf format of a float widget showing `v`: whole numbers from 10,000 up (22030, not
+// 2.203e+04), else four significant digits.
+const char* float_format(double v) { return std::fabs(v) >= 1e4 ? "%.0f" : "%.4g"; }
+
 bool is_finite_range(double lo, double hi) {
   return std::isfinite(lo) && std::isfinite(hi) && hi - lo <= 1e6;
 }
@@ -26,7 +30,8 @@ void tooltip_for(const graph::ParamDecl& p) {
                       graph::param_to_text(p, p.default_value).c_str());
   if (p.type == graph::ParamType::kInt || p.type == graph::ParamType::kFloat ||
       p.type == graph::ParamType::kRange || p.type == graph::ParamType::kVec3)
-    ImGui::TextDisabled("range %g .. %g", p.min, p.max);
+    ImGui::TextDisabled("range %s .. %s", format_number(p.min).c_str(),
+                        format_number(p.max).c_str());
   ImGui::PopTextWrapPos();
   ImGui::EndTooltip();
 }
@@ -113,11 +118,11 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
     }
     ImGui::TableNextColumn();
     if (ImGui::SmallButton("+")) {
-      graph::Table edited = table;
-      edited.rows.insert(edited.rows.begin() + static_cast<std::ptrdiff_t>(r) + 1, table.rows[r]);
-      commit(doc, s, node, p, std::move(edited));
+      const int pc = p.column_index("position"), tc = p.column_index("tangent");
+      commit(doc, s, node, p, insert_row_after(table, r, pc, tc));
     }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Insert a copy of this row after it");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Insert a point after this one, halfway to the next (or beyond the last)");
     ImGui::SameLine();
     if (ImGui::SmallButton("-")) {
       graph::Table edited = table;
@@ -165,11 +170,11 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
                           p.max > 1000 * std::max(p.min, 1e-9);
       const bool changed =
           std::isfinite(p.min) && std::isfinite(p.max)
-              ? ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v, &p.min, &p.max, "%.4g",
-                                    is_log ? ImGuiSliderFlags_Logarithmic : 0)
+              ? ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v, &p.min, &p.max,
+                                    float_format(v), is_log ? ImGuiSliderFlags_Logarithmic : 0)
               : ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &v,
                                   static_cast<float>(drag_speed(p.min, p.max, v)), &p.min, &p.max,
-                                  "%.4g");
+                                  float_format(v));
       if (changed) commit(doc, s, node, p, v);
       tooltip_for(p);
       break;
@@ -223,6 +228,15 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
 }
 
 }  // namespace
+
+std::string format_number(double v) {
+  char buf[64];
+  if (std::isfinite(v) && std::fabs(v) < 1e18 && (std::fabs(v) >= 1e4 || v == std::round(v)))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
 
 void draw_inspector(Document& doc, CanvasState& s) {
   const graph::Node* n = doc.graph().find_node(s.active_node);

@@ -158,4 +158,29 @@ graph::Status duplicate_selection(Document& doc, double dx, double dy) {
   return graph::ok_status();
 }
 
+graph::Table insert_row_after(const graph::Table& table, std::size_t row, int position_column,
+                              int tangent_column) {
+  assert(row < table.rows.size() && "insert_row_after needs an existing row");
+  graph::Table out = table;
+  std::vector<graph::Cell> added = table.rows[row];
+  auto position = [&](std::size_t r) -> const graph::Vec3* {
+    return position_column < 0 ? nullptr
+                               : std::get_if<graph::Vec3>(&table.rows[r][position_column]);
+  };
+  if (const graph::Vec3* p = position(row)) {
+    graph::Vec3 q{p->x + 100, p->y, p->z};
+    if (row + 1 < table.rows.size()) {
+      if (const graph::Vec3* next = position(row + 1))
+        q = {(p->x + next->x) / 2, (p->y + next->y) / 2, (p->z + next->z) / 2};
+    } else if (row > 0) {
+      if (const graph::Vec3* prev = position(row - 1))
+        q = {2 * p->x - prev->x, 2 * p->y - prev->y, 2 * p->z - prev->z};
+    }
+    added[position_column] = q;
+    if (tangent_column >= 0) added[tangent_column] = std::monostate{};
+  }
+  out.rows.insert(out.rows.begin() + static_cast<std::ptrdiff_t>(row) + 1, std::move(added));
+  return out;
+}
+
 }  // namespace grotto::editor

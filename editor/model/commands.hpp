@@ -33,6 +33,14 @@ graph::Status move_nodes(Document& doc, const std::vector<std::string>& ids, dou
 // "set:node.param" / "move": one undo step per continuous gesture.
 std::string coalesce_key_for(const std::string& node, const std::string& param);
 
+// `table` with a new row after `row`, for the inspector's `+`. With a Vec3 position column
+// (`position_column` >= 0) the new point lies halfway to the next one, or after the last one a
+// segment's length further along the last segment (100 cm along +X for a single point), so it
+// never coincides with a neighbour; an optional tangent column (`tangent_column` >= 0) is left
+// derived. Other cells are copied from `row`. `row` must be a valid row index.
+graph::Table insert_row_after(const graph::Table& table, std::size_t row, int position_column,
+                              int tangent_column);
+
 // Clipboard: the selected nodes and the links between them, as a graph file (JSON text), so
 // it can be pasted into another editor, or saved as a file and loaded by `grotto`.
 std::string copy_nodes(const graph::Graph& graph, const std::vector<std::string>& ids);

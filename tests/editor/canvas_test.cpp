@@ -323,3 +323,21 @@ TEST_F(CanvasHarness, ExportBadgeSaysUpstreamFailedWhenWhatFeedsItFailed) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: values showed as 2.203e+04 and the seed's range tooltip as 4.29497e+09.
+TEST(EditorInspector, NumbersAreWrittenAsPeopleWriteThem) {
+  EXPECT_EQ(format_number(22030), "22030");
+  EXPECT_EQ(format_number(22030.4), "22030");
+  EXPECT_EQ(format_number(4294967295.0), "4294967295");
+  EXPECT_EQ(format_number(100000), "100000");
+  EXPECT_EQ(format_number(40), "40");
+  EXPECT_EQ(format_number(2.5), "2.5");
+  EXPECT_EQ(format_number(0.004), "0.004");
+  EXPECT_EQ(format_number(-1500), "-1500");
+}
+
+}  // namespace
+}  // namespace grotto::editor

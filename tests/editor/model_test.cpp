@@ -11,6 +11,7 @@
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
+#include "graph/evaluator.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
@@ -181,6 +182,33 @@ TEST(EditorCommands, RemoveNodesTakesTheirLinksAndUndoBringsThemBack) {
   EXPECT_TRUE(doc.selection().empty()) << "selection drops removed nodes";
   ASSERT_TRUE(doc.undo());
   EXPECT_EQ(doc.graph().links(), links);
+}
+
+// Issue 16: `+` inserted an exact copy of the row, at once an error ("points[2] and points[3]
+// coincide").
+TEST(EditorCommands, InsertingAControlPointNeverCoincidesWithANeighbour) {
+  graph::Table t;
+  t.rows = {{graph::Vec3{0, 0, 0}, graph::Vec3{10, 0, 0}, 1.0},
+            {graph::Vec3{1000, 200, 0}, std::monostate{}, 1.5}};
+  const graph::Table mid = insert_row_after(t, 0, 0, 1);
+  ASSERT_EQ(mid.rows.size(), 3u);
+  EXPECT_EQ(std::get<graph::Vec3>(mid.rows[1][0]), (graph::Vec3{500, 100, 0}));
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(mid.rows[1][1])) << "tangent left derived";
+  EXPECT_EQ(std::get<double>(mid.rows[1][2]), 1.0) << "other cells copied";
+  EXPECT_EQ(mid.rows[2], t.rows[1]);
+  const graph::Table end = insert_row_after(t, 1, 0, 1);
+  ASSERT_EQ(end.rows.size(), 3u);
+  EXPECT_EQ(std::get<graph::Vec3>(end.rows[2][0]), (graph::Vec3{2000, 400, 0}));
+  // The real Spline accepts the result.
+  Document doc(nodes::builtin_registry());
+  ASSERT_TRUE(add_node(doc, "Spline", 0, 0).ok());
+  const auto points = std::get<graph::Table>(doc.graph().find_node("spline")->params.at("points"));
+  for (std::size_t r = 0; r < points.rows.size(); ++r) {
+    ASSERT_TRUE(set_param(doc, "spline", "points", insert_row_after(points, r, 0, 1)).ok()) << r;
+    graph::Cache cache;
+    const auto result = graph::evaluate(doc.graph(), cache);
+    EXPECT_TRUE(result.ok()) << "row " << r << ": " << result.report("spline")->error.to_string();
+  }
 }
 
 TEST(EditorClipboard, CopyPasteRenamesAndKeepsInternalLinks) {
