@@ -536,7 +536,12 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
     (void)remove_nodes(doc, selected);
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_V))) {
     const char* text = ImGui::GetClipboardText();
-    auto pasted = paste_nodes(doc, text ? text : "", 40, 40);
+    const ImVec2 m = io.MousePos;
+    const bool is_over_canvas = m.x >= s.origin.x && m.y >= s.origin.y &&
+                                m.x < s.origin.x + s.size.x && m.y < s.origin.y + s.size.y;
+    const ImVec2 at = screen_to_canvas(s, m);
+    auto pasted = is_over_canvas ? paste_nodes_at(doc, text ? text : "", at.x, at.y)
+                                 : paste_nodes(doc, text ? text : "", 40, 40);
     if (pasted)
       doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
     else

@@ -256,13 +256,22 @@ void draw_inspector(Document& doc, CanvasState& s) {
   ImGui::PushTextWrapPos();
   ImGui::TextDisabled("%s", decl.doc.c_str());
   ImGui::PopTextWrapPos();
-  if (auto st = doc.graph().validate_node(id); !st) {
+  // The node's problem, in a box of fixed height that is there with or without one: a message
+  // appearing must not push the rows down under the cursor while the user is typing.
+  const auto problem = doc.graph().validate_node(id);
+  ImGui::BeginChild("##problem", {0, ImGui::GetTextLineHeightWithSpacing() * 2}, false,
+                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  if (!problem) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(235, 120, 100, 255));
     ImGui::PushTextWrapPos();
-    ImGui::TextUnformatted(st.error().to_string().c_str());
+    ImGui::TextUnformatted(problem.error().to_string().c_str());
     ImGui::PopTextWrapPos();
     ImGui::PopStyleColor();
+    if (ImGui::IsWindowHovered()) ImGui::SetTooltip("%s", problem.error().to_string().c_str());
+  } else {
+    ImGui::TextDisabled("no problems");
   }
+  ImGui::EndChild();
   ImGui::Separator();
   s.param_rects.clear();
   for (const auto& p : decl.params) {

@@ -1,5 +1,6 @@
 #include "editor/model/commands.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cctype>
 #include <map>
@@ -147,6 +148,20 @@ graph::Expected<std::vector<std::string>> paste_nodes(Document& doc, const std::
   });
   if (!s) return s.error();
   return new_ids;
+}
+
+graph::Expected<std::vector<std::string>> paste_nodes_at(Document& doc, const std::string& text,
+                                                         double x, double y) {
+  auto loaded = graph::load_graph(text, doc.registry());
+  if (!loaded) return loaded.error();
+  double min_x = 0, min_y = 0;
+  bool is_first = true;
+  for (const auto& [id, n] : loaded.value().nodes()) {
+    min_x = is_first ? n.ui.x : std::min(min_x, n.ui.x);
+    min_y = is_first ? n.ui.y : std::min(min_y, n.ui.y);
+    is_first = false;
+  }
+  return paste_nodes(doc, text, x - min_x, y - min_y);
 }
 
 graph::Status duplicate_selection(Document& doc, double dx, double dy) {

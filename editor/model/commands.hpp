@@ -49,6 +49,10 @@ std::string copy_nodes(const graph::Graph& graph, const std::vector<std::string>
 // Text that is not a valid graph file returns the loader's message and changes nothing.
 graph::Expected<std::vector<std::string>> paste_nodes(Document& doc, const std::string& text,
                                                       double dx, double dy);
+// paste_nodes placing the pasted group's top-left node corner (its smallest x and y) at canvas
+// position (x, y): Ctrl+V pastes at the cursor.
+graph::Expected<std::vector<std::string>> paste_nodes_at(Document& doc, const std::string& text,
+                                                         double x, double y);
 // copy + paste of the selection, offset; selects the copies.
 graph::Status duplicate_selection(Document& doc, double dx, double dy);
 

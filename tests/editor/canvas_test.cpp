@@ -341,3 +341,46 @@ TEST(EditorInspector, NumbersAreWrittenAsPeopleWriteThem) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: pasted copies landed at +40/+40, on top of the originals.
+TEST_F(CanvasHarness, PasteLandsAtTheCursor) {
+  press(body("noise"));
+  release(body("noise"));
+  key(ImGui::GetIO().KeyMap[ImGuiKey_C], true);
+  move({700, 600});
+  key(ImGui::GetIO().KeyMap[ImGuiKey_V], true);
+  const auto* copy = doc.graph().find_node("noise_2");
+  ASSERT_NE(copy, nullptr);
+  const ImVec2 at = screen_to_canvas(state, {700, 600});
+  EXPECT_NEAR(copy->ui.x, at.x, 1e-3);
+  EXPECT_NEAR(copy->ui.y, at.y, 1e-3);
+}
+
+// Issue 16: an error line appearing above the control-point table pushed the rows down under
+// the cursor, and the next typed value went into the wrong row.
+TEST_F(CanvasHarness, AProblemAppearingDoesNotMoveTheInspectorRows) {
+  state.active_node = "sweep";
+  auto inspector_frame = [&] {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize({700, 500});
+    ImGui::Begin("inspector");
+    draw_inspector(doc, state);
+    ImGui::End();
+    ImGui::Render();
+  };
+  inspector_frame();
+  inspector_frame();  // the window's first frame lays out differently
+  const auto before = state.param_rects;
+  ASSERT_TRUE(before.count("resolution"));
+  ASSERT_TRUE(set_param(doc, "sweep", "inner_radius", 900.0).ok());
+  ASSERT_FALSE(doc.graph().validate_node("sweep").ok());
+  inspector_frame();
+  EXPECT_EQ(state.param_rects, before);
+}
+
+}  // namespace
+}  // namespace grotto::editor
