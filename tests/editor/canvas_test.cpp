@@ -85,6 +85,16 @@ class CanvasHarness : public ::testing::Test {
   ImVec2 pin(const std::string& node, const std::string& port, bool is_output) {
     return pin_position(state, doc.graph(), node, port, is_output);
   }
+  // One frame drawing only the inspector of state.active_node, in a 500x800 window.
+  void inspector_frame() {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize({500, 800});
+    ImGui::Begin("inspector");
+    draw_inspector(doc, state);
+    ImGui::End();
+    ImGui::Render();
+  }
   // An evaluation report in which Sweep failed on its radii.
   static graph::EvalResult sweep_failed() {
     graph::EvalResult result;
@@ -233,13 +243,7 @@ TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
     auto id = add_node(doc, d->type_id, 0, 0);
     ASSERT_TRUE(id.ok()) << d->type_id;
     state.active_node = id.value();
-    ImGui::NewFrame();
-    ImGui::SetNextWindowPos({0, 0});
-    ImGui::SetNextWindowSize({500, 800});
-    ImGui::Begin("inspector");
-    draw_inspector(doc, state);
-    ImGui::End();
-    ImGui::Render();
+    inspector_frame();
     EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 100) << d->type_id;
   }
   EXPECT_TRUE(state.message.empty()) << state.message;
@@ -363,15 +367,6 @@ TEST_F(CanvasHarness, PasteLandsAtTheCursor) {
 // the cursor, and the next typed value went into the wrong row.
 TEST_F(CanvasHarness, AProblemAppearingDoesNotMoveTheInspectorRows) {
   state.active_node = "sweep";
-  auto inspector_frame = [&] {
-    ImGui::NewFrame();
-    ImGui::SetNextWindowPos({0, 0});
-    ImGui::SetNextWindowSize({700, 500});
-    ImGui::Begin("inspector");
-    draw_inspector(doc, state);
-    ImGui::End();
-    ImGui::Render();
-  };
   inspector_frame();
   inspector_frame();  // the window's first frame lays out differently
   const auto before = state.param_rects;
