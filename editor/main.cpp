@@ -528,11 +528,13 @@ struct App {
     submit();
   }
 
-  // What the --test-dir hook writes: what a test can check without reading pixels.
+  // What the --test-dir hook writes: what a test can check without reading pixels. The frame
+  // number tells a test that the editor went idle (the layout of new popups has settled).
   std::string state_json() const {
     const Scene& sc = viewport.scene();
     std::string j = "{";
-    j += "\"revision\": " + std::to_string(doc.revision());
+    j += "\"frame\": " + std::to_string(ImGui::GetFrameCount());
+    j += ", \"revision\": " + std::to_string(doc.revision());
     j += ", \"is_dirty\": " + std::string(doc.is_dirty() ? "true" : "false");
     j += ", \"path\": " + json_string(doc.path());
     j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
@@ -543,6 +545,7 @@ struct App {
     j += ", \"instances\": " + std::to_string(sc.instance_count);
     j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
     j += ", \"modal\": " + json_string(open_modal);
+    j += ", \"is_typing\": " + std::string(ImGui::GetIO().WantTextInput ? "true" : "false");
     j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
     j += ", \"active_node\": " + json_string(canvas.active_node);
     j += ", \"display_node\": " + json_string(canvas.display_node);

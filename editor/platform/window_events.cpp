@@ -14,12 +14,12 @@ WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
   glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
     from(w)->on_key({key, scancode, action, mods});
   });
-  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned int c) {
-    from(w)->has_event_ = true;
-    ImGui_ImplGlfw_CharCallback(w, c);
-  });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned int c) { from(w)->on_char(c); });
   glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int button, int action, int mods) {
-    from(w)->has_event_ = true;
+    WindowEvents* self = from(w);
+    self->has_event_ = true;
+    // Ctrl+click: a Ctrl released in this batch is released after the click's frame.
+    if (action == GLFW_PRESS) self->has_press_this_pump_ = true;
     ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
   });
   glfwSetScrollCallback(window, [](GLFWwindow* w, double x, double y) {
@@ -55,15 +55,26 @@ WindowEvents* WindowEvents::from(GLFWwindow* window) {
 
 void WindowEvents::on_key(const KeyEvent& e) {
   has_event_ = true;
-  // After a press, every release of this pump waits for the next frame, so that the frame sees
-  // the pressed key with the modifiers held with it (xdotool's ctrl+z releases Ctrl first, and
-  // Ctrl may have been pressed a frame earlier).
+  // After a key or mouse-button press, every key release of this pump waits for the next frame,
+  // so that the frame sees the press with the modifiers held with it (xdotool's ctrl+z releases
+  // Ctrl first, and Ctrl may have been pressed a frame earlier).
   if ((e.action == GLFW_RELEASE && has_press_this_pump_) || !deferred_.empty()) {
-    deferred_.push_back(e);  // keep the order of everything after a held-back release
+    deferred_.push_back({e, 0});  // keep the order of everything after a held-back release
     return;
   }
   if (e.action == GLFW_PRESS) has_press_this_pump_ = true;
   ImGui_ImplGlfw_KeyCallback(window_, e.key, e.scancode, e.action, e.mods);
+}
+
+void WindowEvents::on_char(unsigned int c) {
+  has_event_ = true;
+  // Behind a held-back release (say Ctrl's), a character must wait too: ImGui ignores typed
+  // characters while Ctrl is down.
+  if (!deferred_.empty()) {
+    deferred_.push_back({{}, c});
+    return;
+  }
+  ImGui_ImplGlfw_CharCallback(window_, c);
 }
 
 bool WindowEvents::pump(double timeout_s) {
@@ -71,9 +82,9 @@ bool WindowEvents::pump(double timeout_s) {
   has_press_this_pump_ = false;
   // Releases (and what followed them) held back from the last pump reach ImGui one frame after
   // their press. A press among them starts a new frame's worth of taps.
-  std::vector<KeyEvent> replay;
+  std::vector<Deferred> replay;
   replay.swap(deferred_);
-  for (const auto& e : replay) on_key(e);
+  for (const auto& e : replay) e.codepoint ? on_char(e.codepoint) : on_key(e.key);
   const bool had_replay = !replay.empty();
   if (had_replay || timeout_s <= 0)
     glfwPollEvents();

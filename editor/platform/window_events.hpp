@@ -37,15 +37,20 @@ class WindowEvents {
 
  private:
   struct KeyEvent {
-    int key, scancode, action, mods;
+    int key = 0, scancode = 0, action = 0, mods = 0;
+  };
+  struct Deferred {
+    KeyEvent key;  // when codepoint is 0
+    unsigned int codepoint = 0;  // a typed character
   };
   static WindowEvents* from(GLFWwindow* window);
   void on_key(const KeyEvent& e);
+  void on_char(unsigned int c);
 
   GLFWwindow* window_;
   bool has_event_ = false;
-  bool has_press_this_pump_ = false;  // a key went down since the last pump() began
-  std::vector<KeyEvent> deferred_;  // releases held back for the next frame
+  bool has_press_this_pump_ = false;  // a key or button went down since the last pump() began
+  std::vector<Deferred> deferred_;  // releases (and what came after them) for the next frame
   std::vector<std::string> dropped_;
 };
 

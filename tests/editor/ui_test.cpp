@@ -140,19 +140,19 @@ class EditorUi : public ::testing::Test {
     const std::string text = read_file(dir_ / "hook" / "state.json");
     return json::parse(text, nullptr, false);
   }
-  // state.json once it stopped changing for 200 ms (a popup sizes and centres itself over a few
-  // frames; its buttons' rectangles are final then).
+  // state.json once the editor stopped drawing frames for 300 ms (it carries the frame number):
+  // a popup sizes and centres itself over a few frames, its buttons' rectangles are final then.
   json settled_state() {
     std::string last = read_file(dir_ / "hook" / "state.json");
     poll(
         [&] {
-          std::this_thread::sleep_for(std::chrono::milliseconds(150));
+          std::this_thread::sleep_for(std::chrono::milliseconds(300));
           std::string now = read_file(dir_ / "hook" / "state.json");
           const bool is_same = now == last;
           last = std::move(now);
           return is_same;
         },
-        5);
+        10);
     return json::parse(last, nullptr, false);
   }
   // Clicks the middle of the widget `name` of state.json's `group` ("items", "params", "nodes").
@@ -196,9 +196,15 @@ class EditorUi : public ::testing::Test {
     move_to((r[0].get<double>() + r[2].get<double>()) / 2,
             (r[1].get<double>() + r[3].get<double>()) / 2);
     xdo("keydown ctrl click 1 keyup ctrl");
+    ASSERT_TRUE(wait_for_text_field()) << "Ctrl+click did not open a text field on " << param;
     key("ctrl+a");
     xdo("type --delay 20 " + value);
     key("Return");
+  }
+  // Keys typed before a text field has the focus would go elsewhere (a loaded machine may
+  // batch several xdotool commands into one frame).
+  bool wait_for_text_field() {
+    return wait_state([](const json& s) { return s["is_typing"].get<bool>(); }, 20);
   }
   // A point of the viewport away from the control points: its bottom-right corner.
   void click_viewport() { click(1590, 540); }
@@ -239,25 +245,25 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
   ASSERT_GT(first["instances"].get<int>(), 0) << "paper-default scatters rocks";
 
   type_param("seed", "1");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 20))
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
       << "typing the seed made no edit\n"
       << state().dump();
   ASSERT_TRUE(wait_idle());
   EXPECT_EQ(state()["triangles"], tris);
 
   type_param("seed", "0");  // back to the state evaluated first: all cache hits
-  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30));
   ASSERT_TRUE(wait_idle());
   EXPECT_EQ(state()["triangles"], tris) << "the cave vanished on seed 1 -> 0";
 
   click_viewport();
   key("ctrl+z");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 20))
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
       << "Ctrl+Z with the viewport focused did nothing";
   ASSERT_TRUE(wait_idle());
   EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after undo";
   key("ctrl+shift+z");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20))
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30))
       << "Ctrl+Shift+Z with the viewport focused did nothing";
   ASSERT_TRUE(wait_idle());
   EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after redo";
@@ -282,38 +288,39 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
   const double ring_x = noise[2].get<double>() - 12 * zoom,
                ring_y = noise[1].get<double>() + 12 * zoom;
   click(ring_x, ring_y);
-  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "noise"; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "noise"; }, 30));
   cave_is_drawn("showing Noise's output");
   click(ring_x, ring_y);
-  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 30));
   cave_is_drawn("toggling the show-output ring off");
 
   move_to(300, 850);
   key("ctrl+a");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 7; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 7; }, 30));
   click_widget("nodes", "noise");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"] == json{"noise"}; }, 10))
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"] == json{"noise"}; }, 30))
       << "a click after Ctrl+A kept the selection: " << state()["selection"].dump();
 
   key("ctrl+d");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 8; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 8; }, 30));
   cave_is_drawn("Ctrl+D");
   key("ctrl+c");
   key("ctrl+v");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 30));
   cave_is_drawn("Ctrl+V");
 
   // File > Open of a file with the same content as the one already evaluated.
   fs::copy_file(graph_, dir_ / "same.json");
   click_widget("items", "menu/File");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 30));
   click_widget("items", "menu/Open");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Open graph"; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Open graph"; }, 30));
+  ASSERT_TRUE(wait_for_text_field());
   key("ctrl+a");
   xdo("type --delay 10 '" + (dir_ / "same.json").string() + "'");
   key("Return");
   ASSERT_TRUE(
-      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 10))
+      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 30))
       << "Open with unsaved changes did not ask";
   click_widget("items", "popup/Discard changes");
   ASSERT_TRUE(wait_state([&](const json& s) {
@@ -338,14 +345,14 @@ TEST_F(EditorUi, AFailedEvaluationKeepsTheCaveAndAKillLeavesARecoveryFile) {
   // Saving it keeps the user's work but says it does not evaluate.
   move_to(300, 850);
   key("ctrl+s");
-  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
   EXPECT_NE(state()["status"].get<std::string>().find("does not evaluate"), std::string::npos)
       << state()["status"];
 
   // The recovery file is written when the evaluation starts, not after seconds of idling.
   type_param("inner_radius", "200");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 20));
-  EXPECT_TRUE(wait_state([](const json& s) { return s["status"] == ""; }, 10))
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30));
+  EXPECT_TRUE(wait_state([](const json& s) { return s["status"] == ""; }, 30))
       << "the menu-bar message outlived the next edit: " << state()["status"];
   stop();  // SIGKILL, whether or not the evaluation finished
   const fs::path recovery = graph_.string() + ".recovery.json";
@@ -353,7 +360,7 @@ TEST_F(EditorUi, AFailedEvaluationKeepsTheCaveAndAKillLeavesARecoveryFile) {
   EXPECT_NE(read_file(recovery).find("200"), std::string::npos) << "the last edit is not in it";
 
   start();
-  EXPECT_TRUE(wait_state([](const json& s) { return s["modal"] == "Recover unsaved work?"; }, 20))
+  EXPECT_TRUE(wait_state([](const json& s) { return s["modal"] == "Recover unsaved work?"; }, 30))
       << state().dump();
 }
 
@@ -362,13 +369,14 @@ TEST_F(EditorUi, ExportToTheDefaultPathCreatesItsFolder) {
   start();
   ASSERT_FALSE(fs::exists(dir_ / "out"));
   click_widget("items", "menu/File");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Export"); }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Export"); }, 30));
   click_widget("items", "menu/Export");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Export .glb"; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Export .glb"; }, 30));
+  ASSERT_TRUE(wait_for_text_field());
   key("Return");  // the default path, relative to the editor's folder (dir_)
   ASSERT_TRUE(poll([&] { return fs::exists(dir_ / "out" / "cave.glb"); }, 60)) << state()["status"];
   EXPECT_GT(fs::file_size(dir_ / "out" / "cave.glb"), 10000u);
-  EXPECT_TRUE(wait_state([](const json& s) { return s["status"] == "exported out/cave.glb"; }, 10));
+  EXPECT_TRUE(wait_state([](const json& s) { return s["status"] == "exported out/cave.glb"; }, 30));
 }
 
 // Issues 12 and 16: File > New with unsaved changes asks first; Cancel keeps the work and its
@@ -378,32 +386,32 @@ TEST_F(EditorUi, NewWithUnsavedChangesAsksFirst) {
   const auto nodes = state()["node_count"].get<int>();
   move_to(300, 850);  // the canvas, away from the nodes
   key("Delete");  // removes the selected Noise node
-  ASSERT_TRUE(wait_state([&](const json& s) { return s["node_count"] == nodes - 1; }, 20))
+  ASSERT_TRUE(wait_state([&](const json& s) { return s["node_count"] == nodes - 1; }, 30))
       << "Delete on the canvas did nothing";
   ASSERT_TRUE(wait_state([](const json& s) { return s["is_dirty"].get<bool>(); }));
   const fs::path recovery = graph_.string() + ".recovery.json";
   ASSERT_TRUE(poll([&] { return fs::exists(recovery); }, 20));
 
   click_widget("items", "menu/File");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/New"); }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/New"); }, 30));
   click_widget("items", "menu/New");
   ASSERT_TRUE(
-      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 10))
+      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 30))
       << "File > New did not ask\n"
       << state().dump();
   EXPECT_EQ(state()["node_count"], nodes - 1) << "the work was replaced before the answer";
   click_widget("items", "popup/Cancel");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == ""; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == ""; }, 30));
   EXPECT_EQ(state()["node_count"], nodes - 1);
   EXPECT_TRUE(fs::exists(recovery)) << "Cancel must keep the recovery file";
 
   click_widget("items", "menu/File");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/New"); }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/New"); }, 30));
   click_widget("items", "menu/New");
   ASSERT_TRUE(
-      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 10));
+      wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 30));
   click_widget("items", "popup/Discard changes");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 0; }, 10));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 0; }, 30));
   EXPECT_FALSE(state()["is_dirty"].get<bool>());
   EXPECT_FALSE(fs::exists(recovery)) << "the user discarded: the recovery file goes";
 }
