@@ -451,7 +451,14 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
                    : graph::Link{{target->node, target->port}, {s.link_node, s.link_port}};
         const std::string why = type_refusal(g, link->from, link->to);
         if (!why.empty()) {
-          dl->AddText({mouse.x + 14, mouse.y + 4}, kErrorColor, why.c_str());
+          // Over the nodes and other panels, not under them, and kept inside the window.
+          const ImVec2 size = ImGui::CalcTextSize(why.c_str());
+          const float display_w = ImGui::GetIO().DisplaySize.x;
+          const float x = std::max(2.0f, std::min(mouse.x + 14, display_w - size.x - 6));
+          ImDrawList* top = ImGui::GetForegroundDrawList();
+          top->AddRectFilled({x - 4, mouse.y + 2}, {x + size.x + 4, mouse.y + size.y + 6},
+                             IM_COL32(30, 20, 20, 230), 3.0f);
+          top->AddText({x, mouse.y + 4}, kErrorColor, why.c_str());
           dl->AddCircle(pin_position(s, g, target->node, target->port, target->is_output),
                         kPinRadius * s.zoom + 4, kErrorColor, 16, 2.0f);
         }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -375,6 +376,29 @@ TEST_F(CanvasHarness, AProblemAppearingDoesNotMoveTheInspectorRows) {
   ASSERT_FALSE(doc.graph().validate_node("sweep").ok());
   inspector_frame();
   EXPECT_EQ(state.param_rects, before);
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: the hint for an incompatible link was drawn under the nodes and clipped at the
+// panel edge. It is drawn on the foreground list, over everything, inside the window.
+TEST_F(CanvasHarness, IncompatibleLinkHintIsDrawnOverEverything) {
+  auto id = add_node(doc, "Noise", 300, 320);
+  ASSERT_TRUE(id.ok());
+  frame();
+  press(pin("spline", "curve", true));
+  move(pin(id.value(), "mesh", false));
+  EXPECT_GT(ImGui::GetForegroundDrawList()->VtxBuffer.Size, 0) << "no hint on the foreground";
+  float max_x = 0;
+  for (const auto& v : ImGui::GetForegroundDrawList()->VtxBuffer) max_x = std::max(max_x, v.pos.x);
+  EXPECT_LE(max_x, ImGui::GetIO().DisplaySize.x);
+  release(pin(id.value(), "mesh", false));
+  frame();
+  EXPECT_EQ(ImGui::GetForegroundDrawList()->VtxBuffer.Size, 0) << "the hint outlived the drag";
 }
 
 }  // namespace
