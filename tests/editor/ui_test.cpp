@@ -69,8 +69,9 @@ class EditorUi : public ::testing::Test {
     fs::remove(dir_ / "env");
     // The inner shell records its pid and the display and auth file xvfb-run chose (the env file
     // last: it says both are there), then becomes the editor (same pid).
-    const std::string inner = "echo $$ > '" + (dir_ / "pid").string() + "' && echo \"$DISPLAY " +
-                              "$XAUTHORITY\" > '" + (dir_ / "env.tmp").string() + "' && mv '" +
+    const std::string inner = "echo $$ $PPID > '" + (dir_ / "pid").string() +
+                              "' && echo \"$DISPLAY " + "$XAUTHORITY\" > '" +
+                              (dir_ / "env.tmp").string() + "' && mv '" +
                               (dir_ / "env.tmp").string() + "' '" + (dir_ / "env").string() +
                               "' && exec " + GROTTO_EDITOR_PATH + " --test-dir '" +
                               (dir_ / "hook").string() + "' " + args + " '" + graph_.string() + "'";
@@ -82,18 +83,26 @@ class EditorUi : public ::testing::Test {
     std::istringstream env(read_file(dir_ / "env"));
     env >> display_ >> xauth_;
     ASSERT_FALSE(display_.empty());
-    pid_ = std::stoi(read_file(dir_ / "pid"));
+    std::istringstream pids(read_file(dir_ / "pid"));
+    pids >> pid_ >> xvfb_run_pid_;
     window_ = xdo_output("search --sync --onlyvisible --name '^Grotto$'");
     ASSERT_FALSE(window_.empty()) << log();
     // Focus fails with BadMatch until the window is viewable; retry for a bounded time.
     ASSERT_TRUE(poll([&] { return try_xdo("windowfocus --sync " + window_); }, 20)) << log();
     ASSERT_TRUE(wait_idle()) << "the first evaluation did not reach the screen\n" << log();
   }
+  // Kills the editor; xvfb-run then stops its X server. If xvfb-run does not exit in a bounded
+  // time, SIGTERM makes it clean up its server (never leave an Xvfb behind).
   void stop() {
     if (pid_ > 0) {
       ::kill(pid_, SIGKILL);
       poll([&] { return ::kill(pid_, 0) != 0; }, 10);
       pid_ = 0;
+    }
+    if (xvfb_run_pid_ > 0) {
+      if (!poll([&] { return ::kill(xvfb_run_pid_, 0) != 0; }, 10)) ::kill(xvfb_run_pid_, SIGTERM);
+      poll([&] { return ::kill(xvfb_run_pid_, 0) != 0; }, 10);
+      xvfb_run_pid_ = 0;
     }
   }
   bool is_running() const { return pid_ > 0 && ::kill(pid_, 0) == 0; }
@@ -231,7 +240,8 @@ class EditorUi : public ::testing::Test {
 
   fs::path dir_, graph_;
   std::string display_, xauth_, window_;
-  int pid_ = 0;
+  int pid_ = 0;  // the editor
+  int xvfb_run_pid_ = 0;  // the xvfb-run script that started it and its X server
 };
 
 // Issue 12: seed 1 -> 0 (and undo/redo, a return to a state computed before) used to leave the
