@@ -1,5 +1,6 @@
 #include "editor/model/commands.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cctype>
 #include <map>
@@ -149,6 +150,20 @@ graph::Expected<std::vector<std::string>> paste_nodes(Document& doc, const std::
   return new_ids;
 }
 
+graph::Expected<std::vector<std::string>> paste_nodes_at(Document& doc, const std::string& text,
+                                                         double x, double y) {
+  auto loaded = graph::load_graph(text, doc.registry());
+  if (!loaded) return loaded.error();
+  double min_x = 0, min_y = 0;
+  bool is_first = true;
+  for (const auto& [id, n] : loaded.value().nodes()) {
+    min_x = is_first ? n.ui.x : std::min(min_x, n.ui.x);
+    min_y = is_first ? n.ui.y : std::min(min_y, n.ui.y);
+    is_first = false;
+  }
+  return paste_nodes(doc, text, x - min_x, y - min_y);
+}
+
 graph::Status duplicate_selection(Document& doc, double dx, double dy) {
   const std::vector<std::string> ids(doc.selection().begin(), doc.selection().end());
   if (ids.empty()) return graph::ok_status();
@@ -156,6 +171,31 @@ graph::Status duplicate_selection(Document& doc, double dx, double dy) {
   if (!pasted) return pasted.error();
   doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
   return graph::ok_status();
+}
+
+graph::Table insert_row_after(const graph::Table& table, std::size_t row, int position_column,
+                              int tangent_column) {
+  assert(row < table.rows.size() && "insert_row_after needs an existing row");
+  graph::Table out = table;
+  std::vector<graph::Cell> added = table.rows[row];
+  auto position = [&](std::size_t r) -> const graph::Vec3* {
+    return position_column < 0 ? nullptr
+                               : std::get_if<graph::Vec3>(&table.rows[r][position_column]);
+  };
+  if (const graph::Vec3* p = position(row)) {
+    graph::Vec3 q{p->x + 100, p->y, p->z};
+    if (row + 1 < table.rows.size()) {
+      if (const graph::Vec3* next = position(row + 1))
+        q = {(p->x + next->x) / 2, (p->y + next->y) / 2, (p->z + next->z) / 2};
+    } else if (row > 0) {
+      if (const graph::Vec3* prev = position(row - 1))
+        q = {2 * p->x - prev->x, 2 * p->y - prev->y, 2 * p->z - prev->z};
+    }
+    added[position_column] = q;
+    if (tangent_column >= 0) added[tangent_column] = std::monostate{};
+  }
+  out.rows.insert(out.rows.begin() + static_cast<std::ptrdiff_t>(row) + 1, std::move(added));
+  return out;
 }
 
 }  // namespace grotto::editor

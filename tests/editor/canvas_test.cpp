@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -49,7 +50,7 @@ class CanvasHarness : public ::testing::Test {
     ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
     ImGui::Begin("canvas", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
     draw_canvas(doc, state, eval);
-    handle_shortcuts(doc, state);
+    handle_shortcuts(doc, state, is_canvas_focused);
     ImGui::End();
     ImGui::Render();
     for (auto& k : ImGui::GetIO().KeysDown) k = false;
@@ -85,6 +86,27 @@ class CanvasHarness : public ::testing::Test {
   ImVec2 pin(const std::string& node, const std::string& port, bool is_output) {
     return pin_position(state, doc.graph(), node, port, is_output);
   }
+  // One frame drawing only the inspector of state.active_node, in a 500x800 window.
+  void inspector_frame() {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize({500, 800});
+    ImGui::Begin("inspector");
+    draw_inspector(doc, state);
+    ImGui::End();
+    ImGui::Render();
+  }
+  // An evaluation report in which Sweep failed on its radii.
+  static graph::EvalResult sweep_failed() {
+    graph::EvalResult result;
+    graph::NodeReport r;
+    r.id = "sweep";
+    r.type = "Sweep";
+    r.status = graph::NodeStatus::kFailed;
+    r.error = graph::param_error("sweep", "inner_radius", "must be less than outer_radius");
+    result.nodes.push_back(r);
+    return result;
+  }
   ImVec2 body(const std::string& node) {
     ImVec2 a, b;
     node_rect(state, doc.graph(), node, a, b);
@@ -99,6 +121,7 @@ class CanvasHarness : public ::testing::Test {
   Document doc{nodes::builtin_registry()};
   CanvasState state;
   CanvasEval eval;
+  bool is_canvas_focused = true;
 };
 
 TEST_F(CanvasHarness, DraggingPinToPinConnectsCompatibleTypes) {
@@ -197,13 +220,7 @@ TEST_F(CanvasHarness, DisplayToggleAndFailedNodeBadge) {
   release(eye);
   EXPECT_EQ(state.display_node, "sweep");
   // A failure report on a node draws without touching the graph.
-  graph::EvalResult result;
-  graph::NodeReport r;
-  r.id = "sweep";
-  r.type = "Sweep";
-  r.status = graph::NodeStatus::kFailed;
-  r.error = graph::param_error("sweep", "inner_radius", "must be less than outer_radius");
-  result.nodes.push_back(r);
+  const graph::EvalResult result = sweep_failed();
   eval.result = &result;
   move({(a.x + b.x) / 2, b.y - 4});
   EXPECT_EQ(doc.undo_count(), 0u);
@@ -227,16 +244,161 @@ TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
     auto id = add_node(doc, d->type_id, 0, 0);
     ASSERT_TRUE(id.ok()) << d->type_id;
     state.active_node = id.value();
-    ImGui::NewFrame();
-    ImGui::SetNextWindowPos({0, 0});
-    ImGui::SetNextWindowSize({500, 800});
-    ImGui::Begin("inspector");
-    draw_inspector(doc, state);
-    ImGui::End();
-    ImGui::Render();
+    inspector_frame();
     EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 100) << d->type_id;
   }
   EXPECT_TRUE(state.message.empty()) << state.message;
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: after Ctrl+A a plain click on one node used to keep everything selected, so the
+// next Delete removed the whole graph.
+TEST_F(CanvasHarness, PlainClickAfterSelectAllSelectsOnlyThatNode) {
+  move(body("noise"));
+  key(ImGui::GetIO().KeyMap[ImGuiKey_A], true);
+  ASSERT_EQ(doc.selection().size(), 4u);
+  press(body("noise"));
+  release(body("noise"));
+  EXPECT_EQ(doc.selection(), Selection{"noise"});
+  // A drag of a selected node still moves the whole selection.
+  key(ImGui::GetIO().KeyMap[ImGuiKey_A], true);
+  const double x0 = doc.graph().find_node("spline")->ui.x;
+  drag(body("noise"), {body("noise").x + 60, body("noise").y});
+  EXPECT_EQ(doc.selection().size(), 4u);
+  EXPECT_NEAR(doc.graph().find_node("spline")->ui.x, x0 + 60 / state.zoom, 1e-3);
+}
+
+TEST_F(CanvasHarness, EscapeClosesTheAddNodeSearch) {
+  move({600, 600});
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Tab]);
+  frame();
+  EXPECT_TRUE(ImGui::GetIO().WantTextInput) << "the search field has the keys";
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Escape]);
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "Escape closed the search";
+  ImGui::GetIO().AddInputCharactersUTF8("perlin");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  EXPECT_EQ(doc.graph().find_node("noise_2"), nullptr) << "the search was still open";
+}
+
+// Issues 12/16: Ctrl+Z did nothing while the viewport or the inspector had focus.
+TEST_F(CanvasHarness, UndoAndRedoWorkWhenAnotherPanelHasFocus) {
+  ASSERT_TRUE(set_param(doc, "noise", "seed", std::int64_t{1}).ok());
+  is_canvas_focused = false;
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Z], true);
+  EXPECT_EQ(std::get<std::int64_t>(doc.graph().find_node("noise")->params.at("seed")), 0);
+  ImGui::GetIO().KeyShift = true;
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Z], true);
+  ImGui::GetIO().KeyShift = false;
+  EXPECT_EQ(std::get<std::int64_t>(doc.graph().find_node("noise")->params.at("seed")), 1);
+  // Canvas-only shortcuts stay with the canvas: Delete does nothing here.
+  doc.selection() = {"noise"};
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_NE(doc.graph().find_node("noise"), nullptr);
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: the export node is not evaluated while the graph is broken; its badge said
+// "waiting..." for ever instead of saying why.
+TEST_F(CanvasHarness, ExportBadgeSaysUpstreamFailedWhenWhatFeedsItFailed) {
+  graph::EvalResult result = sweep_failed();
+  graph::NodeReport r;
+  r.id = "noise";
+  r.type = "Noise";
+  r.status = graph::NodeStatus::kUpstreamFailed;
+  result.nodes.push_back(r);
+  eval.result = &result;
+  eval.is_stale = false;
+  EXPECT_EQ(node_badge(doc.graph(), eval, "export_gltf"), "upstream failed");
+  EXPECT_EQ(node_badge(doc.graph(), eval, "sweep"), "error (hover)");
+  eval.is_stale = true;  // a newer evaluation is on its way
+  EXPECT_EQ(node_badge(doc.graph(), eval, "export_gltf"), "waiting...");
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: values showed as 2.203e+04 and the seed's range tooltip as 4.29497e+09.
+TEST(EditorInspector, NumbersAreWrittenAsPeopleWriteThem) {
+  EXPECT_EQ(format_number(22030), "22030");
+  EXPECT_EQ(format_number(22030.4), "22030");
+  EXPECT_EQ(format_number(4294967295.0), "4294967295");
+  EXPECT_EQ(format_number(100000), "100000");
+  EXPECT_EQ(format_number(40), "40");
+  EXPECT_EQ(format_number(2.5), "2.5");
+  EXPECT_EQ(format_number(0.004), "0.004");
+  EXPECT_EQ(format_number(-1500), "-1500");
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: pasted copies landed at +40/+40, on top of the originals.
+TEST_F(CanvasHarness, PasteLandsAtTheCursor) {
+  press(body("noise"));
+  release(body("noise"));
+  key(ImGui::GetIO().KeyMap[ImGuiKey_C], true);
+  move({700, 600});
+  key(ImGui::GetIO().KeyMap[ImGuiKey_V], true);
+  const auto* copy = doc.graph().find_node("noise_2");
+  ASSERT_NE(copy, nullptr);
+  const ImVec2 at = screen_to_canvas(state, {700, 600});
+  EXPECT_NEAR(copy->ui.x, at.x, 1e-3);
+  EXPECT_NEAR(copy->ui.y, at.y, 1e-3);
+}
+
+// Issue 16: an error line appearing above the control-point table pushed the rows down under
+// the cursor, and the next typed value went into the wrong row.
+TEST_F(CanvasHarness, AProblemAppearingDoesNotMoveTheInspectorRows) {
+  state.active_node = "sweep";
+  inspector_frame();
+  inspector_frame();  // the window's first frame lays out differently
+  const auto before = state.param_rects;
+  ASSERT_TRUE(before.count("resolution"));
+  ASSERT_TRUE(set_param(doc, "sweep", "inner_radius", 900.0).ok());
+  ASSERT_FALSE(doc.graph().validate_node("sweep").ok());
+  inspector_frame();
+  EXPECT_EQ(state.param_rects, before);
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: the hint for an incompatible link was drawn under the nodes and clipped at the
+// panel edge. It is drawn on the foreground list, over everything, inside the window.
+TEST_F(CanvasHarness, IncompatibleLinkHintIsDrawnOverEverything) {
+  auto id = add_node(doc, "Noise", 300, 320);
+  ASSERT_TRUE(id.ok());
+  frame();
+  press(pin("spline", "curve", true));
+  move(pin(id.value(), "mesh", false));
+  EXPECT_GT(ImGui::GetForegroundDrawList()->VtxBuffer.Size, 0) << "no hint on the foreground";
+  float max_x = 0;
+  for (const auto& v : ImGui::GetForegroundDrawList()->VtxBuffer) max_x = std::max(max_x, v.pos.x);
+  EXPECT_LE(max_x, ImGui::GetIO().DisplaySize.x);
+  release(pin(id.value(), "mesh", false));
+  frame();
+  EXPECT_EQ(ImGui::GetForegroundDrawList()->VtxBuffer.Size, 0) << "the hint outlived the drag";
 }
 
 }  // namespace

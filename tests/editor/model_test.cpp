@@ -11,6 +11,7 @@
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
+#include "graph/evaluator.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
@@ -183,6 +184,33 @@ TEST(EditorCommands, RemoveNodesTakesTheirLinksAndUndoBringsThemBack) {
   EXPECT_EQ(doc.graph().links(), links);
 }
 
+// Issue 16: `+` inserted an exact copy of the row, at once an error ("points[2] and points[3]
+// coincide").
+TEST(EditorCommands, InsertingAControlPointNeverCoincidesWithANeighbour) {
+  graph::Table t;
+  t.rows = {{graph::Vec3{0, 0, 0}, graph::Vec3{10, 0, 0}, 1.0},
+            {graph::Vec3{1000, 200, 0}, std::monostate{}, 1.5}};
+  const graph::Table mid = insert_row_after(t, 0, 0, 1);
+  ASSERT_EQ(mid.rows.size(), 3u);
+  EXPECT_EQ(std::get<graph::Vec3>(mid.rows[1][0]), (graph::Vec3{500, 100, 0}));
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(mid.rows[1][1])) << "tangent left derived";
+  EXPECT_EQ(std::get<double>(mid.rows[1][2]), 1.0) << "other cells copied";
+  EXPECT_EQ(mid.rows[2], t.rows[1]);
+  const graph::Table end = insert_row_after(t, 1, 0, 1);
+  ASSERT_EQ(end.rows.size(), 3u);
+  EXPECT_EQ(std::get<graph::Vec3>(end.rows[2][0]), (graph::Vec3{2000, 400, 0}));
+  // The real Spline accepts the result.
+  Document doc(nodes::builtin_registry());
+  ASSERT_TRUE(add_node(doc, "Spline", 0, 0).ok());
+  const auto points = std::get<graph::Table>(doc.graph().find_node("spline")->params.at("points"));
+  for (std::size_t r = 0; r < points.rows.size(); ++r) {
+    ASSERT_TRUE(set_param(doc, "spline", "points", insert_row_after(points, r, 0, 1)).ok()) << r;
+    graph::Cache cache;
+    const auto result = graph::evaluate(doc.graph(), cache);
+    EXPECT_TRUE(result.ok()) << "row " << r << ": " << result.report("spline")->error.to_string();
+  }
+}
+
 TEST(EditorClipboard, CopyPasteRenamesAndKeepsInternalLinks) {
   Document doc(nodes::builtin_registry());
   ASSERT_TRUE(doc.open(paper_default()).ok());
@@ -253,6 +281,54 @@ TEST(EditorRecovery, AutosaveWritesWhileDirtyAndRestoresAsUnsavedWork) {
   ASSERT_TRUE(autosaver.flush(doc).ok());
   EXPECT_FALSE(fs::exists(recovery_path(file.string())));
   EXPECT_FALSE(find_recovery(file.string()).has_value());
+  fs::remove_all(dir);
+}
+
+// Opens `file`, makes one edit and autosaves it: its recovery file is there.
+Document edit_and_autosave(const fs::path& file, Autosaver& autosaver) {
+  Document doc(nodes::builtin_registry());
+  EXPECT_TRUE(doc.open(file.string()).ok());
+  EXPECT_TRUE(set_param(doc, "noise", "amplitude", 9.0).ok());
+  EXPECT_TRUE(autosaver.flush(doc).ok());
+  EXPECT_TRUE(fs::exists(recovery_path(file.string())));
+  return doc;
+}
+
+// Issue 16: the recovery file goes only after a save or the user discarding. Opening the graph
+// (clean) and autosaving must not delete a file a crashed session left.
+TEST(EditorRecovery, ACrashedSessionsFileStaysUntilTheUserDecides) {
+  const auto dir = temp_dir("recovery_kept");
+  const auto file = dir / "cave.json";
+  fs::copy_file(paper_default(), file);
+  {
+    Autosaver crashed;
+    (void)edit_and_autosave(file, crashed);
+  }
+  Document doc(nodes::builtin_registry());
+  ASSERT_TRUE(doc.open(file.string()).ok());
+  Autosaver autosaver;
+  ASSERT_TRUE(autosaver.tick(doc, 0.0).ok());
+  ASSERT_TRUE(autosaver.flush(doc).ok());
+  EXPECT_TRUE(fs::exists(recovery_path(file.string()))) << "deleted before the user chose";
+  // A new document replacing this one (File > New) keeps it as well.
+  autosaver.forget();
+  doc.reset();
+  ASSERT_TRUE(autosaver.flush(doc).ok());
+  EXPECT_TRUE(fs::exists(recovery_path(file.string())));
+  fs::remove_all(dir);
+}
+
+// Issue 12: re-opening a file saved under another name offered to "recover unsaved work".
+TEST(EditorRecovery, SaveAsRemovesTheRecoveryFileOfTheOldName) {
+  const auto dir = temp_dir("recovery_save_as");
+  const auto a = dir / "a.json", b = dir / "b.json";
+  fs::copy_file(paper_default(), a);
+  Autosaver autosaver;
+  Document doc = edit_and_autosave(a, autosaver);
+  ASSERT_TRUE(doc.save_as(b.string()).ok());
+  autosaver.discard(doc);
+  EXPECT_FALSE(find_recovery(a.string()).has_value());
+  EXPECT_FALSE(find_recovery(b.string()).has_value());
   fs::remove_all(dir);
 }
 
