@@ -23,6 +23,10 @@ find_package(embree 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+# Recast/Detour (librecast-dev) ship no CMake package: headers under recastnavigation/.
+find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
+find_library(RECAST_LIBRARY Recast REQUIRED)
+find_library(DETOUR_LIBRARY Detour REQUIRED)
 
 add_library(grotto_warnings INTERFACE)
 target_compile_options(grotto_warnings INTERFACE -Wall -Wextra -Wshadow -Wpedantic)

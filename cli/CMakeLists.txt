@@ -1,6 +1,7 @@
 # What the grotto command shares with benchmarks: the job runner, wedges, batch reports.
 add_library(grotto_cli_core STATIC
   batch_command.cpp
+  check_command.cpp
   eval_core.cpp
   progress.cpp
   render_command.cpp

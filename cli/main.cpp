@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/check_command.hpp"
 #include "cli/progress.hpp"
 #include "cli/render_command.hpp"
 #include "cli/batch_command.hpp"
@@ -182,6 +183,9 @@ int main(int argc, char** argv) {
   cli::RenderArgs render_args;
   auto* render = cli::add_render_command(app, render_args);
 
+  cli::CheckArgs check_args;
+  auto* check = cli::add_check_command(app, check_args);
+
   auto* validate = app.add_subcommand("validate", "Check a graph without evaluating it");
   validate->add_option("graph", graph_path, "Graph file (.json)")->required();
   validate->add_option("--set", sets, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
@@ -209,6 +213,7 @@ int main(int argc, char** argv) {
     if (*eval) return run_eval(graph_path, out_path, sets, node_id, is_stats, is_quiet, cache_dir);
     if (*batch) return cli::run_batch(batch_args);
     if (*render) return cli::run_render(render_args, load);
+    if (*check) return cli::run_check(check_args, load);
     if (*validate) return run_validate(graph_path, sets);
     if (*list) return run_nodes(is_json);
   } catch (const std::exception& e) {

@@ -21,55 +21,6 @@ int usage_error(const std::string& where, const std::string& message) {
   return kExitBadInput;
 }
 
-// Where the Render node's inputs come from: the sources of the export node's mesh (and
-// instances) links, and the first Spline's curve.
-struct Sources {
-  graph::Endpoint mesh;
-  std::vector<graph::Endpoint> instances;
-  std::optional<graph::Endpoint> curve;
-};
-
-std::optional<Sources> find_sources(const graph::Graph& g, std::string& problem) {
-  const graph::Node* exporter = nullptr;
-  for (const auto& [id, node] : g.nodes()) {
-    const graph::NodeDecl& d = g.decl(node);
-    bool is_file = false;
-    for (const auto& port : d.outputs) {
-      const auto* type = g.registry().find_port_type(port.type);
-      is_file = is_file || (type && type->file_bytes && type->file_extension != ".png");
-    }
-    if (is_file && d.find_input("mesh")) {
-      exporter = &node;
-      break;
-    }
-  }
-  if (!exporter) {
-    problem = "the graph has no export node to take the cave mesh from; add an ExportGltf node "
-              "and connect the cave mesh to it";
-    return std::nullopt;
-  }
-  const auto mesh_links = g.links_into(exporter->id, "mesh");
-  if (mesh_links.empty()) {
-    problem = "node \"" + exporter->id + "\", port \"mesh\": nothing is connected; connect the cave mesh";
-    return std::nullopt;
-  }
-  Sources s{mesh_links.front().from, {}, std::nullopt};
-  if (g.decl(*exporter).find_input("instances"))
-    for (const auto& l : g.links_into(exporter->id, "instances")) s.instances.push_back(l.from);
-  for (const auto& [id, node] : g.nodes())
-    if (node.type == "Spline") {
-      s.curve = graph::Endpoint{id, "curve"};
-      break;
-    }
-  return s;
-}
-
-std::string unused_id(const graph::Graph& g, const std::string& base) {
-  if (!g.find_node(base)) return base;
-  for (int i = 1;; ++i)
-    if (!g.find_node(base + "_" + std::to_string(i))) return base + "_" + std::to_string(i);
-}
-
 // Adds a Render node wired to `s`, with the size from the flags.
 graph::Status add_render(graph::Graph& g, const std::string& id, const Sources& s, const RenderArgs& args) {
   if (auto st = g.add_node(id, "Render"); !st) return st;
@@ -178,6 +129,47 @@ int run_frames(graph::Graph& g, const std::string& id, const Sources& sources, c
 
 }  // namespace
 
+std::optional<Sources> find_sources(const graph::Graph& g, std::string& problem) {
+  const graph::Node* exporter = nullptr;
+  for (const auto& [id, node] : g.nodes()) {
+    const graph::NodeDecl& d = g.decl(node);
+    bool is_file = false;
+    for (const auto& port : d.outputs) {
+      const auto* type = g.registry().find_port_type(port.type);
+      is_file = is_file || (type && type->file_bytes && type->file_extension != ".png");
+    }
+    if (is_file && d.find_input("mesh")) {
+      exporter = &node;
+      break;
+    }
+  }
+  if (!exporter) {
+    problem = "the graph has no export node to take the cave mesh from; add an ExportGltf node "
+              "and connect the cave mesh to it";
+    return std::nullopt;
+  }
+  const auto mesh_links = g.links_into(exporter->id, "mesh");
+  if (mesh_links.empty()) {
+    problem = "node \"" + exporter->id + "\", port \"mesh\": nothing is connected; connect the cave mesh";
+    return std::nullopt;
+  }
+  Sources s{mesh_links.front().from, {}, std::nullopt, {}};
+  if (g.decl(*exporter).find_input("instances"))
+    for (const auto& l : g.links_into(exporter->id, "instances")) s.instances.push_back(l.from);
+  for (const auto& [id, node] : g.nodes())
+    if (node.type == "Spline") {
+      if (!s.curve) s.curve = graph::Endpoint{id, "curve"};
+      s.curves.push_back(graph::Endpoint{id, "curve"});
+    }
+  return s;
+}
+
+std::string unused_id(const graph::Graph& g, const std::string& base) {
+  if (!g.find_node(base)) return base;
+  for (int i = 1;; ++i)
+    if (!g.find_node(base + "_" + std::to_string(i))) return base + "_" + std::to_string(i);
+}
+
 int write_variant_sheet(const std::vector<graph::Graph>& variants, const std::string& path,
                         const RenderArgs& args) {
   const std::string& where = args.graph_path;
@@ -201,7 +193,7 @@ int write_variant_sheet(const std::vector<graph::Graph>& variants, const std::st
     std::string problem;
     const auto sources = find_sources(g, problem);
     if (!sources) return usage_error(where, problem);
-    Sources s{moved(sources->mesh), {}, std::nullopt};
+    Sources s{moved(sources->mesh), {}, std::nullopt, {}};
     for (const auto& e : sources->instances) s.instances.push_back(moved(e));
     if (sources->curve) s.curve = moved(*sources->curve);
     const std::string render = prefix + "render";

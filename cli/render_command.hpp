@@ -26,6 +26,22 @@ struct RenderArgs {
   bool is_quiet = false;
 };
 
+// Where a preview or a check takes its inputs from: the sources of the export node's mesh (and
+// instances) links, and the graph's Spline curves (in id order).
+struct Sources {
+  graph::Endpoint mesh;
+  std::vector<graph::Endpoint> instances;
+  std::optional<graph::Endpoint> curve;  // the first Spline's curve
+  std::vector<graph::Endpoint> curves;   // every Spline's curve
+};
+
+// The sources, or nullopt with `problem` saying what is missing (no export node, nothing
+// connected to its mesh).
+std::optional<Sources> find_sources(const graph::Graph& g, std::string& problem);
+
+// `base`, or `base_1`, `base_2`... : the first id not in the graph.
+std::string unused_id(const graph::Graph& g, const std::string& base);
+
 // Loads, applies --set overrides and validates a graph; on failure prints the error and sets
 // `exit_code` (main.cpp's loader, so eval and render behave the same).
 using LoadGraphFn = std::function<std::optional<graph::Graph>(

@@ -46,14 +46,14 @@ std::string file_safe(const std::string& value) {
   return out;
 }
 
+}  // namespace
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
 }
-
-}  // namespace
 
 graph::Expected<Wedge> parse_wedge(const std::string& text) {
   auto o = parse_override(text);

@@ -52,6 +52,9 @@ struct WedgeArgs {
   bool is_stats = false;
 };
 
+// A CSV field, quoted when it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& s);
+
 // Runs every variant of the shard with one shared cache (a seed wedge re-runs only Noise and
 // what follows it). Prints one line per variant; writes metrics (.csv or .json) if asked.
 // Exit: 0 all written, 2 if any variant had bad input, else 1 if any failed.

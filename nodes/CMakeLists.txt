@@ -5,6 +5,7 @@ add_library(grotto_nodes STATIC
   export_gltf.cpp
   load_mesh.cpp
   merge.cpp
+  navigation.cpp
   noise.cpp
   port_types.cpp
   register_all.cpp

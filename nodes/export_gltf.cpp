@@ -21,6 +21,9 @@ graph::NodeDecl declaration() {
        "Placed assets (e.g. Scatter's instances): one mesh per asset, one node per instance"},
       {"debug_rays", kLinesType, false, false,
        "Optional line geometry (e.g. Scatter's rays), written as a LINES mesh"},
+      {"navmesh", kMeshType, false, false,
+       "Optional navigation mesh (Navigation's navmesh), written as its own mesh \"<mesh_name>_navmesh\" "
+       "marked extras.grotto.role = \"navmesh\""},
   };
   d.outputs = {{"glb", kGltfType, true, false, "The encoded .glb file"}};
   d.params = {
@@ -38,7 +41,9 @@ graph::NodeDecl declaration() {
 // ---- Execute -----------------------------------------------------------------------------
 void execute(graph::ExecContext& ctx) {
   kernels::GltfExport scene;
-  scene.meshes.push_back({ctx.params().get_string("mesh_name"), input_as<kernels::Mesh>(ctx, "mesh")});
+  scene.meshes.push_back({ctx.params().get_string("mesh_name"), input_as<kernels::Mesh>(ctx, "mesh"), ""});
+  if (const auto* navmesh = input_as<kernels::Mesh>(ctx, "navmesh"); navmesh && navmesh->triangle_count() > 0)
+    scene.meshes.push_back({ctx.params().get_string("mesh_name") + "_navmesh", navmesh, "navmesh"});
   for (const graph::Value& v : ctx.inputs("instances")) {
     scene.instances.push_back(input_as<kernels::Instances>(v));
   }
@@ -48,7 +53,8 @@ void execute(graph::ExecContext& ctx) {
   auto glb = kernels::encode_glb(scene);
   if (!glb.ok()) {
     kernels::KernelError e = glb.error();
-    e.field = e.field.starts_with("instances") ? "instances"
+    e.field = e.field.starts_with("instances")  ? "instances"
+              : e.field.starts_with("meshes[1]") ? "navmesh"
               : e.field == "lines"            ? "debug_rays"
               : e.field == "asset_extras"     ? "asset_extras"
                                               : "mesh";

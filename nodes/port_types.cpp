@@ -221,6 +221,27 @@ void register_port_types(graph::Registry& registry) {
     return vector_bytes(l.positions) + vector_bytes(l.colors);
   };
   registry.add_port_type(std::move(lines));
+
+  graph::PortTypeInfo report;
+  report.name = kNavReportType;
+  report.doc = "A navigation check: passable, path length, narrowest clearance, blocked spot "
+               "(serialised as JSON)";
+  report.color = 0xff3cdcdc;  // yellow
+  report.summarize = [](const void* p) {
+    const auto& r = *static_cast<const kernels::NavigationReport*>(p);
+    return std::vector<std::pair<std::string, std::int64_t>>{
+        {"passable", r.is_passable ? 1 : 0},
+        {"path_length_cm", std::llround(r.path_length_cm)},
+        {"clearance_min_cm", std::llround(r.clearance_min_cm)},
+        {"islands", static_cast<std::int64_t>(r.island_count)}};
+  };
+  report.byte_size = [](const void* p) {
+    const auto& r = *static_cast<const kernels::NavigationReport*>(p);
+    return sizeof r + vector_bytes(r.ends) + vector_bytes(r.routes);
+  };
+  report.serialize = encode_nav_report;
+  report.deserialize = decode_nav_report;
+  registry.add_port_type(std::move(report));
 }
 
 void fail_from_kernel(graph::ExecContext& ctx, const kernels::KernelError& error) {

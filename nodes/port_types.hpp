@@ -8,6 +8,7 @@
 
 #include "graph/node_decl.hpp"
 #include "graph/registry.hpp"
+#include "nodes/kernels/navigation.hpp"
 #include "nodes/kernels/result.hpp"
 #include "nodes/kernels/types.hpp"
 
@@ -20,6 +21,7 @@ inline constexpr const char* kGltfType = "Gltf";
 inline constexpr const char* kImageType = "Image";
 inline constexpr const char* kInstancesType = "Instances";
 inline constexpr const char* kLinesType = "Lines";
+inline constexpr const char* kNavReportType = "NavReport";
 
 template <class T>
 struct PortTraits;
@@ -46,6 +48,11 @@ struct PortTraits<kernels::Instances> {
 template <>
 struct PortTraits<kernels::Lines> {
   static constexpr const char* kName = kLinesType;
+};
+
+template <>
+struct PortTraits<kernels::NavigationReport> {
+  static constexpr const char* kName = kNavReportType;
 };
 
 void register_port_types(graph::Registry& registry);

@@ -11,6 +11,7 @@ void register_all(graph::Registry& registry) {
   register_export_gltf(registry);
   register_load_mesh(registry);
   register_merge(registry);
+  register_navigation(registry);
   register_noise(registry);
   register_render(registry);
   register_rock(registry);

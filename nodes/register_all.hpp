@@ -11,6 +11,7 @@ void register_contact_sheet(graph::Registry& registry);
 void register_export_gltf(graph::Registry& registry);
 void register_load_mesh(graph::Registry& registry);
 void register_merge(graph::Registry& registry);
+void register_navigation(graph::Registry& registry);
 void register_noise(graph::Registry& registry);
 void register_render(graph::Registry& registry);
 void register_rock(graph::Registry& registry);

@@ -4,6 +4,9 @@
 #include <cstring>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "nodes/kernels/navigation.hpp"
 #include "nodes/kernels/types.hpp"
 
 namespace grotto::nodes {
@@ -46,6 +49,11 @@ class Reader {
   std::string_view bytes_;
   std::size_t pos_ = 0;
 };
+
+nlohmann::json vec_json(const glm::vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+glm::vec3 json_vec(const nlohmann::json& j) {
+  return {j.at(0).get<float>(), j.at(1).get<float>(), j.at(2).get<float>()};
+}
 
 std::string header() { return std::string(reinterpret_cast<const char*>(&kCodecVersion), sizeof kCodecVersion); }
 
@@ -110,6 +118,71 @@ std::shared_ptr<const void> decode_glb(std::string_view bytes) {
   Reader r(bytes);
   if (!r.version() || !r.array(g.bytes) || !r.at_end()) return nullptr;
   return std::make_shared<const kernels::GlbDocument>(std::move(g));
+}
+
+std::string encode_nav_report(const void* p) {
+  const auto& r = *static_cast<const kernels::NavigationReport*>(p);
+  nlohmann::json j;
+  j["passable"] = r.is_passable;
+  j["path_length_cm"] = r.path_length_cm;
+  j["spline_length_cm"] = r.spline_length_cm;
+  j["length_ratio"] = r.length_ratio;
+  j["clearance_min_cm"] = r.clearance_min_cm;
+  j["clearance_at"] = {{"curve", r.clearance_curve}, {"arc_length_cm", r.clearance_arc_cm},
+                       {"position", vec_json(r.clearance_position)}};
+  j["blocked_at"] = r.is_blocked ? nlohmann::json{{"curve", r.blocked_curve},
+                                                  {"arc_length_cm", r.blocked_arc_cm},
+                                                  {"position", vec_json(r.blocked_position)}}
+                                 : nlohmann::json();
+  j["walkable_area_m2"] = r.walkable_area_m2;
+  j["islands"] = r.island_count;
+  j["polygons"] = r.polygon_count;
+  j["ends"] = nlohmann::json::array();
+  for (const auto& e : r.ends)
+    j["ends"].push_back({{"curve", e.curve}, {"is_curve_start", e.is_curve_start}, {"sample", e.sample},
+                         {"position", vec_json(e.position)}, {"on_navmesh", e.is_on_navmesh}});
+  j["routes"] = nlohmann::json::array();
+  for (const auto& rt : r.routes)
+    j["routes"].push_back({{"from", rt.from}, {"to", rt.to}, {"reachable", rt.is_reachable},
+                           {"length_cm", rt.length_cm}});
+  return j.dump();
+}
+
+std::shared_ptr<const void> decode_nav_report(std::string_view bytes) {
+  const auto j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  if (!j.is_object()) return nullptr;
+  try {
+    kernels::NavigationReport r;
+    r.is_passable = j.at("passable").get<bool>();
+    r.path_length_cm = j.at("path_length_cm").get<double>();
+    r.spline_length_cm = j.at("spline_length_cm").get<double>();
+    r.length_ratio = j.at("length_ratio").get<double>();
+    r.clearance_min_cm = j.at("clearance_min_cm").get<double>();
+    const auto& c = j.at("clearance_at");
+    r.clearance_curve = c.at("curve").get<std::size_t>();
+    r.clearance_arc_cm = c.at("arc_length_cm").get<double>();
+    r.clearance_position = json_vec(c.at("position"));
+    const auto& b = j.at("blocked_at");
+    r.is_blocked = !b.is_null();
+    if (r.is_blocked) {
+      r.blocked_curve = b.at("curve").get<std::size_t>();
+      r.blocked_arc_cm = b.at("arc_length_cm").get<double>();
+      r.blocked_position = json_vec(b.at("position"));
+    }
+    r.walkable_area_m2 = j.at("walkable_area_m2").get<double>();
+    r.island_count = j.at("islands").get<std::size_t>();
+    r.polygon_count = j.at("polygons").get<std::size_t>();
+    for (const auto& e : j.at("ends"))
+      r.ends.push_back({e.at("curve").get<std::size_t>(), e.at("is_curve_start").get<bool>(),
+                        e.at("sample").get<std::size_t>(), json_vec(e.at("position")),
+                        e.at("on_navmesh").get<bool>()});
+    for (const auto& rt : j.at("routes"))
+      r.routes.push_back({rt.at("from").get<std::size_t>(), rt.at("to").get<std::size_t>(),
+                          rt.at("reachable").get<bool>(), rt.at("length_cm").get<double>()});
+    return std::make_shared<const kernels::NavigationReport>(std::move(r));
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
 }
 
 }  // namespace grotto::nodes

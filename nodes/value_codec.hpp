@@ -15,5 +15,9 @@ std::string encode_mesh(const void* mesh);
 std::shared_ptr<const void> decode_mesh(std::string_view bytes);
 std::string encode_glb(const void* document);
 std::shared_ptr<const void> decode_glb(std::string_view bytes);
+// A navigation report as a JSON object (the keys of docs/navigation.md), which is also how the
+// CLI reads a NavReport value without seeing the kernel type.
+std::string encode_nav_report(const void* report);
+std::shared_ptr<const void> decode_nav_report(std::string_view bytes);
 
 }  // namespace grotto::nodes

@@ -12,6 +12,7 @@ add_library(grotto_kernels STATIC
   assets.cpp
   frames.cpp
   gltf.cpp
+  navigation.cpp
   noise.cpp
   overlap.cpp
   png.cpp
@@ -25,3 +26,6 @@ target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_kernels
   PUBLIC glm::glm
   PRIVATE grotto_warnings grotto_boolean TinyGLTF::TinyGLTF TBB::tbb embree)
+# Recast and Detour are seen only by navigation.cpp; their headers are system headers.
+target_include_directories(grotto_kernels SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
+target_link_libraries(grotto_kernels PRIVATE ${DETOUR_LIBRARY} ${RECAST_LIBRARY})

@@ -445,14 +445,21 @@ void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout
                                                            : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                    TINYGLTF_TYPE_SCALAR, mesh.indices.size());
 
+  tinygltf::Value extras;
+  if (!entry.role.empty()) {
+    tinygltf::Value::Object role{{"role", tinygltf::Value(entry.role)}};
+    extras = tinygltf::Value(tinygltf::Value::Object{{"grotto", tinygltf::Value(std::move(role))}});
+  }
   tinygltf::Mesh gltf_mesh;
   gltf_mesh.name = entry.name;
+  gltf_mesh.extras = extras;
   gltf_mesh.primitives.push_back(std::move(primitive));
   model.meshes.push_back(std::move(gltf_mesh));
   if (!has_node) return;
 
   tinygltf::Node node;
   node.name = entry.name;
+  node.extras = std::move(extras);
   node.mesh = static_cast<int>(model.meshes.size() - 1);
   model.nodes.push_back(std::move(node));
   model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
@@ -626,7 +633,7 @@ KernelResult<GlbDocument> encode_checked(const GltfExport& scene) {
       std::size_t m = scene.meshes.size();
       while (m < all.size() && all[m].mesh != in.assets[a].get()) ++m;
       if (m == all.size()) {
-        all.push_back({asset_name(in, a), in.assets[a].get()});
+        all.push_back({asset_name(in, a), in.assets[a].get(), ""});
         if (auto error = check_entry(all.back(), m)) {
           error->field = "instances[" + std::to_string(k) + "]";
           return std::move(*error);
@@ -1316,7 +1323,7 @@ KernelResult<GltfScene> decode_checked(const std::vector<std::uint8_t>& bytes) {
 KernelResult<GlbDocument> encode_glb(const GltfScene& scene) {
   GltfExport refs;
   refs.generator = scene.generator;
-  for (const GltfMeshEntry& entry : scene.meshes) refs.meshes.push_back({entry.name, &entry.mesh});
+  for (const GltfMeshEntry& entry : scene.meshes) refs.meshes.push_back({entry.name, &entry.mesh, ""});
   return encode_glb(refs);
 }
 

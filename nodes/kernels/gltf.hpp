@@ -32,6 +32,9 @@ struct GltfScene {
 struct GltfMeshRef {
   std::string name;            // glTF mesh and node name
   const Mesh* mesh = nullptr;  // not null; must outlive the call
+  // "" or what the mesh is for (e.g. "navmesh"): written on the mesh and its node as
+  // extras {"grotto": {"role": role}}, so tools can tell it from the cave.
+  std::string role;
 };
 struct GltfExport {
   std::vector<GltfMeshRef> meshes;   // one glTF node per entry, in order, at the origin
