@@ -67,19 +67,21 @@ graph::Expected<Wedge> parse_wedge(const std::string& text) {
       hi_text = hi_text.substr(0, colon);
     }
     long long lo = 0, hi = 0, step = 0;
-    if (!parse_int(spec.substr(0, dots), lo) || !parse_int(hi_text, hi) || !parse_int(step_text, step) ||
-        step <= 0 || hi < lo)
+    if (!parse_int(spec.substr(0, dots), lo) || !parse_int(hi_text, hi) ||
+        !parse_int(step_text, step) || step <= 0 || hi < lo)
       return usage("--wedge " + w.key() + ": \"" + spec +
                    "\" must be A..B or A..B:STEP with whole numbers A <= B and STEP > 0");
     if (static_cast<unsigned long long>((hi - lo) / step) >= kMaxVariants)
-      return usage("--wedge " + w.key() + ": more than " + std::to_string(kMaxVariants) + " values");
+      return usage("--wedge " + w.key() + ": more than " + std::to_string(kMaxVariants) +
+                   " values");
     for (long long v = lo; v <= hi; v += step) w.values.push_back(std::to_string(v));
   } else {
     w.values = split(spec, spec.find(';') != std::string::npos ? ';' : ',');
     for (const auto& v : w.values)
       if (v.empty()) return usage("--wedge " + w.key() + ": empty value in \"" + spec + "\"");
     if (w.values.size() > kMaxVariants)
-      return usage("--wedge " + w.key() + ": more than " + std::to_string(kMaxVariants) + " values");
+      return usage("--wedge " + w.key() + ": more than " + std::to_string(kMaxVariants) +
+                   " values");
   }
   return w;
 }
@@ -167,7 +169,8 @@ int run_wedge(const WedgeArgs& args) {
     for (const auto& w : wedges)
       for (const auto& v : w.values)
         if (auto s = apply_overrides(g.value(), {Override{w.node, w.param, v}}); !s) {
-          std::cerr << "error: " << args.graph_path << ": --wedge: " << s.error().to_string() << "\n";
+          std::cerr << "error: " << args.graph_path << ": --wedge: " << s.error().to_string()
+                    << "\n";
           return kExitBadInput;
         }
   }
@@ -199,12 +202,20 @@ int run_wedge(const WedgeArgs& args) {
     } else {
       for (const auto& e : o.errors)
         std::cerr << "error: [" << v.index << "] " << label << ": " << e.to_string() << "\n";
-      exit_code = std::max(exit_code, o.exit_code == kExitBadInput ? kExitBadInput : kExitEvalFailed);
+      exit_code =
+          std::max(exit_code, o.exit_code == kExitBadInput ? kExitBadInput : kExitEvalFailed);
     }
-    json row = {{"index", v.index}, {"output", o.output_path}, {"ok", o.exit_code == kExitOk},
-                {"vertices", o.vertices}, {"triangles", o.triangles}, {"nodes", o.nodes},
-                {"instances", o.instances}, {"volume_l", o.volume_l},
-                {"bytes", o.bytes}, {"ms", o.ms}, {"graph_hash", o.graph_hash}};
+    json row = {{"index", v.index},
+                {"output", o.output_path},
+                {"ok", o.exit_code == kExitOk},
+                {"vertices", o.vertices},
+                {"triangles", o.triangles},
+                {"nodes", o.nodes},
+                {"instances", o.instances},
+                {"volume_l", o.volume_l},
+                {"bytes", o.bytes},
+                {"ms", o.ms},
+                {"graph_hash", o.graph_hash}};
     for (const auto& ov : v.overrides) row["params"][ov.node + "." + ov.param] = ov.value;
     if (!o.errors.empty()) row["error"] = o.errors.front().to_string();
     metrics.push_back(std::move(row));
@@ -228,23 +239,28 @@ int run_wedge(const WedgeArgs& args) {
   }
   if (!args.metrics_path.empty()) {
     std::string text;
-    if (args.metrics_path.size() >= 4 && args.metrics_path.substr(args.metrics_path.size() - 4) == ".csv") {
+    if (args.metrics_path.size() >= 4 &&
+        args.metrics_path.substr(args.metrics_path.size() - 4) == ".csv") {
       text = "index,output,ok";
       for (const auto& w : wedges) text += "," + csv_field(w.key());
       text += ",vertices,triangles,instances,volume_l,bytes,ms,error\n";
       for (const auto& row : metrics) {
         text += std::to_string(row["index"].get<std::size_t>()) + "," +
-                csv_field(row["output"].get<std::string>()) + "," + (row["ok"].get<bool>() ? "1" : "0");
-        for (const auto& w : wedges) text += "," + csv_field(row["params"][w.key()].get<std::string>());
+                csv_field(row["output"].get<std::string>()) + "," +
+                (row["ok"].get<bool>() ? "1" : "0");
+        for (const auto& w : wedges)
+          text += "," + csv_field(row["params"][w.key()].get<std::string>());
         char nums[160];
-        std::snprintf(nums, sizeof nums, ",%lld,%lld,%lld,%lld,%zu,%.3f,", row["vertices"].get<long long>(),
-                      row["triangles"].get<long long>(), row["instances"].get<long long>(),
-                      row["volume_l"].get<long long>(), row["bytes"].get<std::size_t>(),
-                      row["ms"].get<double>());
+        std::snprintf(nums, sizeof nums, ",%lld,%lld,%lld,%lld,%zu,%.3f,",
+                      row["vertices"].get<long long>(), row["triangles"].get<long long>(),
+                      row["instances"].get<long long>(), row["volume_l"].get<long long>(),
+                      row["bytes"].get<std::size_t>(), row["ms"].get<double>());
         text += nums + csv_field(row.value("error", std::string())) + "\n";
       }
     } else {
-      text = json{{"graph", args.graph_path}, {"shard", args.shard}, {"variants", metrics}}.dump(2) + "\n";
+      text =
+          json{{"graph", args.graph_path}, {"shard", args.shard}, {"variants", metrics}}.dump(2) +
+          "\n";
     }
     if (auto s = graph::write_file_atomic(args.metrics_path, text); !s) {
       std::cerr << "error: --metrics: " << s.error().to_string() << "\n";

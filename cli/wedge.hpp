@@ -29,8 +29,8 @@ struct Shard {
 graph::Expected<Shard> parse_shard(const std::string& text);  // "I/N"
 
 struct Variant {
-  std::size_t index = 0;             // position in the full cartesian product
-  std::vector<Override> overrides;   // one per wedge, in wedge order
+  std::size_t index = 0;  // position in the full cartesian product
+  std::vector<Override> overrides;  // one per wedge, in wedge order
   std::string output_path;
 };
 

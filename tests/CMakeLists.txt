@@ -23,6 +23,7 @@ grotto_test(grotto_kernel_tests
   kernels/boolean_test.cpp
   kernels/frames_test.cpp
   kernels/gltf_test.cpp
+  kernels/navigation_test.cpp
   kernels/noise_test.cpp
   kernels/render_test.cpp
   kernels/scatter_test.cpp
@@ -44,6 +45,7 @@ grotto_test(grotto_node_tests
   nodes/export_gltf_test.cpp
   nodes/load_mesh_test.cpp
   nodes/merge_test.cpp
+  nodes/navigation_test.cpp
   nodes/noise_test.cpp
   nodes/registry_test.cpp
   nodes/render_test.cpp
@@ -57,6 +59,7 @@ target_link_libraries(grotto_node_tests PRIVATE grotto_nodes)
 
 grotto_test(grotto_io_tests
   io/cli_test.cpp
+  io/check_cli_test.cpp
   io/loader_corpus_test.cpp
   io/render_cli_test.cpp
   io/scale_test.cpp

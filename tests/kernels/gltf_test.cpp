@@ -813,7 +813,7 @@ TEST(GltfInstances, SharedAssetWrittenOnceAndInstancesReadBack) {
   a.transforms[1][3] = glm::vec4(5, 6, 7, 1);
   Instances b = a;
   GltfExport scene;
-  scene.meshes = {{"cave", &cave}};
+  scene.meshes = {{"cave", &cave, ""}};
   scene.instances = {&a, &b};
   const GlbDocument glb = encode_glb(scene).value();
   auto back = decode_glb(glb.bytes);
@@ -837,7 +837,7 @@ TEST(GltfInstances, BadAssetIndexOrLinesNameTheInput) {
   bad.asset_index = {1};  // only asset 0 exists
   bad.transforms = {glm::mat4(1.0f)};
   GltfExport scene;
-  scene.meshes = {{"cave", &cave}};
+  scene.meshes = {{"cave", &cave, ""}};
   scene.instances = {&bad};
   EXPECT_EQ(encode_glb(scene).error().field, "instances[0]");
   scene.instances.clear();
@@ -854,7 +854,7 @@ TEST(GltfInstances, LinesBecomeALinesPrimitiveThatDecodingSkips) {
   rays.positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, -1, 0}};
   rays.colors = {{1, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0, 0, 1}};
   GltfExport scene;
-  scene.meshes = {{"cave", &cave}};
+  scene.meshes = {{"cave", &cave, ""}};
   scene.lines = &rays;
   const GlbDocument glb = encode_glb(scene).value();
   const std::string text(glb.bytes.begin(), glb.bytes.end());

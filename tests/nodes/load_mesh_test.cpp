@@ -44,7 +44,7 @@ TEST(LoadMeshNode, ReadsBackWhatExportWrote) {
   const kernels::Mesh rock = kernels::make_rock({}).value();
   const kernels::Mesh spike = kernels::make_stalactite({}).value();
   kernels::GltfExport scene;
-  scene.meshes = {{"rock", &rock}, {"spike", &spike}};
+  scene.meshes = {{"rock", &rock, ""}, {"spike", &spike, ""}};
   const std::string path = temp_path("two.glb");
   write_bytes(path, kernels::encode_glb(scene).value().bytes);
   auto g = tests::load_or_die(load_json(path));

@@ -9,6 +9,7 @@
 
 #include "graph/evaluator.hpp"
 #include "graph/serialize.hpp"
+#include "nodes/kernels/gltf.hpp"
 #include "nodes/port_types.hpp"
 #include "nodes/register_all.hpp"
 
@@ -36,6 +37,17 @@ inline std::string pipeline_json(const std::string& spline_params, const std::st
     "export": {"type": "ExportGltf"}},
     "links": [{"from": "spline.curve", "to": "sweep.curve"}, {"from": "sweep.tube", "to": "noise.mesh"},
               {"from": "sweep.tunnel", "to": "noise.tunnel"}, {"from": "noise.mesh", "to": "export.mesh"}]})";
+}
+
+// Evaluates the graph twice with fresh caches and expects the same .glb bytes from `node`.
+inline void expect_same_glb_twice(const std::string& json_text, const std::string& node = "export") {
+  auto g = load_or_die(json_text);
+  graph::Cache a, b;
+  auto ra = graph::evaluate(g, a);
+  auto rb = graph::evaluate(g, b);
+  ASSERT_TRUE(ra.ok() && rb.ok());
+  EXPECT_EQ(output_of<kernels::GlbDocument>(ra, g, node, "glb")->bytes,
+            output_of<kernels::GlbDocument>(rb, g, node, "glb")->bytes);
 }
 
 inline const char* kThreePoints =

@@ -127,13 +127,7 @@ TEST(ScatterNode, ChangingOnlyScatterParamsReusesTheMeshStages) {
 }
 
 TEST(ScatterNode, SameGraphGivesTheSameBytes) {
-  auto g = tests::load_or_die(scatter_json());
-  graph::Cache a, b;
-  auto ra = graph::evaluate(g, a);
-  auto rb = graph::evaluate(g, b);
-  ASSERT_TRUE(ra.ok() && rb.ok());
-  EXPECT_EQ(tests::output_of<kernels::GlbDocument>(ra, g, "export", "glb")->bytes,
-            tests::output_of<kernels::GlbDocument>(rb, g, "export", "glb")->bytes);
+  tests::expect_same_glb_twice(scatter_json());
 }
 
 TEST(ScatterNode, BadInputNamesTheNodeAndParam) {
