@@ -7,8 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "graph/evaluator.hpp"
-#include "graph/serialize.hpp"
+#include "bench/bench_graphs.hpp"
 #include "nodes/kernels/png.hpp"
 #include "nodes/kernels/render.hpp"
 #include "nodes/port_types.hpp"
@@ -18,41 +17,19 @@ namespace {
 
 using namespace grotto;
 
-struct CaveInputs {
-  graph::Graph graph;
-  graph::EvalResult result;
-  const kernels::Mesh* mesh = nullptr;
-  const kernels::Curve* curve = nullptr;
-};
-
-CaveInputs cave(const char* name) {
-  const char* dir = std::getenv("GROTTO_SOURCE_DIR");
-  const std::string path = std::string(dir ? dir : GROTTO_SOURCE_DIR_DEFAULT) + "/graphs/" + name;
-  auto g = graph::load_graph_file(path, nodes::builtin_registry());
-  if (!g) {
-    std::fprintf(stderr, "%s\n", g.error().to_string().c_str());
-    std::abort();
-  }
-  CaveInputs c{std::move(g).value(), {}, nullptr, nullptr};
-  graph::Cache cache;
-  c.result = graph::evaluate(c.graph, cache);
-  c.mesh = nodes::input_as<kernels::Mesh>(c.result.output("noise", "mesh", c.graph));
-  c.curve = nodes::input_as<kernels::Curve>(c.result.output("spline", "curve", c.graph));
-  if (!c.mesh || !c.curve) std::abort();
-  return c;
-}
-
 void render_inside(benchmark::State& state, const char* name) {
-  const CaveInputs c = cave(name);
+  const auto evaluated = bench::evaluate_shipped(name);
+  const kernels::Mesh* mesh = &evaluated->output<kernels::Mesh>("noise", "mesh");
+  const kernels::Curve* curve = &evaluated->output<kernels::Curve>("spline", "curve");
   kernels::CameraParams cp;
   cp.aspect = 640.0 / 360.0;
   kernels::RenderParams rp;
   rp.width = 640;
   rp.height = 360;
-  rp.camera = kernels::place_camera(*c.mesh, c.curve, cp).value();
+  rp.camera = kernels::place_camera(*mesh, curve, cp).value();
   std::size_t png_bytes = 0;
   for (auto _ : state) {
-    auto r = kernels::render_image({c.mesh, {}}, rp);
+    auto r = kernels::render_image({mesh, {}}, rp);
     auto png = kernels::encode_png(r.value().image);
     png_bytes = png.value().size();
     benchmark::DoNotOptimize(png_bytes);

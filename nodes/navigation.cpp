@@ -43,9 +43,10 @@ graph::NodeDecl declaration() {
                          "Highest step (a ledge, a low rock) the agent walks over"),
       graph::float_param("max_slope_deg", 45, 1, 89, "deg",
                          "Steeper surfaces are walls, not floor"),
-      graph::float_param("cell_size", 15, 1, 1000, "cm",
-                         "Voxel width; smaller is finer and slower; at most agent_radius, about a "
-                         "third of it"),
+      graph::float_param(
+          "cell_size", 20, 1, 1000, "cm",
+          "Voxel width; smaller is finer and slower; at most agent_radius, a half to a "
+          "third of it"),
       graph::float_param("cell_height", 10, 1, 1000, "cm", "Voxel height; at most max_climb"),
   };
   return d;

@@ -30,3 +30,20 @@ for ends in open sealed; do
   "$grotto" render "$root/graphs/self-crossing.json" --set "sweep.ends=$ends" --camera along:0.97 \
     -o "$out/self-crossing-end-$ends.png" --width 320 --height 180 --quiet
 done
+
+# Navigation meshes (docs/navigation.md): the graph plus a Navigation node fed by the export's
+# cave and every Spline, whose navmesh a Render node shows from outside.
+for name in branching self-crossing; do
+  nav_graph="$frames_dir/$name-navigation.json"
+  python3 - "$root/graphs/$name.json" "$nav_graph" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+cave = next(l["from"] for l in g["links"] if l["to"] == "export.mesh")
+g["nodes"]["navigation"] = {"type": "Navigation", "params": {}}
+g["nodes"]["render"] = {"type": "Render", "params": {"camera": "outside", "width": 640, "height": 360}}
+g["links"] += [{"from": cave, "to": "navigation.cave"}, {"from": "navigation.navmesh", "to": "render.mesh"}]
+g["links"] += [{"from": k + ".curve", "to": "navigation.curves"} for k, v in g["nodes"].items() if v["type"] == "Spline"]
+json.dump(g, open(sys.argv[2], "w"), indent=1, sort_keys=True)
+PY
+  "$grotto" eval "$nav_graph" --node render -o "$out/$name-navmesh.png" --quiet > /dev/null
+done

@@ -27,8 +27,9 @@
 // (where the floor stops at an open entrance), are skipped.
 //
 // Deterministic: single threaded, no unordered iteration; the same input gives the same bytes.
-// Cost: one voxel grid over the bounds of the cave (cell_size x cell_size columns), refused
-// above max_cell_count; long-cave-128 takes a few hundred milliseconds (docs/benchmarks.md).
+// Cost: one voxel grid (a single Recast tile) over the whole bounding box of the cave, refused
+// above max_cell_count, so time and memory grow with the box's area in cells: about 1 s of CPU
+// for long-cave-128's 10.5 M columns (docs/benchmarks.md). A tiled build is the fix (issue 15).
 #pragma once
 
 #include <cstddef>
@@ -45,7 +46,7 @@ struct NavigationParams {
   double agent_height = 180.0;  // cm, > 0: floor under a lower roof is not walkable
   double max_climb = 40.0;  // cm, >= 0: highest step (ledge, rock) the agent walks over
   double max_slope_deg = 45.0;  // degrees, in (0, 90): steeper triangles are not floor
-  double cell_size = 15.0;  // cm, > 0: voxel width; at most agent_radius, and ~radius / 3
+  double cell_size = 20.0;  // cm, > 0: voxel width; at most agent_radius, radius / 2 to / 3
   double cell_height = 10.0;  // cm, > 0: voxel height; at most max_climb when it is > 0
   double end_search_cm = 1500.0;  // cm of arc length searched inwards from an unprojected end
   double end_margin_cm = 300.0;  // cm of arc length at each end with no clearance samples

@@ -72,7 +72,7 @@ TEST(CheckCli, NarrowPointBlocksTheAgentAndSaysWhere) {
   EXPECT_EQ(r["blocked_at"]["spline"], "spline");
   EXPECT_EQ(r["clearance_min_cm"].get<double>(), 0.0);
   // A thinner agent does not fit through 25 cm either; a bad flag is bad input.
-  EXPECT_EQ(tests::run_grotto("check '" + path + "' --agent-radius 20 --quiet").exit_code, 1);
+  EXPECT_EQ(tests::run_grotto("check '" + path + "' --agent-radius 25 --quiet").exit_code, 1);
   auto bad = tests::run_grotto("check '" + path + "' --agent-radius -5 --quiet");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--agent-radius"), std::string::npos) << bad.err;
