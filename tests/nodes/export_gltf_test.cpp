@@ -11,13 +11,16 @@ using namespace grotto;
 TEST(ExportGltfNode, DeclarationHasOneMeshInAndGlbOut) {
   const auto* d = nodes::builtin_registry().find_node("ExportGltf");
   ASSERT_NE(d, nullptr);
-  ASSERT_EQ(d->inputs.size(), 3u);
+  ASSERT_EQ(d->inputs.size(), 4u);
   EXPECT_EQ(d->inputs[0].type, nodes::kMeshType);
   EXPECT_TRUE(d->inputs[0].is_required);
   // Scatter's outputs: optional, instances from any number of Scatter nodes.
   EXPECT_EQ(d->find_input("instances")->type, nodes::kInstancesType);
   EXPECT_TRUE(d->find_input("instances")->is_multi);
   EXPECT_FALSE(d->find_input("debug_rays")->is_required);
+  // Navigation's navmesh: optional, written as a mesh of its own.
+  EXPECT_EQ(d->find_input("navmesh")->type, nodes::kMeshType);
+  EXPECT_FALSE(d->find_input("navmesh")->is_required);
   EXPECT_EQ(d->outputs[0].type, nodes::kGltfType);
   EXPECT_TRUE(nodes::builtin_registry().find_port_type(nodes::kGltfType)->file_bytes);
 }
