@@ -29,8 +29,8 @@ struct Shard {
 graph::Expected<Shard> parse_shard(const std::string& text);  // "I/N"
 
 struct Variant {
-  std::size_t index = 0;             // position in the full cartesian product
-  std::vector<Override> overrides;   // one per wedge, in wedge order
+  std::size_t index = 0;  // position in the full cartesian product
+  std::vector<Override> overrides;  // one per wedge, in wedge order
   std::string output_path;
 };
 
@@ -51,6 +51,9 @@ struct WedgeArgs {
   std::string shard = "0/1";
   bool is_stats = false;
 };
+
+// A CSV field, quoted when it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& s);
 
 // Runs every variant of the shard with one shared cache (a seed wedge re-runs only Noise and
 // what follows it). Prints one line per variant; writes metrics (.csv or .json) if asked.
