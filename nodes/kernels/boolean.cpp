@@ -736,13 +736,13 @@ bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin) {
 
 // Rounds to float32 (round_to_float), and where that makes triangles intersect or go flat —
 // slivers thinner than a float step flip over — collapses the shortest edge of each offending
-// triangle in the double-precision mesh and rounds again, up to 8 times. Only edges shorter than
+// triangle in the double-precision mesh and rounds again, up to 4 times. Only edges shorter than
 // 0.1 mm are collapsed, and none at a vertex of a temporary cap (the rings the carved spans are
 // sewn back on). What cannot be snapped this way is left for the caller's checks to report.
 // Returns false when rounding breaks the manifold; counts the collapsed edges in `snapped`.
 bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
   constexpr double kMaxSnapSquared = 0.01 * 0.01;  // cm^2
-  for (int pass = 0; pass < 8; ++pass) {
+  for (int pass = 0; pass < 4; ++pass) {
     m.collect_garbage();
     SurfaceMesh trial = m;
     if (!round_to_float(trial)) return false;
@@ -1503,7 +1503,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         cluster_state.params = state.params;
         cluster_state.face_budget =
             std::min(state.face_budget,
-                     4 * (hull_parts[k].triangles.size() + cut_parts[k].triangles.size()) + 65536);
+                     2 * (hull_parts[k].triangles.size() + cut_parts[k].triangles.size()) + 16384);
         SurfaceMesh sk, kk;
         if (!to_closed_mesh(hull_parts[k], sk) || !to_closed_mesh(cut_parts[k], kk)) return;
         if (auto e = carve(sk, kk, cluster_state, local[k], nullptr, 0, 0)) {
@@ -1585,7 +1585,7 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   // CGAL's refinement creates faces in proportion to the intersections; a few times the input
   // is far more than any cave needs, and stops runaway refinement long before it costs minutes.
   state.face_budget = std::min(4 * params.max_triangle_count,
-                               4 * (solid.triangle_count() + cut.triangle_count()) + 65536);
+                               2 * (solid.triangle_count() + cut.triangle_count()) + 16384);
   state.poll();
 
   if (auto error = check_arrays(solid, "solid")) return *error;
@@ -1668,9 +1668,11 @@ KernelResult<BooleanResult> subtract_meshes(const Mesh& solid, const Mesh& cut,
   } catch (const Cancelled&) {
     return KernelError{KernelErrc::kFailed, "", "Carving was cancelled."};
   } catch (const std::length_error&) {
-    return too_large("solid", "Carving would create more than " +
-                                  std::to_string(4 * params.max_triangle_count) +
-                                  " triangles; lower the sweep resolution or the noise.");
+    return KernelError{KernelErrc::kFailed, "solid",
+                       "Carving would create far more triangles than the meshes have: their "
+                       "walls meet along a great many short pieces (a very thin inner radius, "
+                       "walls squeezed together, or noise far above the wall thickness). Thicken "
+                       "the passage, lower the Noise amplitude, or move the passages apart."};
   } catch (const std::bad_alloc&) {
     return too_large("solid", "Carving ran out of memory; lower the sweep resolution.");
   } catch (const std::exception& e) {

@@ -31,10 +31,11 @@ struct BooleanParams {
   // the solid is copied unchanged. When it does not apply, the whole meshes are carved. Off:
   // always carve the whole meshes (slower; the reference the tests compare against).
   bool is_localised = true;
-  // The whole meshes go through CGAL only up to this many triangles (solid + cut, ~20 us each);
+  // The whole meshes (or one cluster of crossings) go through CGAL only up to this many
+  // triangles (solid + cut, ~20 us each, several times that where they intersect);
   // larger inputs that cannot be carved span by span fail with a message instead of running
   // for minutes.
-  std::size_t max_global_triangle_count = 120000;
+  std::size_t max_global_triangle_count = 60000;
   // Polled between steps and inside CGAL's corefinement; returning true stops the kernel with
   // kFailed ("cancelled"). May be empty.
   std::function<bool()> is_cancelled;
