@@ -10,6 +10,10 @@ std::string format_number(double value) {
   if (value == 0) return "0";
   const double magnitude = std::abs(value);
   char text[64];
+  if (magnitude < 1e18 && (magnitude >= 1e4 || value == std::round(value))) {
+    std::snprintf(text, sizeof text, "%.0f", value);
+    return text;
+  }
   if (magnitude < 1e-4 || magnitude >= 1e15) {
     std::snprintf(text, sizeof text, "%.6g", value);
     return text;

@@ -1,6 +1,6 @@
-// Numbers in messages and summaries, written as people write them: "300", "0.004", "22030",
-// "4294967295", "1234.57" (six significant digits, no trailing zeros, no exponent between 1e-4
-// and 1e15).
+// Numbers in messages, summaries and the editor, written as people write them: "300", "0.004",
+// "22030", "4294967295", "1234.57" (whole numbers from 1e4 up, else six significant digits; no
+// trailing zeros; no exponent between 1e-4 and 1e18).
 #pragma once
 
 #include <string>

@@ -15,6 +15,7 @@ constexpr ImU32 kGridLine = IM_COL32(48, 51, 57, 255);
 constexpr ImU32 kNodeBody = IM_COL32(52, 55, 62, 245);
 constexpr ImU32 kSelectedOutline = IM_COL32(255, 200, 60, 255);
 constexpr ImU32 kErrorColor = IM_COL32(235, 80, 70, 255);
+constexpr ImU32 kWarningColor = IM_COL32(235, 190, 70, 255);
 constexpr ImU32 kTextColor = IM_COL32(230, 230, 230, 255);
 constexpr ImU32 kDimText = IM_COL32(160, 160, 160, 255);
 
@@ -113,9 +114,17 @@ std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std:
     case graph::NodeStatus::kComputed:
       color = IM_COL32(140, 220, 140, 255);
       std::snprintf(buf, sizeof buf, "%.1f ms", report->ms);
+      if (!report->warnings.empty()) {
+        color = kWarningColor;
+        return std::string(buf) + ", warning (hover)";
+      }
       return buf;
     case graph::NodeStatus::kCached:
       color = IM_COL32(150, 190, 150, 255);
+      if (!report->warnings.empty()) {
+        color = kWarningColor;
+        return "cached, warning (hover)";
+      }
       return "cached";
     case graph::NodeStatus::kFailed:
       color = kErrorColor;
@@ -188,6 +197,14 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
     const ImVec2 m = ImGui::GetIO().MousePos;
     if (m.x >= a.x && m.x <= b.x && m.y >= b.y - kBadgeHeight * z && m.y <= b.y)
       ImGui::SetTooltip("%s", report->error.to_string().c_str());
+  } else if (report && !report->warnings.empty()) {
+    dl->AddRect(a, b, kWarningColor, round, 0, 1.5f);
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    if (m.x >= a.x && m.x <= b.x && m.y >= b.y - kBadgeHeight * z && m.y <= b.y) {
+      std::string text;
+      for (const std::string& w : report->warnings) text += (text.empty() ? "" : "\n") + w;
+      ImGui::SetTooltip("%s", text.c_str());
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "editor/model/document.hpp"
 #include "graph/evaluator.hpp"
+#include "graph/format.hpp"
 
 namespace grotto::editor {
 
@@ -87,8 +88,8 @@ std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const 
 ImU32 category_color(const std::string& category);
 
 // A number as the inspector writes it, the way people write numbers: whole numbers in full
-// (22030, 4294967295, not 2.203e+04 or 4.29497e+09), others with four significant digits.
-std::string format_number(double v);
+// (22030, 4294967295, not 2.203e+04 or 4.29497e+09); the one formatter of graph/format.hpp.
+using graph::format_number;
 
 // The inspector: every param of state.active_node with the widget its declaration implies.
 void draw_inspector(Document& doc, CanvasState& state);

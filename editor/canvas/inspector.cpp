@@ -229,15 +229,6 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
 
 }  // namespace
 
-std::string format_number(double v) {
-  char buf[64];
-  if (std::isfinite(v) && std::fabs(v) < 1e18 && (std::fabs(v) >= 1e4 || v == std::round(v)))
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-  else
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 void draw_inspector(Document& doc, CanvasState& s) {
   const graph::Node* n = doc.graph().find_node(s.active_node);
   if (!n && doc.selection().size() == 1) {

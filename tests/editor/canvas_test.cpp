@@ -326,6 +326,25 @@ TEST_F(CanvasHarness, ExportBadgeSaysUpstreamFailedWhenWhatFeedsItFailed) {
   EXPECT_EQ(node_badge(doc.graph(), eval, "export_gltf"), "waiting...");
 }
 
+// Issue 11: a node that succeeded with a warning (Sweep easing a tight bend) says so on its
+// badge, computed or cached.
+TEST_F(CanvasHarness, BadgeShowsANodesWarning) {
+  graph::EvalResult result;
+  graph::NodeReport r;
+  r.id = "sweep";
+  r.type = "Sweep";
+  r.status = graph::NodeStatus::kComputed;
+  r.ms = 2.0;
+  result.nodes.push_back(r);
+  eval.result = &result;
+  eval.is_stale = false;
+  EXPECT_EQ(node_badge(doc.graph(), eval, "sweep"), "2.0 ms");
+  result.nodes[0].warnings = {"3 cross-sections lie on bends tighter than the tube"};
+  EXPECT_EQ(node_badge(doc.graph(), eval, "sweep"), "2.0 ms, warning (hover)");
+  result.nodes[0].status = graph::NodeStatus::kCached;
+  EXPECT_EQ(node_badge(doc.graph(), eval, "sweep"), "cached, warning (hover)");
+}
+
 }  // namespace
 }  // namespace grotto::editor
 
