@@ -483,6 +483,12 @@ float float_above(double x) {
   return f;
 }
 
+// Closed boxes that overlap or touch (the exact test behind the broad phase's candidates).
+bool boxes_touch(const Box3& a, const Box3& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
 // Marks every triangle that intersects another (do_triangles_intersect) and returns how many
 // were marked. When `among` is given, only pairs with at least one triangle in it are tested.
 // The broad phase is Embree's BVH collision on all cores; the marks do not depend on the
@@ -502,15 +508,9 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
       if ((*among)[t]) first.push_back(static_cast<std::uint32_t>(t));
   }
   std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
-  auto overlaps = [&](std::uint32_t s, std::uint32_t t) {
-    const Box3& a = boxes[s];
-    const Box3& b = boxes[t];
-    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
-  };
   auto test = [&](std::uint32_t s, std::uint32_t t) {
     if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed)) return;
-    if (!overlaps(s, t) || !do_triangles_intersect(points, triangles[s], triangles[t])) return;
+    if (!boxes_touch(boxes[s], boxes[t]) || !do_triangles_intersect(points, triangles[s], triangles[t])) return;
     hit[s].store(1, std::memory_order_relaxed);
     hit[t].store(1, std::memory_order_relaxed);
   };
@@ -539,12 +539,7 @@ double mean_box_overlaps(const std::vector<Box3>& boxes) {
     sample.push_back(static_cast<std::uint32_t>(t));
   std::atomic<std::uint64_t> touching{0};
   auto count = [&](std::uint32_t s, std::uint32_t t) {
-    const Box3& a = boxes[s];
-    const Box3& b = boxes[t];
-    if (a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-        a.lo.z <= b.hi.z && b.lo.z <= a.hi.z) {
-      touching.fetch_add(1, std::memory_order_relaxed);
-    }
+    if (boxes_touch(boxes[s], boxes[t])) touching.fetch_add(1, std::memory_order_relaxed);
   };
   auto done = for_each_overlapping_pair(boxes, &sample, count);
   if (!done.ok()) throw std::runtime_error(done.error().message);
