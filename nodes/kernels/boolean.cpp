@@ -510,7 +510,9 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
   std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
   auto test = [&](std::uint32_t s, std::uint32_t t) {
     if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed)) return;
-    if (!boxes_touch(boxes[s], boxes[t]) || !do_triangles_intersect(points, triangles[s], triangles[t])) return;
+    if (!boxes_touch(boxes[s], boxes[t]) ||
+        !do_triangles_intersect(points, triangles[s], triangles[t]))
+      return;
     hit[s].store(1, std::memory_order_relaxed);
     hit[t].store(1, std::memory_order_relaxed);
   };
