@@ -1,7 +1,11 @@
 // Navigation (Recast navmesh + Detour routes and clearance) on the shipped caves, with the cave,
-// curve and Scatter's rocks taken from the graph (evaluated once). Figures in docs/benchmarks.md.
+// curve and Scatter's rocks taken from the graph (evaluated once). Tiles are built on every core;
+// the CPU column is the whole process's, and the `threads1` cases pin TBB to one thread.
+// Figures in docs/benchmarks.md.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
+#include <memory>
 #include <vector>
 
 #include "bench/bench_graphs.hpp"
@@ -11,7 +15,11 @@ namespace {
 
 using namespace grotto;
 
-void navigation(benchmark::State& state, const char* name, bool has_rocks) {
+void navigation(benchmark::State& state, const char* name, bool has_rocks, int threads = 0) {
+  const auto limit = threads > 0 ? std::make_unique<tbb::global_control>(
+                                       tbb::global_control::max_allowed_parallelism,
+                                       static_cast<std::size_t>(threads))
+                                 : nullptr;
   const auto in = bench::evaluate_shipped(name, {"scatter"});
   const auto& mesh = in->output<kernels::Mesh>("noise", "mesh");
   const auto& curve = in->output<kernels::Curve>("spline", "curve");
@@ -35,13 +43,24 @@ void navigation(benchmark::State& state, const char* name, bool has_rocks) {
 }
 
 BENCHMARK_CAPTURE(navigation, paper_default_bare, "paper-default.json", false)
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 // Target: <= 500 ms (issue 15).
 BENCHMARK_CAPTURE(navigation, long_cave_128_bare, "long-cave-128.json", false)
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+    ->Iterations(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 BENCHMARK_CAPTURE(navigation, long_cave_128_rocks, "long-cave-128.json", true)
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+    ->Iterations(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK_CAPTURE(navigation, long_cave_128_rocks_threads1, "long-cave-128.json", true, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace

@@ -8,8 +8,9 @@
 // The outer hull's top also faces up, towards the open sky: a walkable span with nothing above
 // it in its voxel column is dropped, so only surfaces under a roof (the passage floor, or a
 // ledge under another passage) stay walkable. Obstacles (placed instances) are rasterised as
-// solid columns from their lowest to their highest point in each cell, so an agent can neither
-// walk through nor under a rock, but may step onto a low one (max_climb).
+// solid columns from their lowest to their highest point at each cell centre their outline
+// covers, so an agent can neither walk through nor under a rock, but may step onto a low one
+// (max_climb).
 //
 // Ends: the first and the last sample of every curve. Curve samples sit on the passage's axis;
 // each is projected down onto the navmesh (the nearest polygon in a box probe_half_width wide
@@ -26,10 +27,13 @@
 // at every bend; samples where the curve is near vertical, or within end_margin_cm of an end
 // (where the floor stops at an open entrance), are skipped.
 //
-// Deterministic: single threaded, no unordered iteration; the same input gives the same bytes.
-// Cost: one voxel grid (a single Recast tile) over the whole bounding box of the cave, refused
-// above max_cell_count, so time and memory grow with the box's area in cells: about 1 s of CPU
-// for long-cave-128's 10.5 M columns (docs/benchmarks.md). A tiled build is the fix (issue 15).
+// Tiled: the cave's bounding box is cut into tiles of 128 x 128 cells; only the tiles the cave's
+// triangles touch are built (each with a border of agent_radius + 3 cells, so erosion and
+// regions see across its edges), on every core, and joined into one Detour navmesh. A
+// meandering cave costs what its passage covers, not its bounding box: about 0.35 s of CPU for
+// long-cave-128 with its 3,774 rocks (docs/benchmarks.md).
+// Deterministic: every tile reads only the input and writes its own slot, tiles are joined in
+// grid order, no unordered iteration: the same input gives the same bytes on any thread count.
 #pragma once
 
 #include <cstddef>
@@ -52,7 +56,8 @@ struct NavigationParams {
   double end_margin_cm = 300.0;  // cm of arc length at each end with no clearance samples
   double probe_half_width = 80.0;  // cm, > 0: horizontal half size of the projection box
   double probe_height = 800.0;  // cm, > 0: vertical half size of the projection box
-  std::size_t max_cell_count = std::size_t{1} << 27;  // grid columns; kTooLarge ("cell_size")
+  // Columns in the tiles built (border included); above it kTooLarge naming "cell_size".
+  std::size_t max_cell_count = std::size_t{1} << 27;
 };
 
 // Where a route starts or ends.
@@ -107,8 +112,9 @@ struct NavigationResult {
 // Errors: kInvalidInput naming "cave" (no triangles, bad indices, non-finite positions),
 // "curves" (none, or a curve without samples), "instances" (an asset index out of range) or a
 // param ("agent_radius", "agent_height", "max_climb", "max_slope_deg", "cell_size",
-// "cell_height", ...); kTooLarge naming "cell_size" when the grid exceeds max_cell_count or
-// Recast's 16-bit limits; kFailed when Recast or Detour fail.
+// "cell_height", ...); kTooLarge naming "cell_size" when the tiles exceed max_cell_count or
+// Detour's 32-bit polygon references, or "cell_height" when the cave is too tall for Recast's
+// spans; kFailed when Recast or Detour fail.
 KernelResult<NavigationResult> navigate(const Mesh& cave,
                                         const std::vector<const Instances*>& obstacles,
                                         const std::vector<const Curve*>& curves,

@@ -1,6 +1,7 @@
 #include "nodes/kernels/navigation.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -156,6 +157,53 @@ TEST(Navigation, SameInputGivesSameOutput) {
   EXPECT_EQ(a.navmesh.indices, b.navmesh.indices);
   EXPECT_EQ(a.path.positions, b.path.positions);
   EXPECT_EQ(a.report.clearance_min_cm, b.report.clearance_min_cm);
+}
+
+// A meandering 120 m passage over many 25.6 m navmesh tiles, with rocks beside the middle of the
+// floor: the walk crosses a dozen tile edges and still finds one floor, one island, end to end.
+TEST(Navigation, PassageAcrossManyTilesIsOneIsland) {
+  const Cave cave = make_cave({{{0, 0, 0}, std::nullopt, 1.0},
+                               {{4000, 0, 3000}, std::nullopt, 1.0},
+                               {{8000, 0, -3000}, std::nullopt, 1.0},
+                               {{12000, 0, 0}, std::nullopt, 1.0}},
+                              16);
+  const NavigationResult r = navigate_or_die(cave);
+  EXPECT_TRUE(r.report.is_passable);
+  EXPECT_EQ(r.report.island_count, 1u);
+  EXPECT_GT(r.report.length_ratio, 0.9);
+  EXPECT_LT(r.report.length_ratio, 1.05);
+  // At least a straight passage's floor per metre along the whole ~180 m: no tile is left out
+  // (the bends' floor is a little wider: 3.1 against 2.5 m2 per metre).
+  const double per_m = navigate_or_die(make_cave(straight(4000, 3))).report.walkable_area_m2 / 40;
+  EXPECT_GT(r.report.walkable_area_m2, 0.95 * per_m * r.report.spline_length_cm / 100.0);
+  EXPECT_GT(r.report.clearance_min_cm, 150.0);
+}
+
+// Tiles are built on every core; each reads only the shared input and writes its own slot, so
+// one thread and many give the same navmesh, paths and report, bit for bit.
+TEST(Navigation, OneThreadAndManyGiveTheSameBytes) {
+  const Cave cave = make_cave({{{0, 0, 0}, std::nullopt, 1.0},
+                               {{5000, 100, 4000}, std::nullopt, 1.0},
+                               {{10000, 0, 0}, std::nullopt, 1.0}},
+                              16);
+  const Instances rocks = one_rock(glm::scale(
+      glm::translate(glm::mat4(1.0f), glm::vec3(2600, -180, 2300)), glm::vec3(80, 240, 80)));
+  const NavigationResult all = navigate_or_die(cave, {&rocks});
+  NavigationResult one;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = navigate_or_die(cave, {&rocks});
+  }
+  ASSERT_FALSE(all.navmesh.indices.empty());
+  ASSERT_GT(all.report.polygon_count, 20u);  // several tiles' worth
+  EXPECT_EQ(all.navmesh.positions, one.navmesh.positions);
+  EXPECT_EQ(all.navmesh.indices, one.navmesh.indices);
+  EXPECT_EQ(all.navmesh.normals, one.navmesh.normals);
+  EXPECT_EQ(all.path.positions, one.path.positions);
+  EXPECT_EQ(all.report.polygon_count, one.report.polygon_count);
+  EXPECT_EQ(all.report.path_length_cm, one.report.path_length_cm);
+  EXPECT_EQ(all.report.clearance_min_cm, one.report.clearance_min_cm);
+  EXPECT_EQ(all.report.walkable_area_m2, one.report.walkable_area_m2);
 }
 
 TEST(Navigation, BadParamsAndInputsNameTheField) {
