@@ -142,15 +142,25 @@ SCATTER_PARAMS = {"spacing": 200.0, "candidates": 4, "inner_radius": 250.0, "off
                   "max_slope_deg": 60.0, "seed": 0}
 
 
-def scattered(doc):
+# Rocks a 40 cm agent can walk around (grotto check, docs/navigation.md): the floor it can walk
+# is only ~2.4 m wide (the 45-degree band of the 5 m tube, narrowed by the noise), and Table 2's
+# 0.8-1.5 scale of the 80 cm boulders above put one in the middle or two abreast every few
+# metres along long-cave-128, closing it. Boulders of 40 cm (34-64 cm wide at that scale, up
+# to 55 cm tall: the low ones are stepped over, the others walked around), on 15 % of the floor
+# hits, leave it passable for every scatter seed tried (0-3).
+PASSABLE_ROCK_PARAMS = dict(ROCK_PARAMS, radius=20.0)
+PASSABLE_SCATTER_PARAMS = dict(SCATTER_PARAMS, floor_density=0.15)
+
+
+def scattered(doc, rock=ROCK_PARAMS, scatter=SCATTER_PARAMS):
     """Adds rocks on the floor and stalactites on the ceiling of the cave that feeds the export."""
     cave = next(l["from"] for l in doc["links"] if l["to"] == "export.mesh")
     doc["nodes"]["rock"] = {"type": "Rock", "ui": {"x": 260.0, "y": 220.0},
-                            "params": dict(ROCK_PARAMS)}
+                            "params": dict(rock)}
     doc["nodes"]["stalactite"] = {"type": "Stalactite", "ui": {"x": 260.0, "y": 440.0},
                                   "params": dict(STALACTITE_PARAMS)}
     doc["nodes"]["scatter"] = {"type": "Scatter", "ui": {"x": 520.0, "y": 220.0},
-                               "params": dict(SCATTER_PARAMS)}
+                               "params": dict(scatter)}
     doc["links"] = sorted(doc["links"] + [
         {"from": cave, "to": "scatter.cave"},
         {"from": "spline.curve", "to": "scatter.curve"},
@@ -169,6 +179,7 @@ def write(path, doc):
 if __name__ == "__main__":
     write("graphs/paper-default.json", scattered(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/paper-table2.json", graph(PAPER_POINTS, TABLE2_SWEEP, TABLE2_NOISE))
-    write("graphs/long-cave-128.json", scattered(graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE)))
+    write("graphs/long-cave-128.json", scattered(graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE),
+                                                 PASSABLE_ROCK_PARAMS, PASSABLE_SCATTER_PARAMS))
     write("graphs/self-crossing.json", carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/branching.json", branching())

@@ -89,38 +89,36 @@ TEST(CheckCli, BranchingEveryEndReachesEveryOther) {
   EXPECT_EQ(r["islands"].get<int>(), 1);
 }
 
-// Every shipped graph is checked. Three are honestly not passable, and the test pins why, so
-// that a change to them (or to the check) is noticed:
-// - paper-default and paper-table2 cross themselves without a Boolean (paper Table 2: apply
-//   intersections off), so the crossing tube's walls stand across the passage ~12 m in;
-// - long-cave-128's Scatter strews boulders 50-100 cm high (above the 40 cm max climb) every
-//   2 m across the floor, and the first ones already close it.
-TEST(CheckCli, ShippedGraphsArePassableOrBlockedForAKnownReason) {
-  const std::map<std::string, int> expected = {{"branching", 0},
-                                               {"long-cave-128", 1},
-                                               {"paper-default", 1},
-                                               {"paper-table2", 1},
-                                               {"self-crossing", 0}};
+// Every graph in graphs/ is passable, but for the ones named here with the reason; each of those
+// must still be blocked (at the place given), so that the entry goes when the graph is fixed:
+// - paper-table2 keeps the paper's Table 2, where Apply Intersections is off ("recommended only
+//   after the cave geometry has been finalized"): its spline crosses itself and the crossing
+//   tube's walls stand across the passage ~12 m in, as in the paper's own tool;
+// - paper-default: the same walls until Boolean is on in it (issue 14), and then its Table 2
+//   sized boulders (see PASSABLE_ROCK_PARAMS in scripts/make-example-graphs.py).
+TEST(CheckCli, EveryShippedGraphIsPassable) {
+  const std::map<std::string, double> blocked_near_cm = {{"paper-default", 1200.0},
+                                                         {"paper-table2", 1200.0}};
   int seen = 0;
   for (const auto& entry : std::filesystem::directory_iterator(tests::source_dir() + "/graphs")) {
     if (entry.path().extension() != ".json") continue;
     const std::string name = entry.path().stem().string();
-    ASSERT_TRUE(expected.count(name))
-        << "a new shipped graph: add " << name << " here (passable, or why not)";
     ++seen;
     auto run = tests::run_grotto("check 'graphs/" + name + ".json' --json --quiet");
-    EXPECT_EQ(run.exit_code, expected.at(name)) << name << ": " << run.out << run.err;
     const json r = parse_or_die(run.out);
-    EXPECT_EQ(r["passable"].get<bool>(), expected.at(name) == 0) << name;
-    if (name == "paper-table2") {
-      EXPECT_NEAR(r["blocked_at"]["arc_length_cm"].get<double>(), 1200.0, 300.0);
+    const auto known = blocked_near_cm.find(name);
+    if (known == blocked_near_cm.end()) {
+      EXPECT_EQ(run.exit_code, 0) << name << " is not passable: " << run.out << run.err;
+      EXPECT_TRUE(r["passable"].get<bool>()) << name;
+      EXPECT_TRUE(r["blocked_at"].is_null()) << name;
+      EXPECT_GT(r["clearance_min_cm"].get<double>(), 40.0) << name;  // the agent's radius
+      continue;
     }
+    EXPECT_EQ(run.exit_code, 1) << name << " is passable now: drop it from blocked_near_cm";
+    ASSERT_TRUE(r["blocked_at"].is_object()) << name << ": " << run.out;
+    EXPECT_NEAR(r["blocked_at"]["arc_length_cm"].get<double>(), known->second, 300.0) << name;
   }
-  EXPECT_EQ(seen, static_cast<int>(expected.size()));
-  // Without its rocks, long-cave-128's passage itself is passable end to end.
-  auto bare = tests::run_grotto(
-      "check graphs/long-cave-128.json --json --quiet --set scatter.floor_density=0");
-  EXPECT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_GE(seen, 5);
 }
 
 TEST(CheckCli, WedgeMetricsGainPassableAndClearanceColumns) {
