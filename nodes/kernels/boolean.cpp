@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include <tbb/parallel_for.h>
@@ -25,6 +26,8 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/Cartesian_converter.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
@@ -156,10 +159,45 @@ struct OriginVisitor : PMP::Corefinement::Default_visitor<SurfaceMesh> {
   void start_building_output() const { state->poll(); }
 };
 
-std::size_t count_self_intersections(const SurfaceMesh& m) {
-  std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+using FacePairs = std::vector<std::pair<FaceIndex, FaceIndex>>;
+
+FacePairs self_intersecting_pairs(const SurfaceMesh& m) {
+  FacePairs pairs;
   PMP::self_intersections<CGAL::Sequential_tag>(m, std::back_inserter(pairs));
-  return pairs.size();
+  return pairs;
+}
+
+// CGAL 5.5's autorefinement puts the point where three pairwise-intersecting faces meet at the
+// intersection of their three planes. When those planes do not meet in one point (two of the
+// faces coplanar, or all three through one line, as where a fold squeezes walls together) it
+// reads a point that is not there (intersection_nodes.h, add_new_node(h1, h2, h3), guarded only
+// by a CGAL_assertion) and the process dies. Such a triple is found here first, with exact
+// arithmetic: its planes meet in one point exactly when the three normals are independent.
+// Returns one face of the first such triple.
+std::optional<FaceIndex> find_degenerate_triple(const SurfaceMesh& m, const FacePairs& pairs) {
+  using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> neighbours;
+  for (const auto& [a, b] : pairs) {
+    neighbours[a.idx()].push_back(b.idx());
+    neighbours[b.idx()].push_back(a.idx());
+  }
+  for (auto& [f, list] : neighbours) std::sort(list.begin(), list.end());
+  const CGAL::Cartesian_converter<K, EK> to_exact;
+  auto normal = [&](std::uint32_t f) {
+    const auto h = m.halfedge(FaceIndex(f));
+    const EK::Point_3 a = to_exact(m.point(m.source(h)));
+    return CGAL::cross_product(to_exact(m.point(m.target(h))) - a,
+                               to_exact(m.point(m.target(m.next(h)))) - a);
+  };
+  for (const auto& [fa, fb] : pairs) {
+    const std::uint32_t a = fa.idx(), b = fb.idx();
+    const std::vector<std::uint32_t>& of_b = neighbours[b];
+    for (const std::uint32_t c : neighbours[a]) {
+      if (c == b || !std::binary_search(of_b.begin(), of_b.end(), c)) continue;
+      if (CGAL::orientation(normal(a), normal(b), normal(c)) == CGAL::COPLANAR) return fa;
+    }
+  }
+  return std::nullopt;
 }
 
 // ---- Surface_mesh -> Mesh ------------------------------------------------------------------
@@ -529,23 +567,42 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
 
 // Predicts the intersection work before doing it: the boxes of a fixed sample of triangles (every
 // k-th) are collided with all boxes, giving the mean number of other boxes a triangle's box
-// touches. Linear in the triangle count for any geometry (the sample is at most kOverlapSample
-// triangles, and Embree's collision is output-sensitive).
+// touches. The solid, boxes [0, solid_count), and the cut, the rest, are sampled apart and the
+// larger mean is returned: a cut shredded by noise is a small part of the triangles, and would
+// vanish in one mean over both. Linear in the triangle count for any geometry (the samples are
+// at most kOverlapSample triangles each, and Embree's collision is output-sensitive).
 constexpr std::size_t kOverlapSample = 256;
 constexpr double kMaxMeanOverlaps = 80;
-double mean_box_overlaps(const std::vector<Box3>& boxes) {
-  if (boxes.empty()) return 0;
-  const std::size_t stride = std::max<std::size_t>(1, boxes.size() / kOverlapSample);
+double mean_box_overlaps(const std::vector<Box3>& boxes, std::size_t solid_count) {
+  const std::size_t ends[2] = {solid_count, boxes.size()};
   std::vector<std::uint32_t> sample;
-  for (std::size_t t = 0; t < boxes.size(); t += stride)
-    sample.push_back(static_cast<std::uint32_t>(t));
-  std::atomic<std::uint64_t> touching{0};
+  std::vector<std::int8_t> part_of(boxes.size(), -1);  // -1: not sampled
+  std::size_t sampled[2] = {0, 0};
+  for (int part = 0; part < 2; ++part) {
+    const std::size_t begin = part == 0 ? 0 : solid_count;
+    const std::size_t stride = std::max<std::size_t>(1, (ends[part] - begin) / kOverlapSample);
+    for (std::size_t t = begin; t < ends[part]; t += stride) {
+      sample.push_back(static_cast<std::uint32_t>(t));
+      part_of[t] = static_cast<std::int8_t>(part);
+      ++sampled[part];
+    }
+  }
+  if (sample.empty()) return 0;
+  std::atomic<std::uint64_t> touching[2] = {0, 0};
   auto count = [&](std::uint32_t s, std::uint32_t t) {
-    if (boxes_touch(boxes[s], boxes[t])) touching.fetch_add(1, std::memory_order_relaxed);
+    if (!boxes_touch(boxes[s], boxes[t])) return;
+    for (const std::uint32_t x : {s, t})
+      if (part_of[x] >= 0) touching[part_of[x]].fetch_add(1, std::memory_order_relaxed);
   };
   auto done = for_each_overlapping_pair(boxes, &sample, count);
   if (!done.ok()) throw std::runtime_error(done.error().message);
-  return static_cast<double>(touching.load()) / static_cast<double>(sample.size());
+  double most = 0;
+  for (int part = 0; part < 2; ++part) {
+    if (sampled[part] > 0)
+      most = std::max(most, static_cast<double>(touching[part].load()) /
+                                static_cast<double>(sampled[part]));
+  }
+  return most;
 }
 
 // One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
@@ -853,11 +910,55 @@ bool is_sound(SurfaceMesh& m, bool is_outward) {
   return std::all_of(volumes.begin(), volumes.end(), [](double v) { return v > 0; });
 }
 
+// An open end is where the solid and the cut end on one surface: the cut's end disc (its
+// triangles that no solid triangle cancels) is also in the hull, with the same orientation.
+// CGAL's corefinement intersects every pair of touching coplanar triangles, and the disc is a fan
+// whose R triangles all touch at its centre: R^2 pairs (seconds at R = 256 when the end lies in a
+// carved span). So every cut vertex inside such a shared patch (all of its faces shared) is moved
+// out of the hull, along its faces' normal, by a thousandth of its longest edge: the two copies
+// then touch only along the patch's rim, and the difference is the same (the hull's copy lies
+// inside the cut, the cut's copy outside the solid, and neither is in the result). Returns how
+// many vertices moved.
+std::size_t lift_shared_patches(const SurfaceMesh& hull, SurfaceMesh& cut) {
+  const auto hull_origin = hull.property_map<FaceIndex, std::int64_t>("f:origin").first;
+  const auto cut_origin = cut.property_map<FaceIndex, std::int64_t>("f:origin").first;
+  std::unordered_set<std::int64_t> from_cut;  // origins of hull faces that came from the cut
+  for (FaceIndex f : hull.faces())
+    if (hull_origin[f] >= 0 && (hull_origin[f] & 2) != 0) from_cut.insert(hull_origin[f]);
+  if (from_cut.empty()) return 0;
+  std::vector<std::pair<VertexIndex, Point>> moves;
+  for (VertexIndex v : cut.vertices()) {
+    K::Vector_3 normal(0, 0, 0);
+    double longest = 0;
+    bool is_inside = true;
+    for (FaceIndex f : CGAL::faces_around_target(cut.halfedge(v), cut)) {
+      if (f == SurfaceMesh::null_face() || from_cut.count(cut_origin[f]) == 0) {
+        is_inside = false;
+        break;
+      }
+      const auto h = cut.halfedge(f);
+      const Point& a = cut.point(cut.source(h));
+      const Point& b = cut.point(cut.target(h));
+      const Point& d = cut.point(cut.target(cut.next(h)));
+      normal = normal + CGAL::cross_product(b - a, d - a);
+    }
+    if (!is_inside) continue;
+    for (VertexIndex w : CGAL::vertices_around_target(cut.halfedge(v), cut))
+      longest = std::max(longest, std::sqrt(CGAL::squared_distance(cut.point(v), cut.point(w))));
+    const double length = std::sqrt(normal.squared_length());
+    if (!(length > 0) || !(longest > 0)) continue;
+    moves.emplace_back(v, cut.point(v) + normal * (1e-3 * longest / length));
+  }
+  for (const auto& [v, p] : moves) cut.point(v) = p;
+  return moves.size();
+}
+
 // s := self-union(s) - self-union(c), then rounded to float32. Both closed, outward, with
 // "f:origin" maps; `state` tracks origins through CGAL's refinement.
 std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& state,
                                  BooleanStats& stats, const std::function<void(double)>& progress,
                                  double from, double to) {
+  stats.lifted_vertices += lift_shared_patches(s, c);
   state.maps = {{&s, s.property_map<FaceIndex, std::int64_t>("f:origin").first},
                 {&c, c.property_map<FaceIndex, std::int64_t>("f:origin").first}};
   // Self-union first: corefining self-intersecting inputs returns true with a wrong,
@@ -872,17 +973,27 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
     const char* name;
     TrackingState tracking;
     bool is_fixed = true;
+    std::string place;  // where it failed, when known better than the mesh's centre
   };
-  Repair repairs[2] = {{&s, &stats.solid_self_intersections, "solid", {}},
-                       {&c, &stats.cut_self_intersections, "cut", {}}};
+  Repair repairs[2] = {{&s, &stats.solid_self_intersections, "solid", {}, true, {}},
+                       {&c, &stats.cut_self_intersections, "cut", {}, true, {}}};
   for (Repair& r : repairs) {
     r.tracking.params = state.params;
     r.tracking.face_budget = state.face_budget;
     r.tracking.maps = {{r.mesh, r.mesh->property_map<FaceIndex, std::int64_t>("f:origin").first}};
   }
   auto repair = [](Repair& r) {
-    *r.count += count_self_intersections(*r.mesh);
-    if (*r.count == 0) return;
+    const FacePairs pairs = self_intersecting_pairs(*r.mesh);
+    *r.count += pairs.size();
+    if (pairs.empty()) return;
+    if (const auto f = find_degenerate_triple(*r.mesh, pairs)) {
+      CGAL::Bbox_3 box;
+      for (VertexIndex v : r.mesh->vertices_around_face(r.mesh->halfedge(*f)))
+        box += r.mesh->point(v).bbox();
+      r.place = "around " + centre_text(box);
+      r.is_fixed = false;
+      return;
+    }
     OriginVisitor v;
     v.state = &r.tracking;
     // CGAL 5.5's autorefinement can return true with a mesh that is not a valid halfedge
@@ -895,7 +1006,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
   };
   tbb::parallel_invoke([&] { repair(repairs[0]); }, [&] { repair(repairs[1]); });
   for (const Repair& r : repairs)
-    if (!r.is_fixed) return unresolved(r.name, place_of(*r.mesh));
+    if (!r.is_fixed) return unresolved(r.name, r.place.empty() ? place_of(*r.mesh) : r.place);
   if (progress) progress(from + 0.6 * (to - from));
   OriginVisitor visitor;
   visitor.state = &state;
@@ -1038,10 +1149,26 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   if (params.check_rounding && carved_count > 0) {
     std::vector<bool> marks;
     stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
-    for (std::size_t t = 0; t < carved_count; ++t) {
+    CGAL::Bbox_3 broken;
+    for (std::size_t t = 0; t < count; ++t) {
       const Tri& w = welded[t];
-      if (CGAL::collinear(points[w[0]], points[w[1]], points[w[2]]))
-        ++stats.rounding_degenerate_count;
+      const bool is_flat =
+          t < carved_count && CGAL::collinear(points[w[0]], points[w[1]], points[w[2]]);
+      stats.rounding_degenerate_count += is_flat ? 1 : 0;
+      if (is_flat || marks[t])
+        broken += points[w[0]].bbox() + points[w[1]].bbox() + points[w[2]].bbox();
+    }
+    if (stats.rounding_self_intersections > 0 || stats.rounding_degenerate_count > 0) {
+      return KernelError{
+          KernelErrc::kFailed, "solid",
+          "Rounding the carved cave to float32 made " +
+              std::to_string(stats.rounding_self_intersections) +
+              " triangles intersect others and " +
+              std::to_string(stats.rounding_degenerate_count) + " flat, around " +
+              centre_text(broken) +
+              ": walls there are closer together than float32 can keep apart (squeezed by a bend "
+              "tighter than the tube, or far from the origin). Move the spline points there "
+              "apart, make the tube narrower, or move the cave closer to the origin."};
     }
   }
 
@@ -1519,6 +1646,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         stats.solid_self_intersections += local[k].solid_self_intersections;
         stats.snapped_edges += local[k].snapped_edges;
         stats.cut_self_intersections += local[k].cut_self_intersections;
+        stats.lifted_vertices += local[k].lifted_vertices;
       }
       stats.carved_clusters = carved.size();
       // The carved spans must end exactly on the rings they were cut from: the hull's border
@@ -1601,11 +1729,12 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
     };
     for (std::size_t t = 0; t < solid.triangle_count(); ++t)
       if (!combined.solid_gone[t]) add(combined.corners(solid, t, false));
+    const std::size_t solid_count = boxes.size();
     for (std::size_t t = 0; t < cut.triangle_count(); ++t) add(combined.corners(cut, t, true));
     // A swept cave's triangle touches the boxes of 10 to 60 others (its neighbours, and the
     // other passage at a crossing); walls shredded by noise far above the wall thickness, or a
     // tube far wider than its bends, touch hundreds to thousands, and CGAL would take minutes.
-    const double overlaps = mean_box_overlaps(boxes);
+    const double overlaps = mean_box_overlaps(boxes, solid_count);
     if (overlaps > kMaxMeanOverlaps) {
       return KernelError{KernelErrc::kFailed, "solid",
                          "The walls pass through each other almost everywhere (each triangle "
@@ -1613,14 +1742,16 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
                              std::to_string(std::lround(overlaps)) +
                              " others; a cave's touch under 60), so carving would take far too "
                              "long. Lower the Noise amplitude (keep it near the wall thickness, "
-                             "outer_radius - inner_radius) or make the tube narrower than its "
-                             "bends."};
+                             "outer_radius - inner_radius) or its scale, or make the tube "
+                             "narrower than its bends."};
     }
   }
   std::optional<KernelError> local_failure;
   if (params.is_localised) {
     if (auto local = carve_locally(solid, cut, combined, params, state, progress, local_failure)) {
-      return std::move(*local);
+      // A cluster that rounds badly may round cleanly when carved with everything else.
+      if (local->ok()) return std::move(*local);
+      local_failure = local->error();
     }
   }
   if (solid.triangle_count() + cut.triangle_count() > params.max_global_triangle_count) {

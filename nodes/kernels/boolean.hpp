@@ -24,7 +24,8 @@ struct BooleanParams {
   // cleanly when the refined meshes grow past 4x this.
   std::size_t max_triangle_count = std::size_t{1} << 22;
   // Check that rounding the double-precision result to float32 (the Mesh and glTF type) keeps it
-  // free of self-intersections; a failure is reported in BooleanStats, not as an error.
+  // free of self-intersections and flat triangles; a failure is an error (kFailed, "solid") with
+  // the counts in its message. Off: not checked (the stats stay 0).
   bool check_rounding = true;
   // Carve only the spans of cross-sections where triangles intersect (needs Mesh::sections on
   // both inputs and a cut that cancels against the solid, as Sweep + Noise give); the rest of
@@ -58,6 +59,7 @@ struct BooleanStats {
   std::size_t carved_clusters = 0;  // groups of spans carved independently, in parallel
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
   std::size_t copied_triangles = 0;  // solid triangles copied unchanged
+  std::size_t lifted_vertices = 0;  // cut vertices moved off a patch it shares with the hull
 };
 
 struct BooleanResult {

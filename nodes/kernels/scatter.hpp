@@ -55,7 +55,7 @@ struct ScatterParams {
   ScatterCategoryParams ceiling{0.5, 0.8, 1.5, 1.0, 60.0};  // up hits; up_blend 1: hang vertically
   std::uint64_t seed = 0;
   double miss_ray_length = 500.0;  // cm, > 0: length of a missed ray in the debug lines
-  std::size_t max_candidate_count = std::size_t{1} << 18;  // refused (kTooLarge, "spacing") above
+  std::size_t max_candidate_count = std::size_t{1} << 16;  // refused (kTooLarge, "spacing") above
 };
 
 // A category whose asset is null gets no instances (its rays are still cast and drawn).

@@ -7,11 +7,32 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
 #include <thread>
 
 namespace grotto::fuzz {
 
 namespace {
+
+// User + system seconds of a running process, from /proc/PID/stat (fields 14 and 15, in clock
+// ticks; the command name in field 2 may hold spaces, so parsing starts after its ')'). 0 when
+// it cannot be read.
+double cpu_seconds_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t close = text.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(text.substr(close + 1));
+  std::string field;
+  unsigned long long ticks = 0;
+  for (int k = 3; k <= 15 && fields >> field; ++k)
+    if (k >= 14) ticks += std::strtoull(field.c_str(), nullptr, 10);
+  return static_cast<double>(ticks) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
 
 int open_for_child(const std::string& path) {
   const char* p = path.empty() ? "/dev/null" : path.c_str();
@@ -56,25 +77,32 @@ ChildOutcome run_child(const std::vector<std::string>& argv, const std::string& 
   }
   ::setpgid(pid, pid);  // also from here, so the group exists before any kill below
   outcome.is_started = true;
-  const auto deadline = start + std::chrono::duration<double>(limits.time_bound_s);
+  const auto deadline =
+      start + std::chrono::duration<double>(limits.wall_factor * limits.time_bound_s);
   int status = 0;
-  for (;;) {
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+  rusage usage{};
+  for (int polls = 0;; ++polls) {
+    const pid_t r = ::wait4(pid, &status, WNOHANG, &usage);
     if (r == pid) break;
     if (r < 0) {
       status = 0;
       break;
     }
-    if (std::chrono::steady_clock::now() >= deadline) {
+    // The running child's CPU time, read every ~50 ms from /proc (a live child has no rusage).
+    const bool is_over_cpu = polls % 10 == 9 && cpu_seconds_of(pid) > limits.time_bound_s;
+    if (is_over_cpu || std::chrono::steady_clock::now() >= deadline) {
       outcome.is_timed_out = true;
       ::kill(-pid, SIGKILL);
       ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      ::wait4(pid, &status, 0, &usage);
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                        1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  if (outcome.cpu_seconds > limits.time_bound_s) outcome.is_timed_out = true;
   if (WIFEXITED(status)) outcome.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) outcome.signal = WTERMSIG(status);
   // exec failing is the child's exit 127 before anything ran.

@@ -99,6 +99,7 @@ struct CaseResult {
   int exit_code = -1;
   int signal = 0;
   double seconds = 0;
+  double cpu_seconds = 0;
   std::string stderr_text;
   std::string minimised_edit;  // the one edit that fails alone, when a multi-edit case was cut down
 };
@@ -229,6 +230,7 @@ class Runner {
     r.exit_code = out.exit_code;
     r.signal = out.signal;
     r.seconds = out.seconds;
+    r.cpu_seconds = out.cpu_seconds;
     r.stderr_text = read_text(err_path);
     classify(out, c, dir, r);
     return r;
@@ -245,7 +247,9 @@ class Runner {
       r.detail = "could not start " + o_.grotto_path;
     } else if (out.is_timed_out) {
       r.verdict = Verdict::kHang;
-      r.detail = "no answer after " + seconds_text(o_.time_bound_s) + " s; killed";
+      r.detail = "over the bound of " + seconds_text(o_.time_bound_s) + " s of CPU (" +
+                 seconds_text(out.cpu_seconds) + " s CPU, " + seconds_text(out.seconds) +
+                 " s wall)";
     } else if (out.signal != 0) {
       r.verdict = says_oom ? Verdict::kOutOfMemory : Verdict::kCrash;
       r.detail = "killed by " + signal_name(out.signal) + ": " + first_line(r.stderr_text);
@@ -409,10 +413,15 @@ std::string minimise(const Options& o, const Runner& runner, const Case& c, cons
 }
 
 json case_json(const Options& o, const Case& c, const CaseResult& r) {
-  json j = {{"index", c.index},   {"graph", c.graph_name},
-            {"edits", c.edits},   {"verdict", verdict_name(r.verdict)},
-            {"detail", r.detail}, {"exit_code", r.exit_code},
-            {"signal", r.signal}, {"seconds", r.seconds}};
+  json j = {{"index", c.index},
+            {"graph", c.graph_name},
+            {"edits", c.edits},
+            {"verdict", verdict_name(r.verdict)},
+            {"detail", r.detail},
+            {"exit_code", r.exit_code},
+            {"signal", r.signal},
+            {"seconds", r.seconds},
+            {"cpu_seconds", r.cpu_seconds}};
   if (!o.regressions.empty()) j.erase("index");
   if (!r.minimised_edit.empty()) j["minimised_to"] = r.minimised_edit;
   return j;
@@ -543,7 +552,9 @@ int main(int argc, char** argv) {
   app.add_option("--child-threads", o.child_threads, "grotto --threads for each case")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  app.add_option("--time-bound", o.time_bound_s, "Seconds before a case counts as a hang")
+  app.add_option(
+         "--time-bound", o.time_bound_s,
+         "CPU seconds (user + system) before a case counts as a hang; the wall-clock bound is 3x")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--memory-bound", o.memory_gib, "GiB of address space per case (0: none)")

@@ -24,6 +24,7 @@ namespace {
 struct Passage {
   std::vector<glm::dvec3> points;
   double noise_amplitude = 0;
+  double outer_radius = 300, inner_radius = 250;
 };
 
 struct Swept {
@@ -40,6 +41,8 @@ Swept sweep_passage(const Passage& passage, int subdivisions = 8, int resolution
   if (!curve.ok()) return {};
   grotto::kernels::SweepParams params;
   params.resolution = resolution;
+  params.outer_radius = passage.outer_radius;
+  params.inner_radius = passage.inner_radius;
   auto s = grotto::kernels::sweep_annulus(curve.value(), params);
   EXPECT_TRUE(s.ok()) << s.error().message;
   if (!s.ok()) return {};
@@ -65,10 +68,10 @@ struct Inputs {
   bool is_ok = false;
 };
 
-Inputs merged(const std::vector<Passage>& passages) {
+Inputs merged(const std::vector<Passage>& passages, int resolution = 16) {
   std::vector<Swept> swept;
   for (const Passage& p : passages) {
-    swept.push_back(sweep_passage(p));
+    swept.push_back(sweep_passage(p, 8, resolution));
     if (!swept.back().is_ok) return {};
   }
   std::vector<const Mesh*> tubes, tunnels;
@@ -189,4 +192,35 @@ TEST(BooleanRobustness, HighNoiseOnACrossingGivesACaveOrARefusal) {
   expect_both_routes(
       {{{{0, 0, 0}, {2000, 0, 0}, {2000, 20, 1500}, {1000, 37, 1500}, {1000, 37, -1500}}, 120}},
       false);
+}
+
+TEST(BooleanRobustness, TubeFarWiderThanItsCurveGivesACaveOrARefusal) {
+  // A fuzz crash (tests/fuzz/regressions/self-crossing-s7-c9645-crash.json): radii 20284/7244
+  // cm on a 15 m curve. Every section is eased, the walls are squeezed flat onto one another,
+  // and three of their faces meet along one line; CGAL 5.5's autorefinement then read a point
+  // that was not there. Such triples are now found first.
+  Passage wide{
+      {{0, 0, 0}, {1500, 0, 0}, {2000, 0, 800}, {1200, 0, 1400}, {600, 0, 400}}, 0, 20284, 7244};
+  expect_both_routes({wide}, false);
+}
+
+TEST(BooleanRobustness, OpenEndInsideACrossingIsLiftedOffTheHull) {
+  // An open end inside another passage: the cut's end disc is also in the hull, coplanar and
+  // the same way round. Its centre is lifted off the hull's copy (a fan's coplanar pairs
+  // otherwise cost CGAL R^2: 8 s at R = 256), and the cave is the same closed, valid surface.
+  const Inputs in =
+      merged({{{{0, 0, 0}, {2000, 0, 0}, {4000, 0, 0}}}, {{{2000, 0, 100}, {2000, 0, 2500}}}}, 64);
+  ASSERT_TRUE(in.is_ok);
+  for (bool is_localised : {true, false}) {
+    SCOPED_TRACE(is_localised ? "localised route" : "global route");
+    BooleanParams params;
+    params.is_localised = is_localised;
+    auto r = grotto::kernels::subtract_meshes(in.solid, in.cut, params);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_GE(r.value().stats.lifted_vertices, 1u);
+    const auto d = grotto::kernels::diagnose_mesh(r.value().mesh);
+    EXPECT_TRUE(d.is_closed && d.is_valid);
+    EXPECT_FALSE(d.has_self_intersections);
+    EXPECT_GT(d.volume, 0.0);
+  }
 }
