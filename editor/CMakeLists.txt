@@ -35,12 +35,14 @@ target_link_libraries(grotto_editor_platform PUBLIC OpenGL::GL PRIVATE glfw PkgC
 # nodes/port_types.hpp only; it links no node or kernel library.
 add_library(grotto_editor_viewport STATIC
   viewport/camera.cpp
+  viewport/nav_overlay.cpp
   viewport/renderer.cpp
   viewport/scene.cpp
   viewport/viewport.cpp
 )
 target_link_libraries(grotto_editor_viewport PUBLIC grotto_editor_model grotto_editor_platform
-                                             PkgConfig::IMGUI glm::glm PRIVATE grotto_warnings)
+                                             PkgConfig::IMGUI glm::glm
+                                             PRIVATE grotto_warnings nlohmann_json::nlohmann_json)
 
 add_executable(grotto-editor main.cpp)
 target_link_libraries(grotto-editor PRIVATE grotto_editor_canvas grotto_editor_viewport

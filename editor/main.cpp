@@ -166,7 +166,19 @@ struct App {
   // Queues the current graph; a new evaluation first writes the recovery file, so a crash or a
   // kill during it leaves the work that started it.
   void submit() {
-    if (live.submit(with_provenance(doc.snapshot()), doc.revision(), targets()) && !is_screenshot)
+    auto graph = with_provenance(doc.snapshot());
+    auto wanted = targets();
+    ViewportState& vs = viewport.state();
+    vs.nav_node.clear();
+    if (vs.is_nav_shown) {
+      NavProbe probe = with_nav_probe(graph);
+      if (!probe.node.empty()) {
+        graph = std::move(probe.graph);
+        wanted.push_back(probe.node);
+        vs.nav_node = probe.node;
+      }
+    }
+    if (live.submit(std::move(graph), doc.revision(), std::move(wanted)) && !is_screenshot)
       if (auto st = autosaver.flush(doc); !st)
         set_status("autosave failed: " + st.error().to_string(), true);
   }
@@ -544,6 +556,13 @@ struct App {
     j += ", \"triangles\": " + std::to_string(sc.triangle_count);
     j += ", \"instances\": " + std::to_string(sc.instance_count);
     j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
+    j += ", \"nav\": {\"is_shown\": " +
+         std::string(viewport.state().is_nav_shown ? "true" : "false") +
+         ", \"has_result\": " + (viewport.nav().has_result ? "true" : "false") +
+         ", \"is_passable\": " + (viewport.nav().is_passable ? "true" : "false") +
+         ", \"is_blocked\": " + (viewport.nav().is_blocked ? "true" : "false") +
+         ", \"edges\": " + std::to_string(viewport.nav().edges.size() / 2) +
+         ", \"summary\": " + json_string(viewport.nav().summary) + "}";
     j += ", \"modal\": " + json_string(open_modal);
     j += ", \"is_typing\": " + std::string(ImGui::GetIO().WantTextInput ? "true" : "false");
     j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
@@ -576,7 +595,10 @@ struct App {
     }
     rects("nodes", nodes);
     rects("params", canvas.param_rects);
-    rects("items", item_rects);
+    auto items = item_rects;
+    const auto& nav_rect = viewport.state().nav_toggle_rect;
+    items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
+    rects("items", items);
     return j + "}\n";
   }
 };

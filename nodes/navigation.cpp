@@ -16,7 +16,7 @@ graph::NodeDecl declaration() {
   d.doc =
       "Builds a navmesh of the walkable cave floor (Recast) and checks that an agent can walk "
       "between every pair of curve ends (Detour); placed instances are obstacles";
-  d.version = 1;
+  d.version = 2;  // 2: tiled build, obstacles sampled at cell centres (issue 15)
   d.inputs = {
       {"cave", kMeshType, true, false, "The final cave mesh (e.g. Boolean's or Noise's mesh)"},
       {"instances", kInstancesType, false, true,

@@ -106,6 +106,7 @@ if(GROTTO_BUILD_EDITOR)
     editor/canvas_test.cpp
     editor/export_test.cpp
     editor/model_test.cpp
+    editor/nav_overlay_test.cpp
     editor/scene_test.cpp
   )
   target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_editor_viewport

@@ -34,6 +34,8 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
   shown_display_ = display_node;
   shown_revision_ = result->revision;
   stale_reason_.clear();
+  nav_ = state_.is_nav_shown ? build_nav_overlay(*result->graph, result->result, state_.nav_node)
+                             : NavOverlay{};
   if (!result->result.ok()) {
     for (const auto& n : result->result.nodes)
       if (n.status == graph::NodeStatus::kFailed) {
@@ -70,6 +72,14 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   ImGui::SameLine();
   ImGui::Checkbox("curve", &s.options.is_curve_shown);
   ImGui::SameLine();
+  ImGui::Checkbox("navmesh", &s.is_nav_shown);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "Can a 40 cm agent walk the cave? Draws the navmesh, the paths between "
+        "the passage ends and where the walk is blocked (as `grotto check`)");
+  s.nav_toggle_rect = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
+                       ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y};
+  ImGui::SameLine();
   bool is_fly = s.camera.is_fly;
   if (ImGui::Checkbox("fly (WASD)", &is_fly)) s.camera.set_fly(is_fly);
   ImGui::SameLine();
@@ -78,6 +88,14 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   ImGui::SameLine();
   ImGui::TextDisabled("%zu tris, %zu inst%s", scene_.triangle_count, scene_.instance_count,
                       is_busy ? "  | evaluating..." : "");
+  if (s.is_nav_shown) {
+    const bool is_ok = nav_.is_passable && nav_.error.empty();
+    ImGui::TextColored(is_ok ? ImVec4{0.4f, 0.95f, 0.45f, 1.0f} : ImVec4{1.0f, 0.4f, 0.35f, 1.0f},
+                       "navigation: %s",
+                       nav_.has_result ? nav_.summary.c_str()
+                       : is_busy       ? "evaluating..."
+                                 : "not checked (the graph needs an export node and a Spline)");
+  }
   if (is_stale()) {
     ImGui::TextColored({1.0f, 0.55f, 0.3f, 1.0f}, "stale: last good cave shown; %s",
                        stale_reason_.c_str());
@@ -121,6 +139,7 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   const bool is_hovered = ImGui::IsItemHovered();
   ImGuiIO& io = ImGui::GetIO();
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  if (s.is_nav_shown) draw_nav_overlay(dl, s.camera, origin, size, nav_);
   const ImVec2 m{io.MousePos.x - origin.x, io.MousePos.y - origin.y};
 
   // Control points and tangent handles, in screen space.

@@ -10,6 +10,7 @@
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/viewport/camera.hpp"
+#include "editor/viewport/nav_overlay.hpp"
 #include "editor/viewport/renderer.hpp"
 
 namespace grotto::editor {
@@ -26,6 +27,11 @@ struct ViewportState {
   glm::vec3 drag_grab_offset{0};
   int axis = -1;  // -1 free (view plane), 0 X, 1 Y, 2 Z
   std::string message;
+  // The navigation overlay: shown, the Navigation node the editor adds to what it evaluates
+  // (set by whoever submits the graph), and the toggle's screen rectangle (for --test-dir).
+  bool is_nav_shown = false;
+  std::string nav_node;
+  std::array<float, 4> nav_toggle_rect{};
 };
 
 class Viewport {
@@ -39,7 +45,9 @@ class Viewport {
   void draw(Document& doc, const std::string& selected_node, bool is_busy);
 
   ViewportState& state() { return state_; }
+  const ViewportState& state() const { return state_; }
   const Scene& scene() const { return scene_; }
+  const NavOverlay& nav() const { return nav_; }
   // The revision of the result on screen (for latency measurements).
   std::uint64_t shown_revision() const { return shown_revision_; }
   // The scene is an older, good evaluation kept because the newest one failed.
@@ -50,6 +58,7 @@ class Viewport {
   std::unique_ptr<Renderer> renderer_;
   ViewportState state_;
   Scene scene_;
+  NavOverlay nav_;  // from the shown result, when state_.is_nav_shown
   std::shared_ptr<const LiveResult> shown_;
   std::string shown_display_;
   std::uint64_t shown_revision_ = 0;

@@ -238,6 +238,25 @@ class EditorUi : public ::testing::Test {
     return static_cast<int>(colours.size());
   }
 
+  // F12's shot.png: the number of its pixels for which `is_match(r, g, b)`, or -1 when no
+  // picture came. With GROTTO_TEST_DUMP set, the picture is kept there as `keep_as`.
+  int shot_pixels(const std::function<bool(int, int, int)>& is_match, const std::string& keep_as) {
+    const fs::path shot = dir_ / "hook" / "shot.png";
+    fs::remove(shot);
+    key("F12");
+    if (!poll([&] { return fs::exists(shot); }, 20)) return -1;
+    if (const char* dump = std::getenv("GROTTO_TEST_DUMP"); dump && *dump)
+      fs::copy_file(shot, fs::path(dump) / keep_as, fs::copy_options::overwrite_existing);
+    int w = 0, h = 0, n = 0;
+    unsigned char* px = stbi_load(shot.string().c_str(), &w, &h, &n, 3);
+    if (!px) return -1;
+    int count = 0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
+      count += is_match(px[3 * i], px[3 * i + 1], px[3 * i + 2]) ? 1 : 0;
+    stbi_image_free(px);
+    return count;
+  }
+
   fs::path dir_, graph_;
   std::string display_, xauth_, window_;
   int pid_ = 0;  // the editor
@@ -424,6 +443,48 @@ TEST_F(EditorUi, NewWithUnsavedChangesAsksFirst) {
   ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 0; }, 30));
   EXPECT_FALSE(state()["is_dirty"].get<bool>());
   EXPECT_FALSE(fs::exists(recovery)) << "the user discarded: the recovery file goes";
+}
+
+// Issue 15: the viewport's "navmesh" toggle, clicked with the mouse, has the editor check the cave
+// as `grotto check` does and draw the navmesh, the path and the blocked spot over the picture.
+// paper-table2 keeps Table 2's Apply Intersections off: its walk stops at the crossing's walls.
+TEST_F(EditorUi, NavmeshToggleDrawsTheNavmeshAndMarksTheBlockedSpot) {
+  fs::copy_file(source_dir() + "/graphs/paper-table2.json", graph_,
+                fs::copy_options::overwrite_existing);
+  start();
+  ASSERT_FALSE(state()["nav"]["is_shown"].get<bool>());
+  auto is_overlay_cyan = [](int r, int g, int b) { return b > 190 && g > 150 && r < 150; };
+  auto is_marker_red = [](int r, int g, int b) { return r > 200 && g < 90 && b < 90; };
+  const int cyan_before = shot_pixels(is_overlay_cyan, "navmesh-off.png");
+  const int red_before = shot_pixels(is_marker_red, "navmesh-off.png");
+  ASSERT_GE(cyan_before, 0);
+
+  click_widget("items", "viewport.navmesh");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nav"]["is_shown"].get<bool>(); }, 30))
+      << "clicking the navmesh toggle did not tick it\n"
+      << state().dump();
+  move_to(1590, 540);  // off the toggle (once the click is in): no tooltip over the summary
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nav"]["has_result"].get<bool>(); }, 90))
+      << "the navigation check did not reach the viewport\n"
+      << state().dump() << log();
+  ASSERT_TRUE(wait_idle());
+  const json shown = settled_state();
+  EXPECT_TRUE(shown["nav"]["is_shown"].get<bool>());
+  EXPECT_FALSE(shown["nav"]["is_passable"].get<bool>());
+  EXPECT_TRUE(shown["nav"]["is_blocked"].get<bool>());
+  EXPECT_GT(shown["nav"]["edges"].get<int>(), 50);
+  EXPECT_NE(shown["nav"]["summary"].get<std::string>().find("blocked"), std::string::npos)
+      << shown["nav"].dump();
+  EXPECT_FALSE(shown["is_dirty"].get<bool>()) << "showing the navmesh must not edit the graph";
+  const int cyan_after = shot_pixels(is_overlay_cyan, "navmesh-on.png");
+  const int red_after = shot_pixels(is_marker_red, "navmesh-on.png");
+  EXPECT_GT(cyan_after, cyan_before + 500) << "no navmesh drawn";
+  EXPECT_GT(red_after, red_before + 40) << "no blocked marker or red path drawn";
+
+  click_widget("items", "viewport.navmesh");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["nav"]["is_shown"].get<bool>(); }, 30));
+  ASSERT_TRUE(wait_idle());
+  EXPECT_LT(shot_pixels(is_overlay_cyan, "navmesh-off-again.png"), cyan_before + 200);
 }
 
 }  // namespace
