@@ -26,10 +26,9 @@ struct EvaluatedGraph {
   }
 };
 
-// graphs/<name> ($GROTTO_SOURCE_DIR or the source folder), evaluated up to `targets` (empty:
-// every node) with a fresh cache. Aborts with the loader's message on a bad file.
-inline std::unique_ptr<EvaluatedGraph> evaluate_shipped(const char* name,
-                                                        std::vector<std::string> targets = {}) {
+// graphs/<name> ($GROTTO_SOURCE_DIR or the source folder). Aborts with the loader's message on
+// a bad file.
+inline graph::Graph load_shipped(const char* name) {
   const char* dir = std::getenv("GROTTO_SOURCE_DIR");
   const std::string path = std::string(dir ? dir : GROTTO_SOURCE_DIR_DEFAULT) + "/graphs/" + name;
   auto g = graph::load_graph_file(path, nodes::builtin_registry());
@@ -37,7 +36,13 @@ inline std::unique_ptr<EvaluatedGraph> evaluate_shipped(const char* name,
     std::fprintf(stderr, "%s\n", g.error().to_string().c_str());
     std::abort();
   }
-  auto e = std::make_unique<EvaluatedGraph>(EvaluatedGraph{std::move(g).value(), {}});
+  return std::move(g).value();
+}
+
+// graphs/<name>, evaluated up to `targets` (empty: every node) with a fresh cache.
+inline std::unique_ptr<EvaluatedGraph> evaluate_shipped(const char* name,
+                                                        std::vector<std::string> targets = {}) {
+  auto e = std::make_unique<EvaluatedGraph>(EvaluatedGraph{load_shipped(name), {}});
   graph::Cache cache;
   graph::EvalOptions options;
   options.targets = std::move(targets);

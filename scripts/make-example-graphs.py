@@ -33,6 +33,21 @@ def long_cave_points(count=128, seed=7):
     return points
 
 
+def looping_points(count):
+    """Issue 14's benchmark cave, the one run in Blender beside Grotto: a looping prolate
+    trochoid, x = 800t - 2400 sin t, y = 2400 cos t, z = 500 cos t - 30t in Blender's Z-up axes,
+    at t_i = -pi + i * 2pi (count / 8) / (count - 1): count / 8 loops, one crossing each. Turned
+    Y-up for glTF: (x, y, z) -> (x, z, -y)."""
+    points = []
+    for i in range(count):
+        t = -math.pi + i * 2.0 * math.pi * (count / 8.0) / (count - 1)
+        x = 800.0 * t - 2400.0 * math.sin(t)
+        y = 2400.0 * math.cos(t)
+        z = 500.0 * math.cos(t) - 30.0 * t
+        points.append((round(x, 3), round(z, 3), round(-y, 3)))
+    return points
+
+
 def graph(points, sweep, noise, subdivisions=16):
     rows = [{"position": [float(c) for c in p], "radius_scale": 1.0} for p in points]
     return {
@@ -61,6 +76,8 @@ TABLE2_SWEEP = {"ends": "open", "resolution": 32, "outer_radius": 300.0, "inner_
 # passage, so the default cave uses a visible amplitude and a scale of ~2.5 m features.
 DEFAULT_NOISE = {"amplitude": 40.0, "scale": 0.004, "seed": 0, "octaves": 3}
 TABLE2_NOISE = {"amplitude": 1.0, "scale": 0.0, "seed": 0, "octaves": 1}
+# The benchmark cave's noise: one octave, amplitude 20 at scale 1/250.
+LOOPING_NOISE = {"amplitude": 20.0, "scale": 0.004, "seed": 0, "octaves": 1}
 
 
 BOOLEAN_PARAMS = {"enabled": True, "max_triangles": 4194304, "min_fragment": 10000.0}
@@ -142,7 +159,7 @@ SCATTER_PARAMS = {"spacing": 200.0, "candidates": 4, "inner_radius": 250.0, "off
                   "max_slope_deg": 60.0, "seed": 0}
 
 
-def scattered(doc):
+def scattered(doc, candidates=SCATTER_PARAMS["candidates"]):
     """Adds rocks on the floor and stalactites on the ceiling of the cave that feeds the export."""
     cave = next(l["from"] for l in doc["links"] if l["to"] == "export.mesh")
     doc["nodes"]["rock"] = {"type": "Rock", "ui": {"x": 260.0, "y": 220.0},
@@ -150,7 +167,7 @@ def scattered(doc):
     doc["nodes"]["stalactite"] = {"type": "Stalactite", "ui": {"x": 260.0, "y": 440.0},
                                   "params": dict(STALACTITE_PARAMS)}
     doc["nodes"]["scatter"] = {"type": "Scatter", "ui": {"x": 520.0, "y": 220.0},
-                               "params": dict(SCATTER_PARAMS)}
+                               "params": dict(SCATTER_PARAMS, candidates=candidates)}
     doc["links"] = sorted(doc["links"] + [
         {"from": cave, "to": "scatter.cave"},
         {"from": "spline.curve", "to": "scatter.curve"},
@@ -167,8 +184,13 @@ def write(path, doc):
 
 
 if __name__ == "__main__":
-    write("graphs/paper-default.json", scattered(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
+    # The default graph runs all five stages: the crossing is carved, and Scatter places its
+    # assets on the carved cave.
+    write("graphs/paper-default.json",
+          scattered(carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE))))
     write("graphs/paper-table2.json", graph(PAPER_POINTS, TABLE2_SWEEP, TABLE2_NOISE))
     write("graphs/long-cave-128.json", scattered(graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/self-crossing.json", carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
     write("graphs/branching.json", branching())
+    write("graphs/looping-128.json",
+          scattered(carved(graph(looping_points(128), TABLE2_SWEEP, LOOPING_NOISE)), candidates=1))

@@ -4,12 +4,13 @@
 # link dependencies (GMP, MPFR) travel on.
 add_library(grotto_boolean OBJECT boolean.cpp)
 target_include_directories(grotto_boolean PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(grotto_boolean PRIVATE grotto_warnings glm::glm TBB::tbb CGAL::CGAL)
+target_link_libraries(grotto_boolean PRIVATE grotto_warnings glm::glm TBB::tbb CGAL::CGAL grotto_format)
 # Its self-intersection tests may use TBB.
 target_compile_definitions(grotto_boolean PRIVATE CGAL_LINKED_WITH_TBB)
 
 add_library(grotto_kernels STATIC
   assets.cpp
+  embree.cpp
   frames.cpp
   gltf.cpp
   navigation.cpp
@@ -24,7 +25,7 @@ add_library(grotto_kernels STATIC
 )
 target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_kernels
-  PUBLIC glm::glm
+  PUBLIC glm::glm grotto_format
   PRIVATE grotto_warnings grotto_boolean TinyGLTF::TinyGLTF TBB::tbb embree)
 # Recast and Detour are seen only by navigation.cpp; their headers are system headers.
 target_include_directories(grotto_kernels SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})

@@ -2,6 +2,8 @@
 // Surface_mesh and back happens here and nowhere else.
 #include "nodes/kernels/boolean.hpp"
 
+#include "graph/format.hpp"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -40,6 +42,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include "nodes/kernels/overlap.hpp"
+#include "nodes/kernels/union_find.hpp"
 #include "nodes/kernels/weld.hpp"
 
 namespace grotto::kernels {
@@ -1173,16 +1176,10 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   }
 
   // Pieces of surface: triangles joined across each edge (to its twin's triangle).
-  std::vector<std::uint32_t> parent(count);
-  for (std::size_t t = 0; t < count; ++t) parent[t] = static_cast<std::uint32_t>(t);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (std::size_t k = 0; k < table.twin.size(); ++k) {
-    const std::uint32_t a = find(static_cast<std::uint32_t>(k / 3)), b = find(table.twin[k] / 3);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
+  UnionFind pieces_of(count);
+  auto find = [&](std::uint32_t x) { return pieces_of.find(x); };
+  for (std::size_t k = 0; k < table.twin.size(); ++k)
+    pieces_of.unite(static_cast<std::uint32_t>(k / 3), table.twin[k] / 3);
   std::vector<double> areas(count, 0.0);  // per root
   for (std::size_t t = 0; t < count; ++t) {
     auto point = [&](int k) {
@@ -1193,7 +1190,7 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
         0.5 * glm::length(glm::cross(point(1) - point(0), point(2) - point(0)));
   }
   for (std::size_t t = 0; t < count; ++t) {
-    if (parent[t] != t) continue;
+    if (find(static_cast<std::uint32_t>(t)) != t) continue;
     if (areas[t] < params.min_fragment) {
       ++stats.removed_fragment_count;
       stats.removed_fragment_area += areas[t];
@@ -1393,16 +1390,11 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
     if (g != s || s == kNoStation) return std::nullopt;
   }
   // Components over both meshes: a tube and its tunnel share the tunnel wall's vertices.
-  std::vector<std::uint32_t> parent(groups);
-  for (std::uint32_t g = 0; g < groups; ++g) parent[g] = g;
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind connected(groups);
+  auto find = [&](std::uint32_t x) { return connected.find(x); };
   auto unite = [&](const Tri& t) {
-    const std::uint32_t a = find(t[0]);
-    parent[find(t[1])] = a;
-    parent[find(t[2])] = a;
+    connected.unite(t[0], t[1]);
+    connected.unite(t[0], t[2]);
   };
   for (std::size_t t = 0; t < solid.triangle_count(); ++t) unite(c.corners(solid, t, false));
   for (std::size_t t = 0; t < cut.triangle_count(); ++t) unite(c.corners(cut, t, true));
@@ -1503,20 +1495,14 @@ std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::
     for (std::size_t t = 0; t < soup->triangles.size(); ++t)
       for (std::uint32_t v : soup->triangles[t])
         boxes[static_cast<std::size_t>(soup->spans[t])] += soup->points[v].bbox();
-  std::vector<std::size_t> parent(span_count);
-  for (std::size_t i = 0; i < span_count; ++i) parent[i] = i;
-  auto find = [&](std::size_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (std::size_t i = 0; i < span_count; ++i)
-    for (std::size_t j = i + 1; j < span_count; ++j)
-      if (CGAL::do_overlap(boxes[i], boxes[j]))
-        parent[std::max(find(i), find(j))] = std::min(find(i), find(j));
+  UnionFind groups(span_count);
+  for (std::uint32_t i = 0; i < span_count; ++i)
+    for (std::uint32_t j = i + 1; j < span_count; ++j)
+      if (CGAL::do_overlap(boxes[i], boxes[j])) groups.unite(i, j);
   std::vector<std::int32_t> cluster(span_count, -1), number(span_count, -1);
   std::int32_t next = 0;
-  for (std::size_t i = 0; i < span_count; ++i) {
-    const std::size_t root = find(i);
+  for (std::uint32_t i = 0; i < span_count; ++i) {
+    const std::size_t root = groups.find(i);
     if (number[root] < 0) number[root] = next++;
     cluster[i] = number[root];
   }
@@ -1688,7 +1674,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
 KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const BooleanParams& params) {
   if (!std::isfinite(params.min_fragment) || params.min_fragment < 0) {
     return invalid_input("min_fragment", "The minimum fragment area is " +
-                                             std::to_string(params.min_fragment) +
+                                             graph::format_number(params.min_fragment) +
                                              " cm^2; it must be a finite number, 0 or more.");
   }
   if (solid.triangle_count() + cut.triangle_count() > params.max_triangle_count) {

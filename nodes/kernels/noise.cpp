@@ -1,5 +1,7 @@
 #include "nodes/kernels/noise.hpp"
 
+#include "graph/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <new>
@@ -212,11 +214,11 @@ std::vector<glm::vec3> area_weighted_normals(const std::vector<glm::vec3>& posit
 
 std::optional<KernelError> check_noise_params(const NoiseParams& p) {
   if (!std::isfinite(p.amplitude) || p.amplitude < 0.0) {
-    return invalid_input("amplitude", "Amplitude is " + std::to_string(p.amplitude) +
+    return invalid_input("amplitude", "Amplitude is " + graph::format_number(p.amplitude) +
                                           " cm; it must be a finite number, 0 or more.");
   }
   if (!std::isfinite(p.scale) || p.scale < 0.0) {
-    return invalid_input("scale", "Scale is " + std::to_string(p.scale) +
+    return invalid_input("scale", "Scale is " + graph::format_number(p.scale) +
                                       " per cm; it must be a finite number, 0 or more.");
   }
   if (p.octaves < 1 || p.octaves > kMaxOctaves) {

@@ -1,8 +1,8 @@
-// The only translation unit that includes Embree for rendering: its device, scene and rays never
-// leave this file.
+// The renderer's rays, on Embree scenes of the cave and its instanced assets (built through
+// nodes/kernels/embree.hpp); scenes and rays never leave this file.
 #include "nodes/kernels/render.hpp"
 
-#include <embree3/rtcore.h>
+#include "nodes/kernels/embree.hpp"
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -162,39 +162,6 @@ namespace {
 
 // ---- Embree scene --------------------------------------------------------------------------
 
-struct DeviceDeleter {
-  void operator()(RTCDeviceTy* d) const { rtcReleaseDevice(d); }
-};
-struct SceneDeleter {
-  void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
-};
-using DevicePtr = std::unique_ptr<RTCDeviceTy, DeviceDeleter>;
-using ScenePtr = std::unique_ptr<RTCSceneTy, SceneDeleter>;
-
-// Copies the mesh into Embree-owned buffers (they need padding past the last vertex).
-bool add_triangles(RTCDevice device, RTCScene scene, const Mesh& mesh, unsigned id) {
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  if (!geom) return false;
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), mesh.positions.size()));
-  auto* ix = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                            3 * sizeof(unsigned), mesh.triangle_count()));
-  if (!v || !ix) {
-    rtcReleaseGeometry(geom);
-    return false;
-  }
-  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-    v[3 * i] = mesh.positions[i].x;
-    v[3 * i + 1] = mesh.positions[i].y;
-    v[3 * i + 2] = mesh.positions[i].z;
-  }
-  std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
-  rtcCommitGeometry(geom);
-  rtcAttachGeometryByID(scene, geom, id);
-  rtcReleaseGeometry(geom);
-  return true;
-}
-
 // What a hit refers to: the cave mesh, or one instance of an asset.
 struct Placed {
   const Mesh* mesh;
@@ -204,19 +171,17 @@ struct Placed {
 };
 
 struct World {
-  DevicePtr device;
-  std::vector<ScenePtr> asset_scenes;
-  ScenePtr scene;
+  std::vector<embree::Scene> asset_scenes;
+  embree::Scene scene;
   std::vector<Placed> placed;  // by top-level geometry id
   float epsilon = 0.01f;       // cm: ray offset off surfaces, relative to the scene size
 };
 
 std::optional<KernelError> build_world(const RenderScene& in, World& w) {
-  w.device.reset(rtcNewDevice(nullptr));
-  if (!w.device) return KernelError{KernelErrc::kFailed, "", "Embree could not start (rtcNewDevice failed)"};
-  w.scene.reset(rtcNewScene(w.device.get()));
+  w.scene = embree::new_scene();
+  if (!w.scene) return KernelError{KernelErrc::kFailed, "", "Embree could not start (rtcNewDevice failed)"};
   rtcSetSceneFlags(w.scene.get(), RTC_SCENE_FLAG_ROBUST);
-  if (!add_triangles(w.device.get(), w.scene.get(), *in.mesh, 0))
+  if (!embree::add_triangles(w.scene.get(), *in.mesh, 0))
     return KernelError{KernelErrc::kFailed, "mesh", "Embree could not take the cave mesh"};
   w.placed.push_back({in.mesh, glm::mat3(1), glm::mat4(1), false});
 
@@ -229,8 +194,8 @@ std::optional<KernelError> build_world(const RenderScene& in, World& w) {
     for (std::size_t a = 0; a < inst.assets.size(); ++a) {
       if (!inst.assets[a]) return invalid_input(field, "an instanced asset has no mesh");
       if (auto e = check_mesh(*inst.assets[a], field)) return *e;
-      ScenePtr child(rtcNewScene(w.device.get()));
-      if (!child || !add_triangles(w.device.get(), child.get(), *inst.assets[a], 0))
+      embree::Scene child = embree::new_scene();
+      if (!child || !embree::add_triangles(child.get(), *inst.assets[a], 0))
         return KernelError{KernelErrc::kFailed, field, "Embree could not take an asset mesh"};
       rtcCommitScene(child.get());
       w.asset_scenes.push_back(std::move(child));
@@ -243,7 +208,7 @@ std::optional<KernelError> build_world(const RenderScene& in, World& w) {
       const float det = glm::determinant(linear);
       if (!(std::abs(det) > 1e-12f) || !std::isfinite(det))
         return invalid_input(field, "an instance has a degenerate or non-finite transform");
-      RTCGeometry geom = rtcNewGeometry(w.device.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+      RTCGeometry geom = rtcNewGeometry(embree::device(), RTC_GEOMETRY_TYPE_INSTANCE);
       if (!geom) return KernelError{KernelErrc::kFailed, field, "Embree could not create an instance"};
       rtcSetGeometryInstancedScene(geom, w.asset_scenes[first_scene + a].get());
       rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &m[0][0]);
@@ -254,7 +219,7 @@ std::optional<KernelError> build_world(const RenderScene& in, World& w) {
     }
   }
   rtcCommitScene(w.scene.get());
-  if (rtcGetDeviceError(w.device.get()) != RTC_ERROR_NONE)
+  if (rtcGetDeviceError(embree::device()) != RTC_ERROR_NONE)
     return KernelError{KernelErrc::kFailed, "", "Embree could not build the scene (out of memory?)"};
   RTCBounds b;
   rtcGetSceneBounds(w.scene.get(), &b);

@@ -1,8 +1,9 @@
-// The one translation unit that includes Embree (STYLE.md §2): the cave becomes an RTCScene here
-// and nowhere else.
+// Scatter's ray casts, on the cave's Embree scene (nodes/kernels/embree.hpp builds it).
 #include "nodes/kernels/scatter.hpp"
 
-#include <embree3/rtcore.h>
+#include "graph/format.hpp"
+
+#include "nodes/kernels/embree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,16 +29,6 @@ const glm::vec3 kHitColor{0.9f, 0.1f, 0.1f};
 const glm::vec3 kBackColor{0.9f, 0.8f, 0.1f};
 const glm::vec3 kMissColor{0.2f, 0.3f, 0.9f};
 
-std::string number(double v) {
-  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
-    return std::to_string(static_cast<long long>(v));
-  }
-  std::string s = std::to_string(v);
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
-
 std::uint64_t splitmix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -58,8 +49,10 @@ std::optional<KernelError> check_category(const ScatterCategoryParams& c, const 
     return invalid_input(name + "_scale", "The " + name + " scale range must be positive numbers.");
   }
   if (c.scale_min > c.scale_max) {
-    return invalid_input(name + "_scale", "The " + name + " scale min " + number(c.scale_min) +
-                                              " is greater than its max " + number(c.scale_max) +
+    return invalid_input(name + "_scale", "The " + name + " scale min " +
+                                              graph::format_number(c.scale_min) +
+                                              " is greater than its max " +
+                                              graph::format_number(c.scale_max) +
                                               "; swap them.");
   }
   if (!(c.up_blend >= 0.0 && c.up_blend <= 1.0)) {
@@ -93,45 +86,20 @@ std::optional<KernelError> check_mesh(const Mesh& mesh, const std::string& field
   return std::nullopt;
 }
 
-// Owns an Embree device and scene, released on every path.
+// The cave's BVH on the process's Embree device, released on every path.
 class EmbreeScene {
  public:
-  EmbreeScene() : device_(rtcNewDevice(nullptr)) {}
-  ~EmbreeScene() {
-    if (scene_) rtcReleaseScene(scene_);
-    if (device_) rtcReleaseDevice(device_);
-  }
-  EmbreeScene(const EmbreeScene&) = delete;
-  EmbreeScene& operator=(const EmbreeScene&) = delete;
-
   // Builds the BVH over the mesh's triangles; false (with error()) when Embree fails.
   bool build(const Mesh& mesh) {
-    if (!device_) return false;
-    scene_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    // Embree's own buffers carry the padding its SIMD loads need past the last vertex.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
-    auto* indices = static_cast<std::uint32_t*>(
-        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(std::uint32_t), mesh.triangle_count()));
-    if (vertices && indices) {
-      std::copy_n(&mesh.positions[0].x, 3 * mesh.positions.size(), vertices);
-      std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
-    }
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(scene_, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(scene_);
-    return rtcGetDeviceError(device_) == RTC_ERROR_NONE && vertices && indices;
+    scene_ = embree::new_scene();
+    if (!scene_) return false;
+    rtcSetSceneBuildQuality(scene_.get(), RTC_BUILD_QUALITY_MEDIUM);
+    if (!embree::add_triangles(scene_.get(), mesh, 0)) return false;
+    rtcCommitScene(scene_.get());
+    return rtcGetDeviceError(embree::device()) == RTC_ERROR_NONE;
   }
 
-  std::string error() const {
-    if (!device_) return "Embree could not start (no device)";
-    return "Embree error " + std::to_string(static_cast<int>(rtcGetDeviceError(device_)));
-  }
+  std::string error() const { return embree::error_text(); }
 
   // Nearest hit along +t from `origin`: the distance and the triangle, or primitive -1.
   struct Hit {
@@ -153,14 +121,13 @@ class EmbreeScene {
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_, &context, &rh);
+    rtcIntersect1(scene_.get(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
     return {rh.ray.tfar, static_cast<std::int64_t>(rh.hit.primID)};
   }
 
  private:
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
+  embree::Scene scene_;
 };
 
 // The curve interpolated at arc length s: position, unit tangent, unit frame normal, scale.
@@ -264,12 +231,14 @@ KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
   if (!(candidate_count_d <= static_cast<double>(p.max_candidate_count))) {
     const double min_spacing =
         length * p.candidates / std::max(1.0, static_cast<double>(p.max_candidate_count) - p.candidates);
-    return too_large("spacing", "Spacing " + number(p.spacing) + " cm along this " +
-                                    number(std::round(length)) + " cm cave gives " +
-                                    number(candidate_count_d) + " ray origins, more than the " +
+    return too_large("spacing", "Spacing " + graph::format_number(p.spacing) + " cm along this " +
+                                    graph::format_number(std::round(length)) + " cm cave gives " +
+                                    graph::format_number(candidate_count_d) +
+                                    " ray origins, more than the " +
                                     std::to_string(p.max_candidate_count) +
                                     " allowed; raise spacing to at least " +
-                                    number(std::ceil(min_spacing)) + " cm or lower candidates.");
+                                    graph::format_number(std::ceil(min_spacing)) +
+                                    " cm or lower candidates.");
   }
   const auto sample_count = static_cast<std::size_t>(sample_count_d);
   const auto per_sample = static_cast<std::size_t>(p.candidates);

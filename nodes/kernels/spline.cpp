@@ -1,5 +1,7 @@
 #include "nodes/kernels/spline.hpp"
 
+#include "graph/format.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -82,7 +84,7 @@ std::optional<KernelError> check_spline_params(const SplineParams& params) {
     if (!std::isfinite(p.radius_scale) || !(p.radius_scale > 0.0)) {
       return invalid_input(point_field(i, "radius_scale"),
                            "The radius scale of control " + name + " is " +
-                               std::to_string(p.radius_scale) +
+                               graph::format_number(p.radius_scale) +
                                "; it must be a number above 0 (1 keeps the nominal radius).");
     }
   }

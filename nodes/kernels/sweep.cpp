@@ -1,5 +1,7 @@
 #include "nodes/kernels/sweep.hpp"
 
+#include "graph/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -66,29 +68,29 @@ std::optional<KernelError> check_sweep_params(const SweepParams& p) {
   const auto inner = static_cast<float>(p.inner_radius);
   const auto outer = static_cast<float>(p.outer_radius);
   if (!std::isfinite(inner) || !(inner > 0.0f)) {
-    return invalid_input("inner_radius", "Inner radius is " + std::to_string(p.inner_radius) +
+    return invalid_input("inner_radius", "Inner radius is " + graph::format_number(p.inner_radius) +
                                              " cm; it must be a finite number above 0.");
   }
   if (!std::isfinite(outer)) {
-    return invalid_input("outer_radius", "Outer radius is " + std::to_string(p.outer_radius) +
+    return invalid_input("outer_radius", "Outer radius is " + graph::format_number(p.outer_radius) +
                                              " cm; it must be a finite number.");
   }
   if (!(inner < outer)) {
-    return invalid_input("inner_radius", "Inner radius " + std::to_string(p.inner_radius) +
+    return invalid_input("inner_radius", "Inner radius " + graph::format_number(p.inner_radius) +
                                              " cm is not below the outer radius " +
-                                             std::to_string(p.outer_radius) +
+                                             graph::format_number(p.outer_radius) +
                                              " cm; make the inner radius smaller, the wall is "
                                              "the space between the two.");
   }
   if (!std::isfinite(p.texture_size) || !(p.texture_size > 0.0)) {
-    return invalid_input("texture_size", "Texture size is " + std::to_string(p.texture_size) +
+    return invalid_input("texture_size", "Texture size is " + graph::format_number(p.texture_size) +
                                              " cm; it must be a finite number above 0.");
   }
   // v must stay a whole number in float at the seam: at most 2^24 repeats around.
   if (2.0 * std::numbers::pi * p.outer_radius / p.texture_size > 16777216.0) {
-    return invalid_input("texture_size", "Texture size " + std::to_string(p.texture_size) +
+    return invalid_input("texture_size", "Texture size " + graph::format_number(p.texture_size) +
                                              " cm is too small for an outer radius of " +
-                                             std::to_string(p.outer_radius) +
+                                             graph::format_number(p.outer_radius) +
                                              " cm (over 16 million repeats around); use a "
                                              "larger texture size.");
   }
@@ -454,8 +456,9 @@ std::optional<KernelError> seal_ends(const Curve& curve, const SweepParams& p, c
   if (k0 >= k1) {
     return invalid_input(
         "ends", "Sealed ends need a passage longer than twice the wall thickness (" +
-                    std::to_string(2 * (p.outer_radius - p.inner_radius)) + " cm); this one is " +
-                    std::to_string(total) + " cm. Lengthen the spline or use open ends.");
+                    graph::format_number(2 * (p.outer_radius - p.inner_radius)) +
+                    " cm); this one is " +
+                    graph::format_number(total) + " cm. Lengthen the spline or use open ends.");
   }
   const std::size_t wall = (s - 1) * r * 6;
   auto frame_tangent = [&](std::size_t i) { return glm::mat3_cast(curve.rotations[i])[2]; };
@@ -528,7 +531,7 @@ KernelResult<SweepResult> sweep_annulus(const Curve& samples, const SweepParams&
   const FoldPlan folds = plan_folds(samples);
   if (folds.cusp) {
     return invalid_input("samples", "The curve runs backwards at " +
-                                        std::to_string(samples.arc_lengths[*folds.cusp]) +
+                                        graph::format_number(samples.arc_lengths[*folds.cusp]) +
                                         " cm along it (a cusp: a control point's tangent is "
                                         "zero or points back); move that point or its tangent.");
   }

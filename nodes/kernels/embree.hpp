@@ -1,0 +1,35 @@
+// Embree, once: the process's device and owning handles for scenes, shared by the kernels that
+// cast rays (scatter, render) or collide boxes (overlap). Starting a device costs more than a
+// small query (it sets up Embree's task scheduler), so every kernel uses the same one; a device
+// is thread-safe for building and querying scenes.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <embree3/rtcore.h>
+
+#include "nodes/kernels/types.hpp"
+
+namespace grotto::kernels::embree {
+
+// The process's device, started on first use; nullptr when Embree cannot start.
+RTCDevice device();
+
+struct SceneDeleter {
+  void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
+};
+using Scene = std::unique_ptr<RTCSceneTy, SceneDeleter>;
+
+// A new empty scene on device(); null when there is no device.
+Scene new_scene();
+
+// Adds the mesh's triangles to `scene` under geometry `id`, copied into Embree-owned buffers
+// (they carry the padding Embree's SIMD loads need past the last vertex). False when Embree
+// refuses them.
+bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id);
+
+// "Embree could not start" or "Embree error N", for messages after a failed call.
+std::string error_text();
+
+}  // namespace grotto::kernels::embree
