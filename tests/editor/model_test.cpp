@@ -178,7 +178,8 @@ TEST(EditorCommands, RemoveNodesTakesTheirLinksAndUndoBringsThemBack) {
   const auto links = doc.graph().links();
   ASSERT_TRUE(remove_nodes(doc, {"sweep"}).ok());
   EXPECT_EQ(doc.graph().find_node("sweep"), nullptr);
-  EXPECT_EQ(doc.graph().links().size(), links.size() - 2);
+  // spline.curve -> sweep.curve, sweep.tube -> noise.mesh, sweep.tunnel -> noise.tunnel.
+  EXPECT_EQ(doc.graph().links().size(), links.size() - 3);
   EXPECT_TRUE(doc.selection().empty()) << "selection drops removed nodes";
   ASSERT_TRUE(doc.undo());
   EXPECT_EQ(doc.graph().links(), links);
@@ -220,7 +221,8 @@ TEST(EditorClipboard, CopyPasteRenamesAndKeepsInternalLinks) {
   auto as_file = graph::load_graph(text, nodes::builtin_registry());
   ASSERT_TRUE(as_file.ok()) << as_file.error().to_string();
   EXPECT_EQ(as_file.value().nodes().size(), 2u);
-  EXPECT_EQ(as_file.value().links().size(), 1u) << "only the link between copied nodes";
+  // sweep.tube -> noise.mesh and sweep.tunnel -> noise.tunnel, not the links to outside.
+  EXPECT_EQ(as_file.value().links().size(), 2u) << "only the links between copied nodes";
   auto pasted = paste_nodes(doc, text, 0, 200);
   ASSERT_TRUE(pasted.ok()) << pasted.error().to_string();
   ASSERT_EQ(pasted.value().size(), 2u);

@@ -259,7 +259,9 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
       << "typing the seed made no edit\n"
       << state().dump();
   ASSERT_TRUE(wait_idle());
-  EXPECT_EQ(state()["triangles"], tris);
+  // Another noise seed carves the crossing into a few more or fewer triangles.
+  const auto seed_1_tris = state()["triangles"].get<int>();
+  EXPECT_GT(seed_1_tris, 1000);
 
   type_param("seed", "0");  // back to the state evaluated first: all cache hits
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30));
@@ -271,7 +273,7 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
       << "Ctrl+Z with the viewport focused did nothing";
   ASSERT_TRUE(wait_idle());
-  EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after undo";
+  EXPECT_EQ(state()["triangles"], seed_1_tris) << "the cave vanished after undo";
   key("ctrl+shift+z");
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30))
       << "Ctrl+Shift+Z with the viewport focused did nothing";
@@ -288,10 +290,13 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
   start();
   const auto tris = state()["triangles"].get<int>();
   ASSERT_GT(tris, 1000);
-  auto cave_is_drawn = [&](const char* what) {
+  // A change of what is shown is no edit (the revision stays), so the count is waited for.
+  auto shows = [&](const char* what, int expected) {
     ASSERT_TRUE(wait_idle()) << what;
-    EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after " << what;
+    EXPECT_TRUE(wait_state([&](const json& s) { return s["triangles"] == expected; }, 30))
+        << what << ": " << state()["triangles"] << " triangles shown, not " << expected;
   };
+  auto cave_is_drawn = [&](const char* what) { shows(what, tris); };
   // The ring at the right of Noise's title bar.
   const json noise = settled_state()["nodes"]["noise"];
   const double zoom = state()["zoom"].get<double>();
@@ -299,24 +304,25 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
                ring_y = noise[1].get<double>() + 12 * zoom;
   click(ring_x, ring_y);
   ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "noise"; }, 30));
-  cave_is_drawn("showing Noise's output");
+  // Noise's two outputs, tube and tunnel (paper-default: 18560 + 9280), before the Boolean.
+  shows("showing Noise's output", 27840);
   click(ring_x, ring_y);
   ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 30));
   cave_is_drawn("toggling the show-output ring off");
 
   move_to(300, 850);
   key("ctrl+a");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 7; }, 30));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 8; }, 30));
   click_widget("nodes", "noise");
   ASSERT_TRUE(wait_state([](const json& s) { return s["selection"] == json{"noise"}; }, 30))
       << "a click after Ctrl+A kept the selection: " << state()["selection"].dump();
 
   key("ctrl+d");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 8; }, 30));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 30));
   cave_is_drawn("Ctrl+D");
   key("ctrl+c");
   key("ctrl+v");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 30));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 10; }, 30));
   cave_is_drawn("Ctrl+V");
 
   // File > Open of a file with the same content as the one already evaluated.
@@ -334,7 +340,7 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
       << "Open with unsaved changes did not ask";
   click_widget("items", "popup/Discard changes");
   ASSERT_TRUE(wait_state([&](const json& s) {
-    return s["path"] == (dir_ / "same.json").string() && s["node_count"] == 7;
+    return s["path"] == (dir_ / "same.json").string() && s["node_count"] == 8;
   }));
   cave_is_drawn("File > Open of the same content");
 }

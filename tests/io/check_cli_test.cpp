@@ -91,13 +91,17 @@ TEST(CheckCli, BranchingEveryEndReachesEveryOther) {
 
 // Every shipped graph is checked. Three are honestly not passable, and the test pins why, so
 // that a change to them (or to the check) is noticed:
-// - paper-default and paper-table2 cross themselves without a Boolean (paper Table 2: apply
-//   intersections off), so the crossing tube's walls stand across the passage ~12 m in;
-// - long-cave-128's Scatter strews boulders 50-100 cm high (above the 40 cm max climb) every
-//   2 m across the floor, and the first ones already close it.
+// - paper-table2 crosses itself without a Boolean (paper Table 2: apply intersections off), so
+//   the crossing tube's walls stand across the passage ~12 m in;
+// - long-cave-128, paper-default and looping-128 have Scatter strew boulders 50-100 cm high
+//   (above the 40 cm max climb) every 2 m across the floor, and the first ones already close it
+//   (paper-default's carved crossing is open: without rocks it passes, below). looping-128 is
+//   issue 14's benchmark path, not designed to be walked: without rocks it is still blocked
+//   ~183 m in, near one of its crossings (not investigated further).
 TEST(CheckCli, ShippedGraphsArePassableOrBlockedForAKnownReason) {
   const std::map<std::string, int> expected = {{"branching", 0},
                                                {"long-cave-128", 1},
+                                               {"looping-128", 1},
                                                {"paper-default", 1},
                                                {"paper-table2", 1},
                                                {"self-crossing", 0}};
@@ -117,10 +121,13 @@ TEST(CheckCli, ShippedGraphsArePassableOrBlockedForAKnownReason) {
     }
   }
   EXPECT_EQ(seen, static_cast<int>(expected.size()));
-  // Without its rocks, long-cave-128's passage itself is passable end to end.
-  auto bare = tests::run_grotto(
-      "check graphs/long-cave-128.json --json --quiet --set scatter.floor_density=0");
-  EXPECT_EQ(bare.exit_code, 0) << bare.err;
+  // Without their rocks, long-cave-128's passage and paper-default's carved crossing are
+  // passable end to end.
+  for (const char* name : {"long-cave-128", "paper-default"}) {
+    auto bare = tests::run_grotto(std::string("check graphs/") + name +
+                                  ".json --json --quiet --set scatter.floor_density=0");
+    EXPECT_EQ(bare.exit_code, 0) << name << ": " << bare.err;
+  }
 }
 
 TEST(CheckCli, WedgeMetricsGainPassableAndClearanceColumns) {

@@ -30,8 +30,8 @@ TEST(Cli, EvalWritesAGlbThatMatchesItsStats) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json stats = json::parse(r.out);
   EXPECT_TRUE(stats["ok"].get<bool>());
-  // Spline, Sweep, Noise, Rock, Stalactite, Scatter, ExportGltf.
-  EXPECT_EQ(stats["nodes"].size(), 7u);
+  // Spline, Sweep, Noise, Boolean, Rock, Stalactite, Scatter, ExportGltf.
+  EXPECT_EQ(stats["nodes"].size(), 8u);
   for (const auto& n : stats["nodes"]) {
     EXPECT_TRUE(n.contains("ms"));
     EXPECT_FALSE(n["cache_hit"].get<bool>());
@@ -63,7 +63,7 @@ TEST(Cli, EvalPrintsAOneScreenSummary) {
   const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / "c.glb").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* id : {"spline", "sweep", "noise", "export"}) EXPECT_NE(r.out.find(id), std::string::npos);
-  EXPECT_NE(r.out.find("7 nodes evaluated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("8 nodes evaluated"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("triangles"), std::string::npos);
   EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 25);
   std::filesystem::remove_all(dir);
@@ -82,7 +82,8 @@ TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
 
 TEST(Cli, SetOverridesAParameter) {
   const auto dir = tests::scratch_dir("set");
-  const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / "c.glb").string() +
+  // paper-table2: the uncarved tube, whose triangles can be counted from the params.
+  const auto r = tests::run_grotto("eval graphs/paper-table2.json -o '" + (dir / "c.glb").string() +
                                    "' --set sweep.resolution=8 --set noise.amplitude=0 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto scene = kernels::decode_glb(read_bytes(dir / "c.glb"));
