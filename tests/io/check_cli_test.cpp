@@ -94,10 +94,11 @@ TEST(CheckCli, BranchingEveryEndReachesEveryOther) {
 // - paper-table2 keeps the paper's Table 2, where Apply Intersections is off ("recommended only
 //   after the cave geometry has been finalized"): its spline crosses itself and the crossing
 //   tube's walls stand across the passage ~12 m in, as in the paper's own tool;
-// - paper-default: the same walls until Boolean is on in it (issue 14), and then its Table 2
-//   sized boulders (see PASSABLE_ROCK_PARAMS in scripts/make-example-graphs.py).
+// - looping-128 is issue 14's benchmark path (the one Blender runs), not a walk: where its loops
+//   cross, the two passes are 30 (t2 - t1) = 137 cm apart in height, so each carved crossing
+//   joins two floors with a step far above the 40 cm climb; the first is ~183 m in.
 TEST(CheckCli, EveryShippedGraphIsPassable) {
-  const std::map<std::string, double> blocked_near_cm = {{"paper-default", 1200.0},
+  const std::map<std::string, double> blocked_near_cm = {{"looping-128", 18345.0},
                                                          {"paper-table2", 1200.0}};
   int seen = 0;
   for (const auto& entry : std::filesystem::directory_iterator(tests::source_dir() + "/graphs")) {
