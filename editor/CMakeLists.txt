@@ -16,6 +16,7 @@ target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
 add_library(grotto_editor_canvas STATIC
   canvas/canvas.cpp
   canvas/inspector.cpp
+  canvas/number_field.cpp
 )
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI
                                            PRIVATE grotto_warnings)

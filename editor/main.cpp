@@ -576,6 +576,17 @@ struct App {
     }
     rects("nodes", nodes);
     rects("params", canvas.param_rects);
+    j += ", \"values\": {";  // the active node's params, as grotto nodes writes them
+    if (const auto* n = doc.graph().find_node(canvas.active_node)) {
+      bool is_first_value = true;
+      for (const auto& p : doc.graph().decl(*n).params)
+        if (const auto it = n->params.find(p.name); it != n->params.end()) {
+          j += (is_first_value ? "" : ", ") + json_string(p.name) + ": " +
+               json_string(graph::param_to_text(p, it->second));
+          is_first_value = false;
+        }
+    }
+    j += "}";
     rects("items", item_rects);
     return j + "}\n";
   }
@@ -610,7 +621,7 @@ int main(int argc, char** argv) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   ImGui::StyleColorsDark();
-  ImGui::GetIO().ConfigInputTextCursorBlink = false;  // no animation while idle
+  grotto::editor::configure_editor_io(ImGui::GetIO());
   ImGui_ImplGlfw_InitForOpenGL(window, false);  // WindowEvents installs the callbacks
   ImGui_ImplOpenGL3_Init("#version 330 core");
   grotto::editor::WindowEvents events(window);

@@ -92,6 +92,12 @@ int ParamDecl::column_index(std::string_view column) const {
   return -1;
 }
 
+ParamDecl ParamDecl::with_soft_range(double lo, double hi) && {
+  soft_min = lo;
+  soft_max = hi;
+  return std::move(*this);
+}
+
 ParamDecl bool_param(std::string name, bool default_value, std::string doc) {
   ParamDecl d;
   d.name = std::move(name);

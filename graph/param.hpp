@@ -54,6 +54,9 @@ struct ColumnDecl {
   double max = kNoLimit;
   std::string unit;
   std::string doc;
+  // The values designers use, for the editor's slider (see ParamDecl::soft_min).
+  double soft_min = -kNoLimit;
+  double soft_max = kNoLimit;
 };
 
 struct ParamDecl {
@@ -68,8 +71,17 @@ struct ParamDecl {
   std::vector<ColumnDecl> columns;   // kTable only
   std::string unit;
   std::string doc;  // one line, for a level designer
+  // kInt/kFloat/kVec3/kRange: the soft range, the values designers use (e.g. a noise amplitude of
+  // 0..200 cm of a hard 0..100000). The editor's slider and drag span it; a typed value may go
+  // past it up to min/max. Only the editor reads it: it never checks or changes a value. Infinite
+  // when not declared (the slider then spans min..max).
+  double soft_min = -kNoLimit;
+  double soft_max = kNoLimit;
 
   int column_index(std::string_view column) const;  // -1 when absent
+  // The declaration with soft range [lo, hi], which must lie within [min, max]:
+  // `float_param("amplitude", 1, 0, 1e5, "cm", "...").with_soft_range(0, 200)`.
+  ParamDecl with_soft_range(double lo, double hi) &&;
 };
 
 ParamDecl bool_param(std::string name, bool default_value, std::string doc);

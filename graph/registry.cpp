@@ -79,18 +79,33 @@ std::vector<std::string> declaration_problems(const NodeDecl& decl, const Regist
   check_ports(decl.outputs, "output");
   for (const auto& p : decl.outputs)
     if (p.is_multi) problems.push_back(where + ", output \"" + p.name + "\": outputs cannot be multi");
+  // A soft range (the editor's slider) is optional; when declared it lies within min..max.
+  auto check_soft = [&](const std::string& where_soft, double lo, double hi, double min, double max,
+                        bool is_number) {
+    if (lo == -kNoLimit && hi == kNoLimit) return;  // none declared
+    if (!is_number)
+      problems.push_back(where_soft + ": a soft range on a param that is not a number");
+    else if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi))
+      problems.push_back(where_soft + ": soft range needs finite soft_min < soft_max");
+    else if (lo < min || hi > max)
+      problems.push_back(where_soft + ": soft range is outside min..max");
+  };
   for (const auto& p : decl.params) {
     const std::string at = where + ", param \"" + p.name + "\"";
     if (!is_snake_case(p.name)) problems.push_back(at + ": name is not snake_case");
     if (!names.insert("param" + p.name).second) problems.push_back(at + ": duplicate");
     if (p.doc.empty()) problems.push_back(at + ": no doc");
     if (p.min > p.max) problems.push_back(at + ": min is above max");
+    check_soft(at, p.soft_min, p.soft_max, p.min, p.max,
+               p.type == ParamType::kInt || p.type == ParamType::kFloat ||
+                   p.type == ParamType::kVec3 || p.type == ParamType::kRange);
     if (auto e = check_param_value(p, p.default_value)) problems.push_back(at + ": default " + *e);
     if (p.type == ParamType::kTable && p.columns.empty()) problems.push_back(at + ": no columns");
     for (const auto& c : p.columns) {
       if (!is_snake_case(c.name)) problems.push_back(at + ", column \"" + c.name + "\": not snake_case");
       if (c.type != ParamType::kFloat && c.type != ParamType::kVec3)
         problems.push_back(at + ", column \"" + c.name + "\": columns are float or vec3");
+      check_soft(at + ", column \"" + c.name + "\"", c.soft_min, c.soft_max, c.min, c.max, true);
     }
   }
   return problems;
@@ -103,6 +118,12 @@ namespace grotto::graph {
 std::string registry_json(const Registry& registry) {
   using nlohmann::json;
   auto bound = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  // The editor's slider range, when declared.
+  auto soft_range = [](json& j, const auto& decl) {
+    if (!std::isfinite(decl.soft_min)) return;
+    j["soft_min"] = decl.soft_min;
+    j["soft_max"] = decl.soft_max;
+  };
   json types = json::array();
   for (const auto* t : registry.port_types())
     types.push_back({{"name", t->name}, {"doc", t->doc}});
@@ -132,6 +153,7 @@ std::string registry_json(const Registry& registry) {
           cols.push_back({{"name", c.name}, {"type", param_type_name(c.type)},
                           {"optional", c.is_optional}, {"min", bound(c.min)},
                           {"max", bound(c.max)}, {"unit", c.unit}, {"doc", c.doc}});
+        for (std::size_t i = 0; i < p.columns.size(); ++i) soft_range(cols[i], p.columns[i]);
         j["columns"] = std::move(cols);
       } else if (p.type == ParamType::kEnum) {
         j["choices"] = p.choices;
@@ -140,6 +162,7 @@ std::string registry_json(const Registry& registry) {
       } else if (p.type != ParamType::kBool) {
         j["min"] = bound(p.min);
         j["max"] = bound(p.max);
+        soft_range(j, p);
       }
       params.push_back(std::move(j));
     }

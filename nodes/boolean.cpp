@@ -32,7 +32,8 @@ graph::NodeDecl declaration() {
                         "passes through unchanged and crossing walls stay in place"),
       graph::float_param("min_fragment", 1e4, 0, 1e12, "cm^2",
                          "Pieces of the result with less surface area than this are removed "
-                         "(1 m^2 by default): slivers and sealed pockets left at crossings"),
+                         "(1 m^2 by default): slivers and sealed pockets left at crossings")
+          .with_soft_range(0, 1e6),
       graph::int_param("max_triangles", 4194304, 12, 67108864, "",
                        "Refuse inputs with more triangles than this (solid + cut), so a "
                        "pathological graph fails fast instead of running for minutes"),

@@ -36,18 +36,23 @@ graph::NodeDecl declaration() {
   };
   d.params = {
       graph::float_param("agent_radius", 40, 1, 1000, "cm",
-                         "Half the agent's width: the floor is narrowed by this much along walls"),
+                         "Half the agent's width: the floor is narrowed by this much along walls")
+          .with_soft_range(10, 100),
       graph::float_param("agent_height", 180, 1, 5000, "cm",
-                         "Floor under a lower roof is not walkable"),
+                         "Floor under a lower roof is not walkable")
+          .with_soft_range(50, 300),
       graph::float_param("max_climb", 40, 0, 1000, "cm",
-                         "Highest step (a ledge, a low rock) the agent walks over"),
+                         "Highest step (a ledge, a low rock) the agent walks over")
+          .with_soft_range(0, 100),
       graph::float_param("max_slope_deg", 45, 1, 89, "deg",
                          "Steeper surfaces are walls, not floor"),
       graph::float_param(
           "cell_size", 20, 1, 1000, "cm",
           "Voxel width; smaller is finer and slower; at most agent_radius, a half to a "
-          "third of it"),
-      graph::float_param("cell_height", 10, 1, 1000, "cm", "Voxel height; at most max_climb"),
+          "third of it")
+          .with_soft_range(5, 50),
+      graph::float_param("cell_height", 10, 1, 1000, "cm", "Voxel height; at most max_climb")
+          .with_soft_range(5, 50),
   };
   return d;
 }

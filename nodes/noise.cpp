@@ -26,11 +26,14 @@ graph::NodeDecl declaration() {
   };
   d.params = {
       graph::float_param("amplitude", 1.0, 0, 1e5, "cm",
-                         "Largest displacement of any vertex (paper Table 2: 1.0)"),
+                         "Largest displacement of any vertex (paper Table 2: 1.0)")
+          .with_soft_range(0, 200),
       graph::float_param("scale", 0.005, 0, 10, "1/cm",
                          "Spatial frequency: lower gives broad bulges, higher fine detail. The "
-                         "paper's default 0 gives no variation, so Grotto defaults to 0.005"),
-      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for reproducible variation"),
+                         "paper's default 0 gives no variation, so Grotto defaults to 0.005")
+          .with_soft_range(0, 0.05),
+      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for reproducible variation")
+          .with_soft_range(0, 1000),
       graph::int_param("octaves", 1, 1, 8, "",
                        "Noise layers; each adds detail at twice the frequency and half the weight"),
   };

@@ -23,19 +23,28 @@ graph::NodeDecl declaration() {
   };
   d.outputs = {{"image", kImageType, true, false, "The picture, encoded as a .png file"}};
   d.params = {
-      graph::int_param("width", 640, 16, 8192, "px", "Picture width"),
-      graph::int_param("height", 360, 16, 8192, "px", "Picture height"),
+      graph::int_param("width", 640, 16, 8192, "px", "Picture width").with_soft_range(64, 2048),
+      graph::int_param("height", 360, 16, 8192, "px", "Picture height").with_soft_range(64, 2048),
       graph::enum_param("camera", "inside", {"inside", "along", "outside"},
                         "inside: near the start looking down the passage; along: at t along the "
                         "curve; outside: the whole cave from above one side"),
-      graph::float_param("t", 0, 0, 1, "", "Along camera: fraction of the curve's length (0 start, 1 end)"),
+      graph::float_param("t", 0, 0, 1, "",
+                         "Along camera: fraction of the curve's length (0 start, 1 end)"),
       graph::float_param("fov_deg", 70, 10, 150, "deg", "Vertical field of view"),
-      graph::float_param("look_ahead", 400, 1, 1e6, "cm",
-                         "Along the curve: how far ahead and behind the camera aims, to follow bends"),
-      graph::float_param("light_range", 350, 1, 1e7, "cm",
-                         "Distance at which the flashlight has dimmed to half; raise it for big caves"),
-      graph::int_param("ao_samples", 6, 0, 64, "", "Ambient-occlusion rays per pixel (0 turns it off)"),
-      graph::float_param("ao_radius", 150, 1, 1e6, "cm", "Geometry closer than this darkens crevices"),
+      graph::float_param(
+          "look_ahead", 400, 1, 1e6, "cm",
+          "Along the curve: how far ahead and behind the camera aims, to follow bends")
+          .with_soft_range(50, 2000),
+      graph::float_param(
+          "light_range", 350, 1, 1e7, "cm",
+          "Distance at which the flashlight has dimmed to half; raise it for big caves")
+          .with_soft_range(50, 5000),
+      graph::int_param("ao_samples", 6, 0, 64, "",
+                       "Ambient-occlusion rays per pixel (0 turns it off)")
+          .with_soft_range(0, 16),
+      graph::float_param("ao_radius", 150, 1, 1e6, "cm",
+                         "Geometry closer than this darkens crevices")
+          .with_soft_range(10, 1000),
   };
   return d;
 }

@@ -17,18 +17,20 @@ graph::NodeDecl declaration() {
   d.version = 1;
   d.outputs = {{"mesh", kMeshType, true, false, "Closed rock mesh with normals"}};
   d.params = {
-      graph::float_param("radius", 40, 0.1, 1e5, "cm", "Radius of the rock before shaping"),
+      graph::float_param("radius", 40, 0.1, 1e5, "cm", "Radius of the rock before shaping")
+          .with_soft_range(5, 200),
       graph::int_param("subdivisions", 3, 0, 6, "",
                        "Icosphere subdivisions: 20 * 4^n triangles (3 gives 1280)"),
-      graph::float_param("roughness", 0.3, 0, 1, "",
-                         "Largest bump as a fraction of the radius"),
+      graph::float_param("roughness", 0.3, 0, 1, "", "Largest bump as a fraction of the radius"),
       graph::float_param("feature_count", 2, 0.01, 100, "",
-                         "Noise bumps across one radius: higher gives finer relief"),
+                         "Noise bumps across one radius: higher gives finer relief")
+          .with_soft_range(0.1, 10),
       graph::enum_param("shape", "boulder", {"boulder", "slab", "shard"},
                         "Variant: round boulder, flat slab or tall shard"),
       graph::float_param("embed", 0.2, 0, 1, "",
                          "Fraction of the rock's height sunk below the surface"),
-      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for reproducible variation"),
+      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for reproducible variation")
+          .with_soft_range(0, 1000),
   };
   return d;
 }

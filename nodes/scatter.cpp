@@ -30,11 +30,15 @@ graph::NodeDecl declaration() {
   d.params = {
       graph::float_param("spacing", 200, 0.01, 1e6, "cm",
                          "Arc length between samples along the curve; lower is denser "
-                         "(paper Table 2: 200)"),
-      graph::int_param("candidates", 4, 1, 64, "", "Ray origins spread across the passage per sample"),
+                         "(paper Table 2: 200)")
+          .with_soft_range(20, 1000),
+      graph::int_param("candidates", 4, 1, 64, "",
+                       "Ray origins spread across the passage per sample")
+          .with_soft_range(1, 16),
       graph::float_param("inner_radius", 250, 0.5, 1e6, "cm",
                          "Passage radius at radius scale 1: keep it equal to the Sweep's "
-                         "inner_radius"),
+                         "inner_radius")
+          .with_soft_range(50, 1500),
       graph::float_param("offset_fraction", 0.8, 0, 1, "",
                          "Sideways offsets stay within this fraction of the local passage radius"),
       graph::float_param("floor_density", 0.5, 0, 1, "",
@@ -42,16 +46,19 @@ graph::NodeDecl declaration() {
       graph::float_param("ceiling_density", 0.5, 0, 1, "",
                          "Probability that a ceiling hit gets an asset"),
       graph::range_param("floor_scale", {0.8, 1.5}, 0.001, 1000, "",
-                         "Random uniform scale of floor assets (paper Table 2: 0.8-1.5)"),
+                         "Random uniform scale of floor assets (paper Table 2: 0.8-1.5)")
+          .with_soft_range(0.1, 5),
       graph::range_param("ceiling_scale", {0.8, 1.5}, 0.001, 1000, "",
-                         "Random uniform scale of ceiling assets (paper Table 2: 0.8-1.5)"),
+                         "Random uniform scale of ceiling assets (paper Table 2: 0.8-1.5)")
+          .with_soft_range(0.1, 5),
       graph::float_param("floor_up_blend", 0, 0, 1, "",
                          "0 tilts floor assets with the surface, 1 keeps them upright"),
       graph::float_param("ceiling_up_blend", 1, 0, 1, "",
                          "0 tilts ceiling assets with the surface, 1 hangs them straight down"),
       graph::float_param("max_slope_deg", 60, 0, 90, "deg",
                          "Surfaces steeper than this from horizontal get no assets"),
-      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for scale, rotation and offsets"),
+      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for scale, rotation and offsets")
+          .with_soft_range(0, 1000),
   };
   return d;
 }

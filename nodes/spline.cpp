@@ -36,6 +36,8 @@ graph::NodeDecl declaration() {
                             "Explicit Hermite tangent; leave empty to derive it from neighbours"};
   graph::ColumnDecl radius{"radius_scale", graph::ParamType::kFloat, false, 1.0, 0.05, 20.0, "",
                            "Local tunnel width multiplier at this point"};
+  radius.soft_min = 0.25;
+  radius.soft_max = 4;
   d.params = {
       graph::table_param("points", {position, tangent, radius}, default_points(), 2, 4096,
                          "Control points the cave passes through, in order"),
@@ -43,7 +45,8 @@ graph::NodeDecl declaration() {
                         "How missing tangents are derived: uniform Catmull-Rom, or chord-length "
                         "finite differences (smoother with uneven spacing)"),
       graph::int_param("subdivisions", 16, 1, 1024, "",
-                       "Samples per segment between control points (paper Table 2: 16)"),
+                       "Samples per segment between control points (paper Table 2: 16)")
+          .with_soft_range(1, 64),
   };
   return d;
 }

@@ -17,15 +17,19 @@ graph::NodeDecl declaration() {
   d.version = 1;
   d.outputs = {{"mesh", kMeshType, true, false, "Closed stalactite mesh with normals"}};
   d.params = {
-      graph::float_param("length", 120, 0.1, 1e5, "cm", "From the base to the tip"),
-      graph::float_param("base_radius", 22, 0.1, 1e5, "cm", "Radius at the base"),
-      graph::int_param("radial_segments", 12, 3, 256, "", "Vertices around each ring"),
-      graph::int_param("rings", 10, 1, 512, "", "Rings from the base to the tip"),
+      graph::float_param("length", 120, 0.1, 1e5, "cm", "From the base to the tip")
+          .with_soft_range(10, 500),
+      graph::float_param("base_radius", 22, 0.1, 1e5, "cm", "Radius at the base")
+          .with_soft_range(2, 100),
+      graph::int_param("radial_segments", 12, 3, 256, "", "Vertices around each ring")
+          .with_soft_range(3, 64),
+      graph::int_param("rings", 10, 1, 512, "", "Rings from the base to the tip")
+          .with_soft_range(1, 64),
       graph::float_param("taper", 1.6, 0.2, 8, "",
                          "How fast it narrows: radius follows (1 - t)^taper; 1 is a straight cone"),
-      graph::float_param("roughness", 0.2, 0, 1, "",
-                         "Bumps as a fraction of the local radius"),
-      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for reproducible variation"),
+      graph::float_param("roughness", 0.2, 0, 1, "", "Bumps as a fraction of the local radius"),
+      graph::int_param("seed", 0, 0, 4294967295LL, "", "Seed for reproducible variation")
+          .with_soft_range(0, 1000),
   };
   return d;
 }

@@ -26,13 +26,17 @@ graph::NodeDecl declaration() {
   };
   d.params = {
       graph::int_param("resolution", 32, 3, 1024, "",
-                       "Vertices around the circular profile (paper Table 2: 32)"),
+                       "Vertices around the circular profile (paper Table 2: 32)")
+          .with_soft_range(3, 128),
       graph::float_param("outer_radius", 300, 1, 1e6, "cm",
-                         "Outer radius of the tube wall (paper Table 2: 300)"),
+                         "Outer radius of the tube wall (paper Table 2: 300)")
+          .with_soft_range(50, 1500),
       graph::float_param("inner_radius", 250, 0.5, 1e6, "cm",
-                         "Inner radius: the passage wall; must be below outer_radius (paper: 250)"),
+                         "Inner radius: the passage wall; must be below outer_radius (paper: 250)")
+          .with_soft_range(50, 1500),
       graph::float_param("texture_size", 200, 1, 1e6, "cm",
-                         "World size of one texture repeat for the cylindrical UVs"),
+                         "World size of one texture repeat for the cylindrical UVs")
+          .with_soft_range(50, 1000),
       graph::enum_param("ends", "open", {"open", "sealed"},
                         "Tunnel ends: open entrances (the passage runs out through the end caps; "
                         "carved, one connected surface) or sealed (outer skin and a cavity that "

@@ -10,6 +10,7 @@
 
 #include <imgui.h>
 
+#include "editor/canvas/number_field.hpp"
 #include "editor/model/document.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/format.hpp"
@@ -38,6 +39,7 @@ struct CanvasState {
   // Screen rectangle (x0, y0, x1, y1) of each param widget the inspector drew last frame, by
   // param name: view state, for the editor's --test-dir hook.
   std::map<std::string, std::array<float, 4>> param_rects;
+  NumberTyping typing;  // the inspector's number being typed, until Enter
 
   // Interaction in progress.
   enum class Drag { kNone, kNodes, kLink, kBox, kPan };

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/number_field.hpp"
 #include "editor/model/commands.hpp"
 
 namespace grotto::editor {
@@ -15,10 +16,6 @@ namespace {
 // The printf format of a float widget showing `v`: whole numbers from 10,000 up (22030, not
 // 2.203e+04), else four significant digits.
 const char* float_format(double v) { return std::fabs(v) >= 1e4 ? "%.0f" : "%.4g"; }
-
-bool is_finite_range(double lo, double hi) {
-  return std::isfinite(lo) && std::isfinite(hi) && hi - lo <= 1e6;
-}
 
 void tooltip_for(const graph::ParamDecl& p) {
   if (!ImGui::IsItemHovered()) return;
@@ -29,9 +26,15 @@ void tooltip_for(const graph::ParamDecl& p) {
                       p.unit.empty() ? "" : ", ", p.unit.c_str(),
                       graph::param_to_text(p, p.default_value).c_str());
   if (p.type == graph::ParamType::kInt || p.type == graph::ParamType::kFloat ||
-      p.type == graph::ParamType::kRange || p.type == graph::ParamType::kVec3)
+      p.type == graph::ParamType::kRange || p.type == graph::ParamType::kVec3) {
     ImGui::TextDisabled("range %s .. %s", format_number(p.min).c_str(),
                         format_number(p.max).c_str());
+    if (const NumberSpan span = number_span(p); span.is_finite())
+      ImGui::TextDisabled("drag: %s .. %s; click to type any value in range",
+                          format_number(span.min).c_str(), format_number(span.max).c_str());
+    else
+      ImGui::TextDisabled("drag to scrub; click to type");
+  }
   ImGui::PopTextWrapPos();
   ImGui::EndTooltip();
 }
@@ -42,11 +45,6 @@ void commit(Document& doc, CanvasState& s, const std::string& node, const graph:
   const std::string key = ImGui::IsItemActive() ? coalesce_key_for(node, p.name) : "";
   if (auto st = set_param(doc, node, p.name, std::move(value), key); !st)
     s.message = st.error().to_string();
-}
-
-double drag_speed(double lo, double hi, double value) {
-  if (is_finite_range(lo, hi)) return (hi - lo) / 400.0;
-  return std::max(0.01, std::fabs(value) * 0.01);
 }
 
 void table_widget(Document& doc, CanvasState& s, const std::string& node, const graph::ParamDecl& p,
@@ -93,9 +91,7 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
             ImGui::SameLine();
             ImGui::SetNextItemWidth(-1);
           }
-          if (ImGui::DragScalarN("##v", ImGuiDataType_Double, xyz, 3,
-                                 static_cast<float>(drag_speed(col.min, col.max, 1000.0)), &col.min,
-                                 &col.max, "%.0f")) {
+          if (number_field("##v", s.typing, xyz, 3, number_span(col), "%.0f")) {
             edited.rows[r][c] = graph::Vec3{xyz[0], xyz[1], xyz[2]};
             is_changed = true;
           }
@@ -105,10 +101,7 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
         }
       } else {
         double v = std::holds_alternative<double>(cell) ? std::get<double>(cell) : 0.0;
-        if (is_finite_range(col.min, col.max)
-                ? ImGui::SliderScalar("##f", ImGuiDataType_Double, &v, &col.min, &col.max, "%.2f")
-                : ImGui::DragScalar("##f", ImGuiDataType_Double, &v, 1.0f, &col.min, &col.max,
-                                    "%.2f")) {
+        if (number_field("##f", s.typing, &v, 1, number_span(col), "%.2f")) {
           edited.rows[r][c] = v;
           is_changed = true;
         }
@@ -152,39 +145,23 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
       break;
     }
     case graph::ParamType::kInt: {
-      std::int64_t v = std::get<std::int64_t>(value);
-      const std::int64_t lo =
-          std::isfinite(p.min) ? static_cast<std::int64_t>(p.min) : INT64_MIN / 2;
-      const std::int64_t hi =
-          std::isfinite(p.max) ? static_cast<std::int64_t>(p.max) : INT64_MAX / 2;
-      const bool is_slider = is_finite_range(p.min, p.max) && p.max - p.min <= 4096;
-      if (is_slider ? ImGui::SliderScalar(label.c_str(), ImGuiDataType_S64, &v, &lo, &hi)
-                    : ImGui::DragScalar(label.c_str(), ImGuiDataType_S64, &v, 0.2f, &lo, &hi))
-        commit(doc, s, node, p, v);
+      double v = static_cast<double>(std::get<std::int64_t>(value));
+      if (number_field(label.c_str(), s.typing, &v, 1, number_span(p), "%.0f"))
+        commit(doc, s, node, p, static_cast<std::int64_t>(std::llround(v)));
       tooltip_for(p);
       break;
     }
     case graph::ParamType::kFloat: {
       double v = std::get<double>(value);
-      const bool is_log = std::isfinite(p.min) && std::isfinite(p.max) && p.min >= 0 &&
-                          p.max > 1000 * std::max(p.min, 1e-9);
-      const bool changed =
-          std::isfinite(p.min) && std::isfinite(p.max)
-              ? ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &v, &p.min, &p.max,
-                                    float_format(v), is_log ? ImGuiSliderFlags_Logarithmic : 0)
-              : ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &v,
-                                  static_cast<float>(drag_speed(p.min, p.max, v)), &p.min, &p.max,
-                                  float_format(v));
-      if (changed) commit(doc, s, node, p, v);
+      if (number_field(label.c_str(), s.typing, &v, 1, number_span(p), float_format(v)))
+        commit(doc, s, node, p, v);
       tooltip_for(p);
       break;
     }
     case graph::ParamType::kVec3: {
       const auto v = std::get<graph::Vec3>(value);
       double xyz[3] = {v.x, v.y, v.z};
-      if (ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, xyz, 3,
-                             static_cast<float>(drag_speed(p.min, p.max, 100)), &p.min, &p.max,
-                             "%.4g"))
+      if (number_field(label.c_str(), s.typing, xyz, 3, number_span(p), "%.4g"))
         commit(doc, s, node, p, graph::Vec3{xyz[0], xyz[1], xyz[2]});
       tooltip_for(p);
       break;
@@ -192,9 +169,7 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
     case graph::ParamType::kRange: {
       const auto r = std::get<graph::Range>(value);
       double mm[2] = {r.min, r.max};
-      if (ImGui::DragScalarN(label.c_str(), ImGuiDataType_Double, mm, 2,
-                             static_cast<float>(drag_speed(p.min, p.max, 1)), &p.min, &p.max,
-                             "%.3g")) {
+      if (number_field(label.c_str(), s.typing, mm, 2, number_span(p), "%.3g")) {
         if (mm[0] > mm[1]) std::swap(mm[0], mm[1]);
         commit(doc, s, node, p, graph::Range{mm[0], mm[1]});
       }
@@ -265,6 +240,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
   ImGui::EndChild();
   ImGui::Separator();
   s.param_rects.clear();
+  ImGui::PushID(id.c_str());  // a field being typed into never carries over to another node
   for (const auto& p : decl.params) {
     const auto* node = doc.graph().find_node(id);
     if (!node) break;
@@ -275,6 +251,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     s.param_rects[p.name] = {a.x, a.y, b.x, b.y};
   }
+  ImGui::PopID();
 }
 
 }  // namespace grotto::editor

@@ -11,6 +11,7 @@
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
 #include "nodes/register_all.hpp"
+#include "tests/editor/imgui_test_context.hpp"
 
 namespace grotto::editor {
 namespace {
@@ -19,15 +20,7 @@ namespace {
 class CanvasHarness : public ::testing::Test {
  protected:
   void SetUp() override {
-    ctx_ = ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = {1280, 800};
-    io.DeltaTime = 1.0f / 60.0f;
-    io.IniFilename = nullptr;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // builds the atlas
-    for (int k = 0; k < ImGuiKey_COUNT; ++k) io.KeyMap[k] = 300 + k;
+    ctx_ = tests::make_test_imgui_context({1280, 800});
     // A chain of its own (not an example file, whose layout may change): spline -> sweep ->
     // noise -> export, in a row.
     const char* types[] = {"Spline", "Sweep", "Noise", "ExportGltf"};
@@ -86,16 +79,7 @@ class CanvasHarness : public ::testing::Test {
   ImVec2 pin(const std::string& node, const std::string& port, bool is_output) {
     return pin_position(state, doc.graph(), node, port, is_output);
   }
-  // One frame drawing only the inspector of state.active_node, in a 500x800 window.
-  void inspector_frame() {
-    ImGui::NewFrame();
-    ImGui::SetNextWindowPos({0, 0});
-    ImGui::SetNextWindowSize({500, 800});
-    ImGui::Begin("inspector");
-    draw_inspector(doc, state);
-    ImGui::End();
-    ImGui::Render();
-  }
+  void inspector_frame() { tests::inspector_frame(doc, state); }
   // An evaluation report in which Sweep failed on its radii.
   static graph::EvalResult sweep_failed() {
     graph::EvalResult result;

@@ -198,14 +198,14 @@ class EditorUi : public ::testing::Test {
     xdo("click 1");
   }
   void key(const std::string& keys) { xdo("key --clearmodifiers " + keys); }
-  // Ctrl+click on an inspector number field turns it into a text field; type `value`, Enter.
+  // A plain click on an inspector number field turns it into a text field; type `value`, Enter.
   void type_param(const std::string& param, const std::string& value) {
     const json r = settled_state()["params"][param];
     ASSERT_TRUE(r.is_array()) << "the inspector shows no param " << param;
     move_to((r[0].get<double>() + r[2].get<double>()) / 2,
             (r[1].get<double>() + r[3].get<double>()) / 2);
-    xdo("keydown ctrl click 1 keyup ctrl");
-    ASSERT_TRUE(wait_for_text_field()) << "Ctrl+click did not open a text field on " << param;
+    xdo("click 1");
+    ASSERT_TRUE(wait_for_text_field()) << "a click did not open a text field on " << param;
     key("ctrl+a");
     xdo("type --delay 20 " + value);
     key("Return");
@@ -279,6 +279,38 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
   EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after redo";
   EXPECT_GT(viewport_colours(), 40) << "the viewport looks blank";
   EXPECT_TRUE(is_running());
+}
+
+// Issue 12: Noise amplitude was a logarithmic slider over 0..100,000 cm (a 180 px drag went from
+// 40 to 22,030 cm) and only Ctrl+click typed. Now a drag scrubs its soft range 0..200 cm, and a
+// plain click types any value up to the hard limit, committed once on Enter.
+TEST_F(EditorUi, NumberFieldsScrubTheSoftRangeAndTakeAClickToType) {
+  start("--select noise");
+  ASSERT_EQ(state()["values"]["amplitude"], "40.0");
+  const json r = settled_state()["params"]["amplitude"];
+  ASSERT_TRUE(r.is_array());
+  const int x = static_cast<int>((r[0].get<double>() + r[2].get<double>()) / 2),
+            y = static_cast<int>((r[1].get<double>() + r[3].get<double>()) / 2);
+  move_to(x, y);
+  xdo("mousedown 1");
+  for (int dx = 20; dx <= 180; dx += 20) {
+    move_to(x + dx, y);
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  }
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
+      << "the drag made no edit\n"
+      << state().dump();
+  const double dragged = std::stod(state()["values"]["amplitude"].get<std::string>());
+  EXPECT_GT(dragged, 40.0);
+  EXPECT_LE(dragged, 200.0) << "a 180 px drag went past the soft range";
+  EXPECT_FALSE(state()["is_typing"].get<bool>()) << "a drag opened the text field";
+
+  type_param("amplitude", "5000");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30)) << state().dump();
+  EXPECT_EQ(std::stod(state()["values"]["amplitude"].get<std::string>()), 5000.0);
+  ASSERT_TRUE(wait_idle());
+  EXPECT_GT(state()["triangles"].get<int>(), 1000);
 }
 
 // Issue 16: more ways back to a state computed before, each of which made the cave vanish:

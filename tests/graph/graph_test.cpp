@@ -31,6 +31,30 @@ TEST_F(GraphTest, DeclarationProblemsAreFound) {
   EXPECT_GE(problems.size(), 3u);  // type id, param name, default out of range, missing doc
 }
 
+// Issue 12: a soft range (the editor's slider) lies inside the hard limits, on numbers only.
+TEST_F(GraphTest, SoftRangesAreCheckedAgainstTheHardLimits) {
+  graph::NodeDecl decl = *registry.find_node("Const");
+  ASSERT_TRUE(graph::declaration_problems(decl, registry).empty());
+  decl.params.push_back(
+      graph::float_param("inside", 5, 0, 100, "cm", "doc").with_soft_range(0, 20));
+  EXPECT_TRUE(graph::declaration_problems(decl, registry).empty());
+  decl.params.push_back(
+      graph::float_param("outside", 5, 0, 100, "cm", "doc").with_soft_range(-1, 20));
+  decl.params.push_back(
+      graph::float_param("empty", 5, 0, 100, "cm", "doc").with_soft_range(20, 20));
+  decl.params.push_back(graph::bool_param("flag", true, "doc").with_soft_range(0, 1));
+  const auto problems = graph::declaration_problems(decl, registry);
+  ASSERT_EQ(problems.size(), 3u);
+  EXPECT_NE(problems[0].find("param \"outside\": soft range is outside min..max"),
+            std::string::npos)
+      << problems[0];
+  EXPECT_NE(problems[1].find("param \"empty\": soft range needs"), std::string::npos)
+      << problems[1];
+  EXPECT_NE(problems[2].find("param \"flag\": a soft range on a param that is not a number"),
+            std::string::npos)
+      << problems[2];
+}
+
 TEST_F(GraphTest, UnknownNodeTypeIsRejectedWithKnownTypes) {
   auto s = g.add_node("n", "Nope");
   ASSERT_FALSE(s);

@@ -68,6 +68,26 @@ TEST(Registry, JsonListingHasEveryPortAndParam) {
   EXPECT_TRUE(seen.count("Spline") && seen.count("Sweep") && seen.count("Noise") && seen.count("ExportGltf"));
 }
 
+// Issue 12: the listing gives each param's soft range (the editor's slider) when it declares one.
+TEST(Registry, JsonListingHasSoftRanges) {
+  const auto listing = nlohmann::json::parse(graph::registry_json(nodes::builtin_registry()));
+  const nlohmann::json* amplitude = nullptr;
+  const nlohmann::json* octaves = nullptr;
+  for (const auto& n : listing["nodes"])
+    if (n["type"] == "Noise")
+      for (const auto& p : n["params"]) {
+        if (p["name"] == "amplitude") amplitude = &p;
+        if (p["name"] == "octaves") octaves = &p;
+      }
+  ASSERT_NE(amplitude, nullptr);
+  ASSERT_NE(octaves, nullptr);
+  EXPECT_EQ((*amplitude)["min"], 0.0);
+  EXPECT_EQ((*amplitude)["max"], 1e5);
+  EXPECT_EQ((*amplitude)["soft_min"], 0.0);
+  EXPECT_EQ((*amplitude)["soft_max"], 200.0);
+  EXPECT_FALSE(octaves->contains("soft_min")) << "no soft range declared: none listed";
+}
+
 TEST(Registry, ShippedGraphsLoadValidateAndAreCanonical) {
   for (const auto& e : std::filesystem::directory_iterator(tests::source_dir() + "/graphs")) {
     if (e.path().extension() != ".json") continue;

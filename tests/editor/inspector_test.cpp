@@ -1,0 +1,154 @@
+// The inspector's number fields driven through a real ImGui context with synthetic mouse and
+// keyboard input (no window, no GL): drag to scrub within the soft range, click to type any value
+// up to the hard limits, Enter commits once, Escape drops.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "editor/canvas/canvas.hpp"
+#include "editor/canvas/number_field.hpp"
+#include "editor/model/commands.hpp"
+#include "editor/model/document.hpp"
+#include "nodes/register_all.hpp"
+#include "tests/editor/imgui_test_context.hpp"
+
+namespace grotto::editor {
+namespace {
+
+class InspectorHarness : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ctx_ = tests::make_test_imgui_context({800, 900});
+    ASSERT_TRUE(add_node(doc, "Noise", 0, 0).ok());
+    state.active_node = "noise";
+    frame();
+    frame();  // the window's first frame lays out differently
+  }
+  void TearDown() override { ImGui::DestroyContext(ctx_); }
+
+  void frame() {
+    tests::inspector_frame(doc, state);
+    for (auto& k : ImGui::GetIO().KeysDown) k = false;
+  }
+  void move(ImVec2 p) {
+    ImGui::GetIO().MousePos = p;
+    frame();
+  }
+  void press(ImVec2 p) {
+    move(p);
+    ImGui::GetIO().MouseDown[0] = true;
+    frame();
+  }
+  void release(ImVec2 p) {
+    move(p);
+    ImGui::GetIO().MouseDown[0] = false;
+    frame();
+  }
+  void key(ImGuiKey_ k) {
+    ImGui::GetIO().KeysDown[ImGui::GetIO().KeyMap[k]] = true;
+    frame();
+    frame();
+  }
+  void type(const char* text) {
+    ImGui::GetIO().AddInputCharactersUTF8(text);
+    frame();
+  }
+  ImVec2 centre(const std::string& param) {
+    const auto r = state.param_rects.at(param);
+    return {(r[0] + r[2]) / 2, (r[1] + r[3]) / 2};
+  }
+  // A click without moving: the field becomes a text field.
+  void click(const std::string& param) {
+    press(centre(param));
+    release(centre(param));
+    frame();
+  }
+  double amplitude() const {
+    return std::get<double>(doc.graph().find_node("noise")->params.at("amplitude"));
+  }
+
+  ImGuiContext* ctx_ = nullptr;
+  Document doc{nodes::builtin_registry()};
+  CanvasState state;
+};
+
+// Issue 12: amplitude was a logarithmic slider over 0..100,000 cm, and a 180 px drag went from
+// 40 to 22,030 cm. Its soft range is 0..200 cm: a drag across the field covers it, no more.
+TEST_F(InspectorHarness, DragScrubsWithinTheSoftRange) {
+  ASSERT_TRUE(set_param(doc, "noise", "amplitude", 40.0).ok());
+  frame();
+  const ImVec2 c = centre("amplitude");
+  press(c);
+  for (int i = 1; i <= 6; ++i) move({c.x + 30.0f * i, c.y});
+  release({c.x + 180, c.y});
+  EXPECT_GT(amplitude(), 40.0);
+  EXPECT_LE(amplitude(), 200.0) << "a drag went past the soft range";
+  EXPECT_EQ(doc.undo_count(), 3u) << "one undo step per drag (after add and set)";
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "a drag does not open the text field";
+}
+
+// Issue 12: only Ctrl+click typed. A plain click opens the text field; the value typed is
+// committed once, on Enter, and may go past the soft range up to the hard limit.
+TEST_F(InspectorHarness, ClickToTypePastTheSoftRangeCommitsOnceOnEnter) {
+  click("amplitude");
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput) << "a click did not open a text field";
+  EXPECT_EQ(amplitude(), 1.0) << "the click changed the value";
+  type("5");  // the text is selected on open: typing replaces it
+  type("0");
+  type("00");
+  EXPECT_EQ(amplitude(), 1.0) << "a half-typed value reached the graph";
+  EXPECT_EQ(doc.undo_count(), 1u);
+  key(ImGuiKey_Enter);
+  EXPECT_EQ(amplitude(), 5000.0);
+  EXPECT_EQ(doc.undo_count(), 2u) << "typing is one edit";
+  frame();  // (io.WantTextInput tells of the frame before)
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput);
+}
+
+TEST_F(InspectorHarness, TypingPastTheHardLimitIsRefusedWithTheLimit) {
+  click("amplitude");
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput);
+  type("200000");
+  key(ImGuiKey_Enter);
+  EXPECT_EQ(amplitude(), 1.0);
+  EXPECT_NE(state.message.find("amplitude"), std::string::npos) << state.message;
+  EXPECT_NE(state.message.find("100000"), std::string::npos) << state.message;
+}
+
+TEST_F(InspectorHarness, EscapeDropsTheTypedValue) {
+  click("amplitude");
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput);
+  type("77");
+  key(ImGuiKey_Escape);
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput);
+  EXPECT_EQ(amplitude(), 1.0);
+  EXPECT_EQ(doc.undo_count(), 1u);
+}
+
+// Integers too (the seed: click, type, Enter), and every number field is a drag, not a slider.
+TEST_F(InspectorHarness, IntegerFieldsTakeAClickToType) {
+  click("seed");
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput);
+  type("4294967295");
+  key(ImGuiKey_Enter);
+  EXPECT_EQ(std::get<std::int64_t>(doc.graph().find_node("noise")->params.at("seed")),
+            4294967295LL);
+}
+
+TEST(NumberSpan, SoftRangeElseFiniteHardRangeElseNone) {
+  const auto& noise = *nodes::builtin_registry().find_node("Noise");
+  const NumberSpan amplitude = number_span(*noise.find_param("amplitude"));
+  EXPECT_EQ(amplitude.min, 0);
+  EXPECT_EQ(amplitude.max, 200);
+  const NumberSpan octaves = number_span(*noise.find_param("octaves"));
+  EXPECT_EQ(octaves.min, 1);
+  EXPECT_EQ(octaves.max, 8);
+  EXPECT_TRUE(octaves.is_integer);
+  EXPECT_FALSE(number_span(-graph::kNoLimit, graph::kNoLimit, 0, 1e9, false).is_finite());
+  // A drag across the field's width covers the span.
+  EXPECT_DOUBLE_EQ(drag_speed(amplitude, 40, 200), 1.0);
+}
+
+}  // namespace
+}  // namespace grotto::editor
