@@ -53,6 +53,7 @@ struct Options {
   std::string graph_path, screenshot_path;
   int frames = 3;
   bool is_measure = false;
+  bool is_orbit = false;  // --measure --orbit: turn the camera by 1 degree every frame
   std::string select;  // a node to select at start (for documentation screenshots)
   std::string cache_dir;  // persistent cache shared with `grotto eval --cache`
   // Test hook: write DIR/state.json whenever the visible state changes, and DIR/shot.png when
@@ -75,10 +76,12 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.test_dir = argv[++i];
     } else if (a == "--measure") {
       o.is_measure = true;
+    } else if (a == "--orbit") {
+      o.is_orbit = true;
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') || !o.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
-                   "[--measure] [--select NODE]] [--cache DIR] [--test-dir DIR]\n");
+                   "[--measure [--orbit]] [--select NODE]] [--cache DIR] [--test-dir DIR]\n");
       return false;
     } else {
       o.graph_path = a;
@@ -463,7 +466,7 @@ struct App {
     if (cam.is_fly && !ImGui::GetIO().WantTextInput)
       for (const int k : {'W', 'A', 'S', 'D', 'Q', 'E'})
         is_flying = is_flying || ImGui::IsKeyDown(k);
-    return live.status().is_busy || !pending_export.empty() || is_flying;
+    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing();
   }
 
   void frame(float width, float height) {
@@ -472,6 +475,7 @@ struct App {
     submit();
     const auto latest = live.latest();
     viewport.update(doc, latest, canvas.display_node);
+    canvas.derived_tangents = derived_tangents(viewport.scene(), doc.graph());
     finish_export();
     if (!is_screenshot) (void)autosaver.tick(doc, now_s());
     open_modal.clear();
@@ -540,7 +544,7 @@ struct App {
     j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
     j += ", \"undo_count\": " + std::to_string(doc.undo_count());
     j += ", \"is_busy\": " + std::string(live.status().is_busy ? "true" : "false");
-    j += ", \"shown_revision\": " + std::to_string(viewport.shown_revision());
+    j += ", \"shown_revision\": " + std::to_string(viewport.picture_revision());
     j += ", \"triangles\": " + std::to_string(sc.triangle_count);
     j += ", \"instances\": " + std::to_string(sc.instance_count);
     j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
@@ -645,6 +649,7 @@ int main(int argc, char** argv) {
       app.live.attach_disk_cache(disk.value());
     }
     app.is_screenshot = !opt.screenshot_path.empty();
+    if (app.is_screenshot && !opt.is_measure) app.viewport.set_frame_budget_ms(1e9);
     if (!opt.graph_path.empty())
       app.open_now(opt.graph_path);
     else
@@ -732,9 +737,10 @@ int main(int argc, char** argv) {
 
       if (app.is_screenshot) {
         const bool is_current =
-            !app.live.status().is_busy && app.viewport.shown_revision() == app.doc.revision();
+            !app.live.status().is_busy && app.viewport.picture_revision() == app.doc.revision();
         ready_frames = is_current ? ready_frames + 1 : 0;
         const bool is_timed_out = now_s() - start > 120;
+        if (opt.is_measure && opt.is_orbit) app.viewport.state().camera.orbit(1.0f, 0.0f);
         if (opt.is_measure && (ready_frames > 0 || edit_time > 0)) {
           gl::Finish();
           const double t = now_s();

@@ -7,6 +7,7 @@
 #include <array>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <imgui.h>
 
@@ -37,9 +38,13 @@ struct CanvasState {
   std::string hint;  // why the last connect was refused, shown near the cursor
   std::string message;  // last error (status bar)
   // Screen rectangle (x0, y0, x1, y1) of each param widget the inspector drew last frame, by
-  // param name: view state, for the editor's --test-dir hook.
+  // param name, and of each table cell and button ("points[2].tangent", "points[2].+"): view
+  // state, for the editor's --test-dir hook.
   std::map<std::string, std::array<float, 4>> param_rects;
   NumberTyping typing;  // the inspector's number being typed, until Enter
+  // The tangents the last evaluation derived at each control point, by node (set by the app from
+  // the evaluated curves): "derived: set" starts an explicit tangent from the derived one.
+  std::map<std::string, std::vector<graph::Vec3>> derived_tangents;
 
   // Interaction in progress.
   enum class Drag { kNone, kNodes, kLink, kBox, kPan };

@@ -47,6 +47,31 @@ void commit(Document& doc, CanvasState& s, const std::string& node, const graph:
     s.message = st.error().to_string();
 }
 
+// The last item's screen rectangle, for the test hook.
+void note_rect(CanvasState& s, const std::string& name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  s.param_rects[name] = {a.x, a.y, b.x, b.y};
+}
+
+// The explicit tangent "derived: set" gives row `r`: the one the last evaluation derived there,
+// so the curve does not change; before any evaluation (or when the table changed size since),
+// the chord to the next point (from the previous one for the last): never zero, never a
+// tangent handle sitting on its point.
+graph::Vec3 seed_tangent(const CanvasState& s, const std::string& node, const graph::ParamDecl& p,
+                         const graph::Table& table, std::size_t r) {
+  if (const auto it = s.derived_tangents.find(node);
+      it != s.derived_tangents.end() && it->second.size() == table.rows.size()) {
+    const graph::Vec3 t = it->second[r];
+    return {std::round(t.x), std::round(t.y), std::round(t.z)};
+  }
+  const int pc = p.column_index("position");
+  if (pc < 0 || table.rows.size() < 2) return {100, 0, 0};
+  const std::size_t a = r + 1 < table.rows.size() ? r : r - 1;
+  const auto& p0 = std::get<graph::Vec3>(table.rows[a][pc]);
+  const auto& p1 = std::get<graph::Vec3>(table.rows[a + 1][pc]);
+  return {p1.x - p0.x, p1.y - p0.y, p1.z - p0.z};
+}
+
 void table_widget(Document& doc, CanvasState& s, const std::string& node, const graph::ParamDecl& p,
                   const graph::Table& table) {
   const int cols = static_cast<int>(p.columns.size());
@@ -96,7 +121,7 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
             is_changed = true;
           }
         } else if (ImGui::SmallButton("derived: set")) {
-          edited.rows[r][c] = graph::Vec3{};
+          edited.rows[r][c] = seed_tangent(s, node, p, table, r);
           is_changed = true;
         }
       } else {
@@ -106,6 +131,7 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
           is_changed = true;
         }
       }
+      note_rect(s, p.name + "[" + std::to_string(r) + "]." + col.name);
       if (is_changed) commit(doc, s, node, p, std::move(edited));
       ImGui::PopID();
     }
@@ -114,6 +140,7 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
       const int pc = p.column_index("position"), tc = p.column_index("tangent");
       commit(doc, s, node, p, insert_row_after(table, r, pc, tc));
     }
+    note_rect(s, p.name + "[" + std::to_string(r) + "].+");
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("Insert a point after this one, halfway to the next (or beyond the last)");
     ImGui::SameLine();

@@ -1,5 +1,7 @@
 #include "editor/viewport/renderer.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -150,9 +152,11 @@ Renderer::~Renderer() {
   gl::DeleteProgram(line_program_);
   gl::DeleteVertexArrays(1, &line_vao_);
   gl::DeleteBuffers(1, &line_vbo_);
-  if (fbo_) gl::DeleteFramebuffers(1, &fbo_);
-  if (color_) gl::DeleteTextures(1, &color_);
-  if (depth_) gl::DeleteRenderbuffers(1, &depth_);
+  for (auto& t : targets_) {
+    if (t.fbo) gl::DeleteFramebuffers(1, &t.fbo);
+    if (t.color) gl::DeleteTextures(1, &t.color);
+    if (t.depth) gl::DeleteRenderbuffers(1, &t.depth);
+  }
 }
 
 void Renderer::release(GpuMesh& m) {
@@ -164,6 +168,7 @@ void Renderer::release(GpuMesh& m) {
 }
 
 void Renderer::set_scene(const Scene& scene) {
+  is_drawing_ = false;  // its slices name meshes released below
   std::map<const void*, GpuMesh> kept;
   for (auto& m : instanced_) release(m);
   instanced_.clear();
@@ -227,97 +232,170 @@ void Renderer::set_scene(const Scene& scene) {
   gl::BindVertexArray(0);
 }
 
-void Renderer::resize(int w, int h) {
-  if (w == width_ && h == height_ && fbo_) return;
-  width_ = w;
-  height_ = h;
-  if (!fbo_) {
-    gl::GenFramebuffers(1, &fbo_);
-    gl::GenTextures(1, &color_);
-    gl::GenRenderbuffers(1, &depth_);
+void Renderer::resize(Target& t, int w, int h) {
+  if (w == t.width && h == t.height && t.fbo) return;
+  t.width = w;
+  t.height = h;
+  if (!t.fbo) {
+    gl::GenFramebuffers(1, &t.fbo);
+    gl::GenTextures(1, &t.color);
+    gl::GenRenderbuffers(1, &t.depth);
   }
-  gl::BindTexture(GL_TEXTURE_2D, color_);
+  gl::BindTexture(GL_TEXTURE_2D, t.color);
   gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  gl::BindRenderbuffer(GL_RENDERBUFFER, depth_);
+  gl::BindRenderbuffer(GL_RENDERBUFFER, t.depth);
   gl::RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-  gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
-  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+  gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.color, 0);
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
   if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     error_ = "the viewport framebuffer is incomplete";
   gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-unsigned Renderer::render(int w, int h, const Camera& camera, const ViewOptions& o) {
-  if (w < 1 || h < 1 || !ok()) return color_;
-  resize(w, h);
-  gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+void Renderer::start(int w, int h, const Camera& camera, const ViewOptions& o) {
+  is_drawing_ = false;
+  if (w < 1 || h < 1 || !ok()) return;
+  Target& back = targets_[1 - front_];
+  resize(back, w, h);
+  camera_ = camera;
+  options_ = o;
+  pass_ = 0;
+  item_ = 0;
+  offset_ = 0;
+  items_.clear();
+  for (const auto& [k, m] : meshes_) items_.push_back(&m);
+  for (const auto& m : instanced_) items_.push_back(&m);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, back.fbo);
   gl::Viewport(0, 0, w, h);
+  gl::Disable(GL_SCISSOR_TEST);
   gl::ClearColor(0.11f, 0.12f, 0.14f, 1.0f);
   gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+  is_drawing_ = true;
+}
+
+void Renderer::bind_picture() {
+  const Target& back = targets_[1 - front_];
+  gl::BindFramebuffer(GL_FRAMEBUFFER, back.fbo);
+  gl::Viewport(0, 0, back.width, back.height);
   gl::Enable(GL_DEPTH_TEST);
   gl::DepthFunc(GL_LESS);
   gl::Disable(GL_CULL_FACE);
   gl::Disable(GL_SCISSOR_TEST);
   gl::Disable(GL_BLEND);
   const glm::mat4 vp =
-      camera.projection(static_cast<float>(w) / static_cast<float>(h)) * camera.view();
-  const glm::vec3 eye = camera.eye();
-
+      camera_.projection(static_cast<float>(back.width) / static_cast<float>(back.height)) *
+      camera_.view();
+  const glm::vec3 eye = camera_.eye();
   gl::UseProgram(program_);
   gl::UniformMatrix4fv(gl::GetUniformLocation(program_, "u_view_proj"), 1, GL_FALSE,
                        glm::value_ptr(vp));
   gl::Uniform3f(gl::GetUniformLocation(program_, "u_eye"), eye.x, eye.y, eye.z);
-  gl::Uniform1i(gl::GetUniformLocation(program_, "u_mode"), static_cast<int>(o.shade));
+  gl::Uniform1i(gl::GetUniformLocation(program_, "u_mode"), static_cast<int>(options_.shade));
+}
+
+long Renderer::draw_slice(long triangles) {
+  const GpuMesh& m = *items_[item_];
   const int flat = gl::GetUniformLocation(program_, "u_flat");
-  const int instanced = gl::GetUniformLocation(program_, "u_is_instanced");
-  auto draw_all = [&] {
-    gl::Uniform1i(instanced, 0);
-    for (const auto& [k, m] : meshes_) {
-      gl::BindVertexArray(m.vao);
-      gl::DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
-    }
-    gl::Uniform1i(instanced, 1);
-    for (const auto& m : instanced_) {
-      gl::BindVertexArray(m.vao);
-      gl::DrawElementsInstanced(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr,
-                                m.instance_count);
-    }
-  };
-  gl::Uniform4f(flat, 0, 0, 0, 0);
-  gl::Enable(GL_POLYGON_OFFSET_FILL);
-  gl::PolygonOffset(1.0f, 1.0f);
-  draw_all();
-  gl::Disable(GL_POLYGON_OFFSET_FILL);
-  if (o.is_wireframe) {
+  if (pass_ == 0) {
+    gl::Uniform4f(flat, 0, 0, 0, 0);
+    gl::Enable(GL_POLYGON_OFFSET_FILL);
+    gl::PolygonOffset(1.0f, 1.0f);
+  } else {
     gl::PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     gl::Uniform4f(flat, 0.05f, 0.05f, 0.06f, 1.0f);
-    draw_all();
-    gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   }
+  gl::Uniform1i(gl::GetUniformLocation(program_, "u_is_instanced"), m.is_instanced ? 1 : 0);
+  gl::BindVertexArray(m.vao);
+  const long mesh_triangles = m.index_count / 3;
+  long drawn = 0;
+  if (!m.is_instanced) {
+    const long n = std::min(std::max(triangles, 1L), mesh_triangles - offset_);
+    gl::DrawElements(GL_TRIANGLES, static_cast<int>(n * 3), GL_UNSIGNED_INT,
+                     reinterpret_cast<void*>(static_cast<std::uintptr_t>(offset_ * 3 * 4)));
+    offset_ += n;
+    drawn = n;
+    if (offset_ >= mesh_triangles) ++item_, offset_ = 0;
+  } else {
+    // No base instance in GL 3.3: point the per-instance attributes at the first one drawn.
+    const long n = std::min(std::max(triangles / std::max(mesh_triangles, 1L), 1L),
+                            static_cast<long>(m.instance_count) - offset_);
+    gl::BindBuffer(GL_ARRAY_BUFFER, m.instance_vbo);
+    for (int c = 0; c < 4; ++c)
+      gl::VertexAttribPointer(
+          3 + c, 4, GL_FLOAT, GL_FALSE, 64,
+          reinterpret_cast<void*>(static_cast<std::uintptr_t>(offset_ * 64 + 16 * c)));
+    gl::DrawElementsInstanced(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr,
+                              static_cast<int>(n));
+    offset_ += n;
+    drawn = n * mesh_triangles;
+    if (offset_ >= m.instance_count) ++item_, offset_ = 0;
+  }
+  if (pass_ == 0)
+    gl::Disable(GL_POLYGON_OFFSET_FILL);
+  else
+    gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  if (item_ >= items_.size()) {
+    item_ = 0;
+    ++pass_;
+  }
+  return drawn;
+}
 
-  if (line_vertex_count_ > 0) {
-    gl::UseProgram(line_program_);
-    gl::UniformMatrix4fv(gl::GetUniformLocation(line_program_, "u_view_proj"), 1, GL_FALSE,
-                         glm::value_ptr(vp));
-    gl::BindVertexArray(line_vao_);
-    if (curve_first_ > 0) gl::DrawArrays(GL_LINES, 0, curve_first_);
-    if (o.is_curve_shown) {
-      gl::Disable(GL_DEPTH_TEST);  // the guide curve runs inside the tube: always visible
-      int first = curve_first_;
-      for (int n : curve_counts_) {
-        gl::DrawArrays(GL_LINE_STRIP, first, n);
-        first += n;
-      }
+void Renderer::draw_lines() {
+  if (line_vertex_count_ <= 0) return;
+  const Target& back = targets_[1 - front_];
+  const glm::mat4 vp =
+      camera_.projection(static_cast<float>(back.width) / static_cast<float>(back.height)) *
+      camera_.view();
+  gl::UseProgram(line_program_);
+  gl::UniformMatrix4fv(gl::GetUniformLocation(line_program_, "u_view_proj"), 1, GL_FALSE,
+                       glm::value_ptr(vp));
+  gl::BindVertexArray(line_vao_);
+  if (curve_first_ > 0) gl::DrawArrays(GL_LINES, 0, curve_first_);
+  if (options_.is_curve_shown) {
+    gl::Disable(GL_DEPTH_TEST);  // the guide curve runs inside the tube: always visible
+    int first = curve_first_;
+    for (int n : curve_counts_) {
+      gl::DrawArrays(GL_LINE_STRIP, first, n);
+      first += n;
     }
+  }
+}
+
+bool Renderer::step(double budget_ms) {
+  if (!is_drawing_) return false;
+  using Clock = std::chrono::steady_clock;
+  const auto begin = Clock::now();
+  auto elapsed_ms = [&] {
+    return std::chrono::duration<double, std::milli>(Clock::now() - begin).count();
+  };
+  bind_picture();
+  const int pass_count = options_.is_wireframe ? 2 : 1;
+  long drawn = 0;
+  while (pass_ < pass_count && !items_.empty()) {
+    const double left_ms = budget_ms - elapsed_ms();
+    if (left_ms <= 0) break;
+    drawn += draw_slice(static_cast<long>(std::max(1000.0, left_ms * triangles_per_ms_)));
+    // Software GL draws asynchronously: finish, so that the time measured is the slices'.
+    gl::Finish();
+  }
+  if (const double ms = elapsed_ms(); ms > 1 && drawn > 0)
+    triangles_per_ms_ = std::clamp(0.5 * triangles_per_ms_ + 0.5 * drawn / ms, 100.0, 1e7);
+  bool is_finished = pass_ >= pass_count || items_.empty();
+  if (is_finished) {
+    draw_lines();
+    front_ = 1 - front_;
+    is_drawing_ = false;
   }
   gl::BindVertexArray(0);
   gl::UseProgram(0);
   gl::Disable(GL_DEPTH_TEST);
   gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
-  return color_;
+  return is_finished;
 }
 
 }  // namespace grotto::editor

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "editor/viewport/camera.hpp"
 #include "editor/viewport/scene.hpp"
@@ -31,10 +32,21 @@ class Renderer {
   const std::string& error() const { return error_; }  // shader compile/link log
 
   // Uploads what changed since the last call (meshes are matched by identity, so a cached
-  // mesh is uploaded once).
+  // mesh is uploaded once). Abandons a picture in progress.
   void set_scene(const Scene& scene);
-  // Draws into the offscreen target of size (w, h) pixels. Returns the colour texture id.
-  unsigned render(int width, int height, const Camera& camera, const ViewOptions& options);
+
+  // Pictures are drawn in slices, so that a big cave (hundreds of thousands of triangles, a
+  // third of a second on software GL) never holds up a frame: start() begins a picture of size
+  // (w, h) pixels into a back target, each step() draws slices of it for about `budget_ms`, and
+  // when the last slice is drawn the back target becomes the front one, texture(). A small scene
+  // is drawn whole by the first step. start() abandons a picture in progress.
+  void start(int width, int height, const Camera& camera, const ViewOptions& options);
+  // Returns true when the picture is finished (then texture() shows it), false while slices
+  // remain or when no picture is in progress.
+  bool step(double budget_ms);
+  bool is_drawing() const { return is_drawing_; }
+  // The colour texture of the last finished picture (0 before the first).
+  unsigned texture() const { return targets_[front_].color; }
 
  private:
   struct GpuMesh {
@@ -42,13 +54,34 @@ class Renderer {
     int index_count = 0, instance_count = 0;
     bool is_instanced = false;
   };
+  struct Target {
+    unsigned fbo = 0, color = 0, depth = 0;
+    int width = 0, height = 0;
+  };
   void release(GpuMesh& m);
-  void resize(int width, int height);
+  void resize(Target& t, int width, int height);
+  // Binds the back target and sets the mesh program's state for the picture in progress.
+  void bind_picture();
+  // Draws about the next `triangles` triangles of the mesh passes (at least one triangle, or one
+  // instance); returns how many it drew.
+  long draw_slice(long triangles);
+  void draw_lines();
 
   std::string error_;
   unsigned program_ = 0, line_program_ = 0;
-  unsigned fbo_ = 0, color_ = 0, depth_ = 0;
-  int width_ = 0, height_ = 0;
+  Target targets_[2];
+  int front_ = 0;  // targets_[front_] holds the last finished picture
+  // The picture in progress: its camera and options, and how far the mesh passes got. Pass 0
+  // fills, pass 1 draws the wireframe (when shown); each pass walks the plain meshes, then the
+  // instanced ones, by triangles (plain) or by instances (instanced).
+  bool is_drawing_ = false;
+  Camera camera_;
+  ViewOptions options_;
+  int pass_ = 0;
+  std::size_t item_ = 0;
+  long offset_ = 0;  // triangles (plain) or instances (instanced) of item_ already drawn
+  std::vector<const GpuMesh*> items_;
+  double triangles_per_ms_ = 2000;  // measured, for sizing slices
   std::map<const void*, GpuMesh> meshes_;  // plain meshes by mesh identity
   std::vector<GpuMesh> instanced_;  // rebuilt on every scene change
   unsigned line_vao_ = 0, line_vbo_ = 0;

@@ -62,9 +62,9 @@ Scene build_scene(const graph::Graph& g, const graph::EvalResult& result,
                   const std::vector<graph::Endpoint>& outputs,
                   const std::vector<std::string>& curve_nodes) {
   Scene s;
-  auto add_curve = [&](const graph::Value& v) {
+  auto add_curve = [&](const graph::Value& v, const std::string& node) {
     const auto* c = static_cast<const kernels::Curve*>(v.data.get());
-    s.curves.push_back({c->positions});
+    s.curves.push_back({c->positions, node});
     for (const auto& p : c->positions) grow(s, p);
   };
   for (const auto& e : outputs) {
@@ -77,7 +77,7 @@ Scene build_scene(const graph::Graph& g, const graph::EvalResult& result,
       s.triangle_count += mesh->triangle_count();
       s.meshes.push_back({std::move(mesh), {}});
     } else if (type == nodes::kCurveType) {
-      add_curve(v);
+      add_curve(v, "");
     } else if (type == nodes::kInstancesType) {
       const auto& inst = *static_cast<const kernels::Instances*>(v.data.get());
       for (std::size_t a = 0; a < inst.assets.size(); ++a) {
@@ -106,7 +106,7 @@ Scene build_scene(const graph::Graph& g, const graph::EvalResult& result,
     if (!n) continue;
     for (const auto& p : g.decl(*n).outputs)
       if (p.type == nodes::kCurveType)
-        if (const graph::Value v = result.output(id, p.name, g); v) add_curve(v);
+        if (const graph::Value v = result.output(id, p.name, g); v) add_curve(v, id);
   }
   return s;
 }
@@ -121,6 +121,50 @@ std::vector<ControlTable> control_tables(const graph::Graph& g) {
       int tan = p.column_index("tangent");
       if (tan >= 0 && p.columns[tan].type != graph::ParamType::kVec3) tan = -1;
       out.push_back({id, p.name, pos, tan});
+    }
+  return out;
+}
+
+std::vector<glm::vec3> knot_tangents(const std::vector<glm::vec3>& samples,
+                                     std::size_t point_count) {
+  const std::size_t n = samples.size();
+  if (point_count < 2 || n < 2 || (n - 1) % (point_count - 1) != 0) return {};
+  const std::size_t per_segment = (n - 1) / (point_count - 1);
+  const float inv_h = static_cast<float>(per_segment);  // samples are h = 1/per_segment apart in t
+  const glm::vec3* s = samples.data();
+  // The derivative at a segment's end from its own samples: exact for a cubic with four of them
+  // (each segment is one cubic in t), else from three or two. `dir` = +1 forward, -1 backward.
+  auto one_sided = [&](std::size_t k, int dir) {
+    auto f = [&](int j) { return s[static_cast<std::ptrdiff_t>(k) + dir * j]; };
+    glm::vec3 d;
+    if (per_segment >= 3)
+      d = (-11.0f * f(0) + 18.0f * f(1) - 9.0f * f(2) + 2.0f * f(3)) / 6.0f;
+    else if (per_segment == 2)
+      d = (-3.0f * f(0) + 4.0f * f(1) - f(2)) / 2.0f;
+    else
+      d = f(1) - f(0);
+    return d * inv_h * static_cast<float>(dir);
+  };
+  std::vector<glm::vec3> out;
+  out.reserve(point_count);
+  // The tangent leaving each point (the one arriving, for the last).
+  for (std::size_t i = 0; i + 1 < point_count; ++i) out.push_back(one_sided(i * per_segment, 1));
+  out.push_back(one_sided(n - 1, -1));
+  return out;
+}
+
+std::map<std::string, std::vector<graph::Vec3>> derived_tangents(const Scene& scene,
+                                                                 const graph::Graph& graph) {
+  std::map<std::string, std::vector<graph::Vec3>> out;
+  for (const auto& t : control_tables(graph))
+    for (const auto& c : scene.curves) {
+      if (c.node != t.node) continue;
+      const auto& table = std::get<graph::Table>(graph.find_node(t.node)->params.at(t.param));
+      const auto tangents = knot_tangents(c.positions, table.rows.size());
+      if (tangents.empty()) break;
+      auto& v = out[t.node];
+      for (const auto& d : tangents) v.push_back({d.x, d.y, d.z});
+      break;
     }
   return out;
 }

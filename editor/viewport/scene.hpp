@@ -5,6 +5,7 @@
 // the graph.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ struct SceneMesh {
 
 struct SceneCurve {
   std::vector<glm::vec3> positions;  // the sampled curve, cm
+  std::string node;  // the control-table node it is the curve of ("" for a displayed output)
 };
 
 struct Scene {
@@ -56,5 +58,18 @@ struct ControlTable {
   int position_column = -1, tangent_column = -1;  // tangent: an optional kVec3 column, or -1
 };
 std::vector<ControlTable> control_tables(const graph::Graph& graph);
+
+// dP/dt (cm per unit t) at each of `point_count` control points of a curve sampled at evenly
+// spaced t per segment plus the last point, as Spline samples: the tangent leaving each point
+// (arriving, for the last), differentiated from the samples of that segment alone (exact for a
+// cubic segment sampled at least 3 times, up to float rounding). Empty when the sample count
+// does not fit `point_count`.
+std::vector<glm::vec3> knot_tangents(const std::vector<glm::vec3>& samples,
+                                     std::size_t point_count);
+// The tangents the last evaluation derived at the control points of each control table of
+// `graph`, by node, from the curves of `scene`: what the inspector's "derived: set" seeds an
+// explicit tangent with. A table whose row count no longer fits its curve is left out.
+std::map<std::string, std::vector<graph::Vec3>> derived_tangents(const Scene& scene,
+                                                                 const graph::Graph& graph);
 
 }  // namespace grotto::editor

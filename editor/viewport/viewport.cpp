@@ -109,12 +109,21 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
                                      size.x,
                                      size.y,
                                      static_cast<float>(scene_generation_)};
-  if (key != drawn_key_ || texture_ == 0) {
-    texture_ =
-        renderer_->render(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options);
+  // A picture in progress is finished (in slices, a few milliseconds a frame) before the next
+  // one starts: while orbiting a big cave the view lags by one picture but never freezes.
+  if ((key != drawn_key_ || !has_picture_) && !renderer_->is_drawing()) {
+    renderer_->start(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options);
     drawn_key_ = key;
+    drawn_revision_ = shown_revision_;
   }
-  const unsigned tex = texture_;
+  if (renderer_->step(frame_budget_ms_)) {
+    has_picture_ = true;
+    picture_revision_ = drawn_revision_;
+  }
+  // A failed evaluation keeps the scene: the picture on screen is that revision's.
+  if (has_picture_ && !renderer_->is_drawing() && key == drawn_key_)
+    picture_revision_ = shown_revision_;
+  const unsigned tex = renderer_->texture();
   // The framebuffer's rows start at the bottom: flip v.
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), size, {0, 1},
                {1, 0});

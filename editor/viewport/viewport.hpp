@@ -40,8 +40,15 @@ class Viewport {
 
   ViewportState& state() { return state_; }
   const Scene& scene() const { return scene_; }
-  // The revision of the result on screen (for latency measurements).
+  // The revision of the result in the scene (uploaded; its picture may still be drawn).
   std::uint64_t shown_revision() const { return shown_revision_; }
+  // The revision of the result whose picture is finished and on screen (for latency
+  // measurements and the test hook).
+  std::uint64_t picture_revision() const { return picture_revision_; }
+  // A picture is being drawn in slices: keep drawing frames.
+  bool is_drawing() const { return renderer_ && renderer_->is_drawing(); }
+  // How long each frame may spend drawing the picture (--screenshot draws it whole).
+  void set_frame_budget_ms(double ms) { frame_budget_ms_ = ms; }
   // The scene is an older, good evaluation kept because the newest one failed.
   bool is_stale() const { return !stale_reason_.empty(); }
   const std::string& stale_reason() const { return stale_reason_; }
@@ -55,8 +62,11 @@ class Viewport {
   std::uint64_t shown_revision_ = 0;
   std::string stale_reason_;  // why the scene is stale ("" = it is the newest result)
   std::uint64_t scene_generation_ = 0;  // bumped on every uploaded scene
-  std::array<float, 16> drawn_key_{};  // camera, options, size, scene of the last render
-  unsigned texture_ = 0;
+  std::array<float, 16> drawn_key_{};  // camera, options, size, scene of the last picture started
+  bool has_picture_ = false;  // a picture was finished
+  std::uint64_t drawn_revision_ = 0;  // shown_revision_ when the picture in progress started
+  std::uint64_t picture_revision_ = 0;  // the revision whose scene the finished picture shows
+  double frame_budget_ms_ = 12;
 };
 
 }  // namespace grotto::editor

@@ -152,3 +152,41 @@ TEST(NumberSpan, SoftRangeElseFiniteHardRangeElseNone) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: "derived: set" made a zero tangent, at once an error ("tangent is zero") whose blue
+// handle sat on the point. It starts from the derived tangent, so the curve does not change.
+TEST_F(InspectorHarness, DerivedSetStartsFromTheDerivedTangent) {
+  ASSERT_TRUE(add_node(doc, "Spline", 0, 200).ok());
+  state.active_node = "spline";
+  frame();
+  frame();
+  const auto points = [&] {
+    return std::get<graph::Table>(doc.graph().find_node("spline")->params.at("points"));
+  };
+  ASSERT_GE(points().rows.size(), 3u);
+  state.derived_tangents["spline"].assign(points().rows.size(), graph::Vec3{});
+  state.derived_tangents["spline"][1] = {1300.4, 0, -20.6};
+  const auto r = state.param_rects.at("points[1].tangent");
+  press({(r[0] + r[2]) / 2, (r[1] + r[3]) / 2});
+  release({(r[0] + r[2]) / 2, (r[1] + r[3]) / 2});
+  ASSERT_TRUE(std::holds_alternative<graph::Vec3>(points().rows[1][1])) << "no explicit tangent";
+  EXPECT_EQ(std::get<graph::Vec3>(points().rows[1][1]), (graph::Vec3{1300, 0, -21}));
+  EXPECT_TRUE(doc.graph().validate_node("spline").ok());
+
+  // Before any evaluation: the chord to the next point, never zero.
+  state.derived_tangents.clear();
+  frame();
+  const auto r2 = state.param_rects.at("points[2].tangent");
+  press({(r2[0] + r2[2]) / 2, (r2[1] + r2[3]) / 2});
+  release({(r2[0] + r2[2]) / 2, (r2[1] + r2[3]) / 2});
+  ASSERT_TRUE(std::holds_alternative<graph::Vec3>(points().rows[2][1]));
+  EXPECT_NE(std::get<graph::Vec3>(points().rows[2][1]), graph::Vec3{});
+  EXPECT_TRUE(doc.graph().validate_node("spline").ok())
+      << doc.graph().validate_node("spline").error().to_string();
+}
+
+}  // namespace
+}  // namespace grotto::editor

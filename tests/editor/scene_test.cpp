@@ -9,6 +9,7 @@
 #include "editor/viewport/scene.hpp"
 #include "editor/viewport/viewport.hpp"
 #include "graph/evaluator.hpp"
+#include "nodes/kernels/spline.hpp"
 #include "nodes/register_all.hpp"
 
 namespace grotto::editor {
@@ -133,6 +134,45 @@ TEST(EditorCamera, PixelRayPassesThroughTheProjectedPoint) {
   EXPECT_LT(glm::length(cam.eye() - eye), 1e-2f);
   cam.fly({0, 0, 100});
   EXPECT_NEAR(glm::length(cam.eye() - eye), 100.0f, 1e-2f);
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: "derived: set" made a zero tangent (an error, and a handle sitting on its point). It
+// starts from the tangent the evaluation derived, read back from the sampled curve: it matches
+// the Spline kernel's own Catmull-Rom tangents.
+TEST(EditorScene, DerivedTangentsMatchTheSplinesOwn) {
+  Document doc = chain();
+  graph::Cache cache;
+  graph::EvalOptions options;
+  options.targets = {"spline"};
+  const auto snapshot = doc.snapshot();
+  const auto result = graph::evaluate(*snapshot, cache, options);
+  ASSERT_TRUE(result.ok());
+  const Scene scene = build_scene(*snapshot, result, {}, {"spline"});
+  const auto derived = derived_tangents(scene, *snapshot);
+  ASSERT_EQ(derived.count("spline"), 1u);
+  const auto& table = std::get<graph::Table>(snapshot->find_node("spline")->params.at("points"));
+  ASSERT_EQ(derived.at("spline").size(), table.rows.size());
+  std::vector<kernels::ControlPoint> points;
+  for (const auto& row : table.rows) {
+    const auto& p = std::get<graph::Vec3>(row[0]);
+    points.push_back({{p.x, p.y, p.z}, std::nullopt, 1.0});
+  }
+  const auto segments = kernels::segment_tangents(points, kernels::TangentMode::kCatmullRom);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::dvec3 want = i < segments.size() ? segments[i].start : segments.back().end;
+    const graph::Vec3 got = derived.at("spline")[i];
+    EXPECT_LT(glm::length(glm::dvec3(got.x, got.y, got.z) - want), 1e-3 * glm::length(want))
+        << "point " << i;
+  }
+  // A table whose size no longer fits the evaluated curve (3 segments of 16 samples) is left out.
+  ASSERT_EQ(scene.curves[0].positions.size(), 49u);
+  EXPECT_TRUE(knot_tangents(scene.curves[0].positions, table.rows.size() + 2).empty());
 }
 
 }  // namespace
