@@ -92,9 +92,13 @@ add_test(NAME GeometryFuzz.FixedSeedSlice
                  --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/slice
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-slice-report.json)
 set_tests_properties(GeometryFuzz.FixedSeedSlice PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
-# Every case that ever failed, replayed as stored.
+# Every case that ever failed, replayed as stored. These are the hardest cases found, and a few
+# take 8-9.6 s of CPU on the 2-core VM, near the fuzz bar's 10 s: replayed with a 15 s bound so
+# that CI does not flip on a slower machine (the bar itself is measured by the 10,000-case run,
+# docs/fuzz.md). A crash, an invalid cave or a real hang still fails it.
 add_test(NAME GeometryFuzz.Regressions
          COMMAND grotto-fuzz --regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions --jobs 2
+                 --time-bound 15
                  --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/regressions
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-regressions-report.json)
 set_tests_properties(GeometryFuzz.Regressions PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)

@@ -12,7 +12,9 @@ struct ChildLimits {
   // CPU time (user + system, all threads) the child may use; SIGKILL to the group after it. CPU
   // time, not wall time, so that a loaded machine does not turn slow cases into hangs.
   double time_bound_s = 10;
-  double wall_factor = 3;  // wall clock bound = wall_factor * time_bound_s (a child that waits)
+  // Wall-clock bound = wall_factor * time_bound_s: catches a child that waits instead of working,
+  // with room for a machine that other jobs keep busy.
+  double wall_factor = 6;
   std::uint64_t memory_bytes = std::uint64_t{4} << 30;  // RLIMIT_AS of the child; 0 for none
 };
 

@@ -554,7 +554,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   app.add_option(
          "--time-bound", o.time_bound_s,
-         "CPU seconds (user + system) before a case counts as a hang; the wall-clock bound is 3x")
+         "CPU seconds (user + system) before a case counts as a hang; the wall-clock bound is 6x")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--memory-bound", o.memory_gib, "GiB of address space per case (0: none)")
