@@ -43,7 +43,10 @@ TEST(EditorNavOverlay, ProbeIsWiredLikeTheCheckAndLeavesTheDocumentAlone) {
   EXPECT_EQ(probe.graph->nodes().size(), g->nodes().size() + 1);
   EXPECT_FALSE(g->find_node(probe.node));  // the evaluated copy only
   ASSERT_EQ(probe.graph->links_into(probe.node, "cave").size(), 1u);
-  EXPECT_EQ(probe.graph->links_into(probe.node, "cave")[0].from.to_string(), "noise.mesh");
+  // The cave the export writes (Boolean's carved mesh in paper-default), as grotto check takes it.
+  ASSERT_EQ(g->links_into("export", "mesh").size(), 1u);
+  EXPECT_EQ(probe.graph->links_into(probe.node, "cave")[0].from.to_string(),
+            g->links_into("export", "mesh")[0].from.to_string());
   ASSERT_EQ(probe.graph->links_into(probe.node, "instances").size(), 1u);
   EXPECT_EQ(probe.graph->links_into(probe.node, "instances")[0].from.to_string(),
             "scatter.instances");
