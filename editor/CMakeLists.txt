@@ -15,7 +15,9 @@ target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
 # Node canvas and inspector: Dear ImGui draw lists and widgets only, no GL or window.
 add_library(grotto_editor_canvas STATIC
   canvas/canvas.cpp
+  canvas/file_browser.cpp
   canvas/inspector.cpp
+  canvas/node_menu.cpp
   canvas/number_field.cpp
 )
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/file_browser.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
@@ -123,7 +124,9 @@ struct App {
   Autosaver autosaver;
   CanvasState canvas;
   Viewport viewport;
-  std::string status, path_input, pending_export, recovery_text;
+  std::string status, pending_export, recovery_text;
+  FileBrowser browser;  // of the Open, Save As or Export popup
+  std::vector<std::string> recent_files = load_recent_files();
   std::uint64_t status_revision = 0;  // the status line is cleared by the next change
   std::string seen_canvas_message;
   bool is_status_warning = false;
@@ -135,6 +138,10 @@ struct App {
   std::function<void()> pending_replace;
   std::string pending_replace_what;
   bool is_replace_popup = false;
+  // A file that failed to load: its path and the loader's whole message (line and column).
+  std::pair<std::string, std::string> load_error;
+  bool is_load_error_popup = false;
+  bool is_shortcuts_shown = false;  // the F1 overlay
   std::string open_modal;  // the modal popup drawn this frame ("" = none), for --test-dir
   std::string drawn_modal;  // open_modal of the frame before
   bool is_layout_changing = false;  // a modal opened or closed: it sizes itself over frames
@@ -194,11 +201,14 @@ struct App {
   void open_now(const std::string& path) {
     if (auto st = doc.open(path); !st) {
       set_status("could not open " + path + ": " + st.error().to_string(), true);
+      load_error = {path, st.error().to_string()};  // the whole message, in a popup
+      is_load_error_popup = !is_screenshot;
       std::fprintf(stderr, "error: %s: %s\n", path.c_str(), st.error().to_string().c_str());
       return;
     }
     replaced();
     set_status("opened " + path);
+    if (!is_screenshot) recent_files = add_recent_file(path);
     offer_recovery(path);
   }
   void open(const std::string& path) {
@@ -228,6 +238,7 @@ struct App {
     }
     autosaver.discard(doc);
     if (before != doc.path()) remove_recovery(before);  // saved under another name
+    if (!is_screenshot) recent_files = add_recent_file(doc.path());
     set_status("saved " + doc.path());
     // A graph that does not evaluate is saved (it is the user's work) but not silently: `grotto
     // eval` would refuse it.
@@ -279,24 +290,26 @@ struct App {
     return true;
   }
 
+  // Open, Save As and Export: the file browser (editor/canvas/file_browser.hpp) in a modal.
   void path_popup(const char* name, bool& is_open, const char* button,
                   void (App::*action)(const std::string&)) {
     if (!begin_modal(name, is_open)) return;
-    ImGui::SetNextItemWidth(480);
-    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    const bool is_enter =
-        ImGui::InputText("path", &path_input, ImGuiInputTextFlags_EnterReturnsTrue);
+    const bool is_enter = draw_file_browser(browser, 560);
     note("popup/path");
     const bool is_pressed = ImGui::Button(button);
     note(std::string("popup/") + button);
-    if (is_pressed || is_enter) {
+    if ((is_pressed || is_enter) && accept_file_browser(browser)) {
       ImGui::CloseCurrentPopup();
-      (this->*action)(path_input);
+      (this->*action)(chosen_path(browser));
     }
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
     note("popup/Cancel");
     ImGui::EndPopup();
+  }
+  void browse(bool& is_popup, const std::string& path, const char* extension, bool is_open) {
+    is_popup = true;
+    browser = make_file_browser(path, extension, is_open);
   }
   void start_export(const std::string& path) {
     pending_export = path;
@@ -304,7 +317,7 @@ struct App {
   }
   void save_shortcut() {
     if (doc.path().empty())
-      is_save_as_popup = true, path_input.clear();
+      browse(is_save_as_popup, "", ".json", false);
     else
       save("");
   }
@@ -316,13 +329,18 @@ struct App {
     if (is_file_menu) {
       if (ImGui::MenuItem("New")) new_document();
       note("menu/New");
-      if (ImGui::MenuItem("Open...")) is_open_popup = true, path_input = doc.path();
+      if (ImGui::MenuItem("Open...")) browse(is_open_popup, doc.path(), ".json", true);
       note("menu/Open");
+      if (ImGui::BeginMenu("Open Recent", !recent_files.empty())) {
+        for (const auto& f : recent_files)
+          if (ImGui::MenuItem(f.c_str())) open(f);
+        ImGui::EndMenu();
+      }
       if (ImGui::MenuItem("Save", "Ctrl+S")) save_shortcut();
       note("menu/Save");
-      if (ImGui::MenuItem("Save As...")) is_save_as_popup = true, path_input = doc.path();
+      if (ImGui::MenuItem("Save As...")) browse(is_save_as_popup, doc.path(), ".json", false);
       note("menu/Save As");
-      if (ImGui::MenuItem("Export .glb...")) is_export_popup = true, path_input = "out/cave.glb";
+      if (ImGui::MenuItem("Export .glb...")) browse(is_export_popup, "out/cave.glb", ".glb", false);
       note("menu/Export");
       ImGui::Separator();
       if (ImGui::MenuItem("Quit")) wants_quit = true;
@@ -334,11 +352,26 @@ struct App {
       if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, doc.can_undo())) doc.undo();
       if (ImGui::MenuItem(r.c_str(), "Ctrl+Shift+Z", false, doc.can_redo())) doc.redo();
       ImGui::Separator();
-      if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, !doc.selection().empty()))
-        (void)duplicate_selection(doc, 40, 40);
-      if (ImGui::MenuItem("Delete", "Del", false, !doc.selection().empty()))
-        (void)remove_nodes(doc, {doc.selection().begin(), doc.selection().end()});
-      if (ImGui::MenuItem("Frame all", "Home")) frame_nodes(canvas, doc, false);
+      const bool has_selection = !doc.selection().empty();
+      const struct {
+        const char* label;
+        const char* keys;
+        bool is_enabled;
+        CanvasCommand command;
+      } items[] = {
+          {"Cut", "Ctrl+X", has_selection, CanvasCommand::kCut},
+          {"Copy", "Ctrl+C", has_selection, CanvasCommand::kCopy},
+          {"Paste", "Ctrl+V", true, CanvasCommand::kPaste},
+          {"Duplicate", "Ctrl+D", has_selection, CanvasCommand::kDuplicate},
+          {"Delete", "Del", has_selection, CanvasCommand::kDelete},
+          {"Select all", "Ctrl+A", true, CanvasCommand::kSelectAll},
+          {"Frame selected", "F", has_selection, CanvasCommand::kFrameSelected},
+      };
+      for (const auto& item : items)
+        if (ImGui::MenuItem(item.label, item.keys, false, item.is_enabled))
+          run_canvas_command(doc, canvas, item.command);
+      if (ImGui::MenuItem("Frame all", "Home"))
+        run_canvas_command(doc, canvas, CanvasCommand::kFrameAll);
       ImGui::EndMenu();
     }
     const auto st = live.status();
@@ -375,6 +408,18 @@ struct App {
   }
 
   void popups() {
+    if (begin_modal("Could not open the graph", is_load_error_popup)) {
+      ImGui::Text("%s", load_error.first.c_str());
+      ImGui::PushTextWrapPos(ImGui::GetFontSize() * 50);
+      ImGui::TextColored({1.0f, 0.6f, 0.4f, 1.0f}, "%s", load_error.second.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::TextDisabled("Your current work is unchanged.");
+      const bool is_ok = ImGui::Button("OK");
+      note("popup/OK");
+      if (is_ok || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false))
+        ImGui::CloseCurrentPopup();
+      ImGui::EndPopup();
+    }
     path_popup("Open graph", is_open_popup, "Open", &App::open);
     path_popup("Save graph as", is_save_as_popup, "Save", &App::save);
     path_popup("Export .glb", is_export_popup, "Export", &App::start_export);
@@ -459,6 +504,41 @@ struct App {
     }
   }
 
+  // F1: every shortcut, over the window (F1 again or its close button hides it).
+  void shortcut_overlay() {
+    if (!is_shortcuts_shown) return;
+    static constexpr const char* kShortcuts[][2] = {
+        {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "undo / redo (any panel)"},
+        {"Ctrl+S", "save"},
+        {"Tab, right-click on empty canvas", "add a node (type to search, Enter, Escape)"},
+        {"right-click on a node", "rename, duplicate, delete, show output, help"},
+        {"Ctrl+C / Ctrl+X / Ctrl+V", "copy / cut / paste at the cursor"},
+        {"Ctrl+D, Delete", "duplicate, delete the selection"},
+        {"Ctrl+A, Shift/Ctrl+click, drag on canvas", "select all, toggle, box select"},
+        {"F / Home", "frame selected / all"},
+        {"wheel, middle- or right-drag", "zoom, pan (canvas); zoom, orbit (viewport)"},
+        {"drag a yellow point; X / Y / Z", "move a control point; constrain to an axis"},
+        {"W A S D Q E (fly mode), Shift", "fly; faster"},
+        {"click a number / drag it", "type a value / scrub its soft range"},
+        {"F1", "this list"},
+    };
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, 80), ImGuiCond_Appearing,
+                            ImVec2(0.5f, 0));
+    if (ImGui::Begin("Shortcuts (F1)", &is_shortcuts_shown,
+                     ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
+      if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg)) {
+        for (const auto& row : kShortcuts) {
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted(row[0]);
+          ImGui::TableNextColumn();
+          ImGui::TextDisabled("%s", row[1]);
+        }
+        ImGui::EndTable();
+      }
+    }
+    ImGui::End();
+  }
+
   // Something moves on screen without input: the loop keeps drawing frames.
   bool is_animating() {
     const Camera& cam = viewport.state().camera;
@@ -506,7 +586,12 @@ struct App {
     ImGui::SetNextWindowSize({right_w, view_h});
     ImGui::Begin("Viewport", nullptr,
                  fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
-    viewport.draw(doc, canvas.active_node, st.is_busy);
+    const PickedPoint picked_before = canvas.picked_point;
+    viewport.draw(doc, canvas.active_node, st.is_busy, canvas.picked_point);
+    if (!canvas.picked_point.is(picked_before.node, picked_before.row)) {
+      canvas.is_pick_from_viewport = true;
+      canvas.active_node = canvas.picked_point.node;  // the inspector shows its table
+    }
     ImGui::End();
 
     ImGui::SetNextWindowPos({left_w, top + view_h});
@@ -523,6 +608,8 @@ struct App {
     if (!io.WantTextInput && (io.KeyCtrl || io.KeySuper) && ImGui::IsKeyPressed('S', false))
       save_shortcut();
     if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) wants_shot = true;
+    if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) is_shortcuts_shown = !is_shortcuts_shown;
+    shortcut_overlay();
     if (!ImGui::IsAnyItemActive() && !ImGui::IsMouseDown(ImGuiMouseButton_Left))
       doc.end_coalescing();
     popups();

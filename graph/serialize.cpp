@@ -1,5 +1,7 @@
 #include "graph/serialize.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cerrno>
@@ -137,8 +139,16 @@ Expected<Graph> load_graph(std::string_view json_text, const Registry& registry)
     json doc = json::parse(json_text.begin(), json_text.end());
     return load_document(doc, registry);
   } catch (const json::parse_error& e) {
-    return file_error("malformed JSON at byte " + std::to_string(e.byte) + ": " +
-                      std::string(e.what()).substr(0, 200));
+    // Where an editor shows it: line and column (1-based) of the byte the parser stopped at.
+    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, json_text.size());
+    const std::string_view before = json_text.substr(0, at);
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+    const std::size_t line_start = before.rfind('\n');
+    const std::size_t column = at - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1;
+    return file_error("malformed JSON at byte " + std::to_string(e.byte) + " (line " +
+                      std::to_string(line) + ", column " + std::to_string(column) +
+                      "): " + std::string(e.what()).substr(0, 200));
   } catch (const json::out_of_range& e) {
     return file_error(std::string("a number is too large to represent: ") + e.what());
   } catch (const std::exception& e) {

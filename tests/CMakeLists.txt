@@ -106,6 +106,7 @@ if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
     editor/canvas_test.cpp
     editor/export_test.cpp
+    editor/file_browser_test.cpp
     editor/inspector_test.cpp
     editor/model_test.cpp
     editor/scene_test.cpp

@@ -1,4 +1,5 @@
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/node_menu.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -509,8 +510,13 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
           !ImGui::IsMouseDown(ImGuiMouseButton_Right)) {
         const float dx = mouse.x - s.drag_start.x, dy = mouse.y - s.drag_start.y;
         if (ImGui::IsMouseReleased(ImGuiMouseButton_Right) && dx * dx + dy * dy < 16) {
-          s.is_add_menu_requested = true;  // a right click without a drag: add a node here
-          s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+          // A right click without a drag: the node's menu on a node, else add a node here.
+          if (const std::string on = node_at(s, g, mouse); !on.empty()) {
+            open_node_menu(s, on);
+          } else {
+            s.is_add_menu_requested = true;
+            s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+          }
         }
         s.drag = CanvasState::Drag::kNone;
       }
@@ -539,6 +545,47 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
                 "Empty graph: right-click or press Tab to add a node");
   dl->PopClipRect();
   add_node_menu(doc, s);
+  draw_node_menu(doc, s);
+}
+
+void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
+  const std::vector<std::string> selected(doc.selection().begin(), doc.selection().end());
+  switch (command) {
+    case CanvasCommand::kCopy:
+    case CanvasCommand::kCut:
+      if (selected.empty()) break;
+      ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
+      if (command == CanvasCommand::kCut) (void)remove_nodes(doc, selected);
+      break;
+    case CanvasCommand::kPaste: {
+      // At the mouse when it is over the canvas (Ctrl+V), else in the middle of the canvas.
+      const char* text = ImGui::GetClipboardText();
+      const ImVec2 m = ImGui::GetIO().MousePos;
+      const bool is_over_canvas = m.x >= s.origin.x && m.y >= s.origin.y &&
+                                  m.x < s.origin.x + s.size.x && m.y < s.origin.y + s.size.y;
+      const ImVec2 at = screen_to_canvas(
+          s, is_over_canvas ? m : ImVec2{s.origin.x + s.size.x / 2, s.origin.y + s.size.y / 2});
+      auto pasted = paste_nodes_at(doc, text ? text : "", at.x, at.y);
+      if (pasted)
+        doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
+      else
+        s.message = "paste: " + pasted.error().to_string();
+      break;
+    }
+    case CanvasCommand::kDuplicate:
+      if (auto st = duplicate_selection(doc, 40, 40); !st) s.message = st.error().to_string();
+      break;
+    case CanvasCommand::kSelectAll:
+      for (const auto& [id, n] : doc.graph().nodes()) doc.selection().insert(id);
+      break;
+    case CanvasCommand::kDelete:
+      if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
+      break;
+    case CanvasCommand::kFrameSelected:
+    case CanvasCommand::kFrameAll:
+      frame_nodes(s, doc, command == CanvasCommand::kFrameSelected);
+      break;
+  }
 }
 
 void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
@@ -546,41 +593,30 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
   if (io.WantTextInput) return;
   const bool ctrl = io.KeyCtrl || io.KeySuper;
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
-  const std::vector<std::string> selected(doc.selection().begin(), doc.selection().end());
+  auto run = [&](CanvasCommand c) { run_canvas_command(doc, s, c); };
   if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Z))) {
     if (io.KeyShift ? doc.redo() : doc.undo()) s.hint.clear();
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Y))) {
     doc.redo();
   } else if (!is_canvas_focused) {
     return;  // the rest act on the canvas selection
-  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_C)) && !selected.empty()) {
-    ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
-  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_X)) && !selected.empty()) {
-    ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
-    (void)remove_nodes(doc, selected);
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_C))) {
+    run(CanvasCommand::kCopy);
+  } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_X))) {
+    run(CanvasCommand::kCut);
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_V))) {
-    const char* text = ImGui::GetClipboardText();
-    const ImVec2 m = io.MousePos;
-    const bool is_over_canvas = m.x >= s.origin.x && m.y >= s.origin.y &&
-                                m.x < s.origin.x + s.size.x && m.y < s.origin.y + s.size.y;
-    const ImVec2 at = screen_to_canvas(s, m);
-    auto pasted = is_over_canvas ? paste_nodes_at(doc, text ? text : "", at.x, at.y)
-                                 : paste_nodes(doc, text ? text : "", 40, 40);
-    if (pasted)
-      doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
-    else
-      s.message = "paste: " + pasted.error().to_string();
+    run(CanvasCommand::kPaste);
   } else if (ctrl && pressed('D')) {
-    if (auto st = duplicate_selection(doc, 40, 40); !st) s.message = st.error().to_string();
+    run(CanvasCommand::kDuplicate);
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_A))) {
-    for (const auto& [id, n] : doc.graph().nodes()) doc.selection().insert(id);
+    run(CanvasCommand::kSelectAll);
   } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||
                        pressed(ImGui::GetKeyIndex(ImGuiKey_Backspace)))) {
-    if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
+    run(CanvasCommand::kDelete);
   } else if (!ctrl && pressed('F')) {
-    frame_nodes(s, doc, true);
+    run(CanvasCommand::kFrameSelected);
   } else if (!ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Home))) {
-    frame_nodes(s, doc, false);
+    run(CanvasCommand::kFrameAll);
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "editor/canvas/number_field.hpp"
 #include "editor/model/document.hpp"
+#include "editor/model/picked_point.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/format.hpp"
 
@@ -42,6 +43,8 @@ struct CanvasState {
   // state, for the editor's --test-dir hook.
   std::map<std::string, std::array<float, 4>> param_rects;
   NumberTyping typing;  // the inspector's number being typed, until Enter
+  PickedPoint picked_point;  // the control point picked in the table or the viewport
+  bool is_pick_from_viewport = false;  // the table scrolls to a point picked in the viewport
   // The tangents the last evaluation derived at each control point, by node (set by the app from
   // the evaluated curves): "derived: set" starts an explicit tangent from the derived one.
   std::map<std::string, std::vector<graph::Vec3>> derived_tangents;
@@ -54,6 +57,10 @@ struct CanvasState {
   bool is_link_from_output = true;
   ImVec2 drag_start{0, 0};
   bool is_add_menu_requested = false;
+  // The node context menu (editor/canvas/node_menu.hpp): its node, the id being typed, why a
+  // rename was refused, and the node whose help window is open ("" = none).
+  std::string menu_node, rename_text, rename_message, help_node;
+  bool is_node_menu_requested = false, is_rename_focus_wanted = false;
   ImVec2 add_menu_canvas_pos{0, 0};
   char search[64] = {};
 };
@@ -106,5 +113,19 @@ void draw_inspector(Document& doc, CanvasState& state);
 // everywhere; copy/cut/paste, delete, duplicate, select all and framing act on the canvas and
 // only when `is_canvas_focused`.
 void handle_shortcuts(Document& doc, CanvasState& state, bool is_canvas_focused = true);
+
+// What the canvas shortcuts and the Edit menu do. Copy/cut put the selection on the clipboard as
+// a graph file; paste lands at the mouse when it is over the canvas, else mid-canvas.
+enum class CanvasCommand {
+  kCopy,
+  kCut,
+  kPaste,
+  kDuplicate,
+  kSelectAll,
+  kDelete,
+  kFrameSelected,
+  kFrameAll
+};
+void run_canvas_command(Document& doc, CanvasState& state, CanvasCommand command);
 
 }  // namespace grotto::editor

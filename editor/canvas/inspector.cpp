@@ -94,7 +94,15 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
     ImGui::PushID(static_cast<int>(r));
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
-    ImGui::Text("%zu", r);
+    // Picks the point: the viewport rings it and prefers it where handles overlap.
+    const bool is_picked = s.picked_point.is(node, static_cast<int>(r));
+    if (ImGui::Selectable(std::to_string(r).c_str(), is_picked))
+      s.picked_point = is_picked ? PickedPoint{} : PickedPoint{node, static_cast<int>(r)};
+    if (is_picked && s.is_pick_from_viewport) {
+      ImGui::SetScrollHereY();  // picked in the viewport: show its row
+      s.is_pick_from_viewport = false;
+    }
+    note_rect(s, p.name + "[" + std::to_string(r) + "].#");
     for (int c = 0; c < cols; ++c) {
       ImGui::TableNextColumn();
       ImGui::PushID(c);

@@ -198,4 +198,29 @@ graph::Table insert_row_after(const graph::Table& table, std::size_t row, int po
   return out;
 }
 
+graph::Status rename_node(Document& doc, const std::string& id, const std::string& new_id) {
+  if (id == new_id) return graph::ok_status();
+  auto st = doc.apply("Rename " + id + " to " + new_id, [&](graph::Graph& g) {
+    const graph::Node* n = g.find_node(id);
+    if (!n) return graph::Status(graph::node_error(id, "no such node"));
+    const graph::Node old = *n;
+    std::vector<graph::Link> links;
+    for (const auto& l : g.links())
+      if (l.from.node == id || l.to.node == id) links.push_back(l);
+    if (auto s = g.add_node(new_id, old.type); !s) return s;
+    for (const auto& [name, value] : old.params)
+      if (auto s = g.set_param(new_id, name, value); !s) return s;
+    if (auto s = g.set_ui(new_id, old.ui); !s) return s;
+    if (auto s = g.remove_node(id); !s) return s;
+    for (auto l : links) {
+      if (l.from.node == id) l.from.node = new_id;
+      if (l.to.node == id) l.to.node = new_id;
+      if (auto s = g.connect(l); !s) return s;
+    }
+    return graph::ok_status();
+  });
+  if (st && doc.selection().erase(id)) doc.selection().insert(new_id);
+  return st;
+}
+
 }  // namespace grotto::editor

@@ -56,4 +56,9 @@ graph::Expected<std::vector<std::string>> paste_nodes_at(Document& doc, const st
 // copy + paste of the selection, offset; selects the copies.
 graph::Status duplicate_selection(Document& doc, double dx, double dy);
 
+// Renames node `id` to `new_id`, keeping its params, position and links (one undo step). The
+// graph's checks apply: a malformed or taken id is refused with its message. The selection
+// follows the rename.
+graph::Status rename_node(Document& doc, const std::string& id, const std::string& new_id);
+
 }  // namespace grotto::editor

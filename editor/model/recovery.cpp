@@ -1,5 +1,7 @@
 #include "editor/model/recovery.hpp"
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,16 +13,39 @@
 namespace grotto::editor {
 namespace fs = std::filesystem;
 
+std::string state_dir() {
+  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x)
+    return (fs::path(x) / "grotto").string();
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return (fs::path(h) / ".local" / "state" / "grotto").string();
+  return (fs::temp_directory_path() / "grotto").string();
+}
+
 std::string recovery_path(const std::string& document_path) {
   if (!document_path.empty()) return document_path + ".recovery.json";
-  fs::path dir;
-  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x)
-    dir = fs::path(x) / "grotto";
-  else if (const char* h = std::getenv("HOME"); h && *h)
-    dir = fs::path(h) / ".local" / "state" / "grotto";
-  else
-    dir = fs::temp_directory_path() / "grotto";
-  return (dir / "untitled.recovery.json").string();
+  return (fs::path(state_dir()) / "untitled.recovery.json").string();
+}
+
+std::vector<std::string> load_recent_files() {
+  std::vector<std::string> out;
+  std::ifstream in(fs::path(state_dir()) / "recent.txt");
+  for (std::string line; std::getline(in, line) && out.size() < kRecentFileCount;)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> add_recent_file(const std::string& path) {
+  std::error_code ec;
+  const std::string full = fs::absolute(path, ec).lexically_normal().string();
+  std::vector<std::string> list = load_recent_files();
+  list.erase(std::remove(list.begin(), list.end(), full), list.end());
+  list.insert(list.begin(), full);
+  if (list.size() > kRecentFileCount) list.resize(kRecentFileCount);
+  std::string text;
+  for (const auto& f : list) text += f + "\n";
+  fs::create_directories(state_dir(), ec);
+  (void)graph::write_file_atomic((fs::path(state_dir()) / "recent.txt").string(), text);
+  return list;
 }
 
 graph::Status Autosaver::flush(const Document& doc) {

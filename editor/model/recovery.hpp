@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "editor/model/document.hpp"
 
@@ -15,6 +16,15 @@ namespace grotto::editor {
 // `<graph path>.recovery.json`, or `<state dir>/untitled.recovery.json` for an untitled graph,
 // where the state dir is $XDG_STATE_HOME/grotto, else $HOME/.local/state/grotto, else /tmp.
 std::string recovery_path(const std::string& document_path);
+// The editor's state folder: $XDG_STATE_HOME/grotto, else $HOME/.local/state/grotto, else /tmp.
+std::string state_dir();
+
+// Recent files (File > Open Recent): absolute paths, newest first, at most kRecentFileCount, kept
+// in state_dir()/recent.txt (one path a line). A missing or unreadable list is empty.
+constexpr std::size_t kRecentFileCount = 10;
+std::vector<std::string> load_recent_files();
+// Puts `path` first (once) and writes the list atomically; returns it.
+std::vector<std::string> add_recent_file(const std::string& path);
 
 class Autosaver {
  public:

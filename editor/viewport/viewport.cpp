@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -19,7 +20,45 @@ glm::vec3 to_glm(const graph::Vec3& v) {
 // Hermite tangent handles are drawn at P + T/3, where a Bézier control point would be.
 constexpr float kTangentHandle = 1.0f / 3.0f;
 
+float distance2(ImVec2 a, ImVec2 b) {
+  return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
+}
+
 }  // namespace
+
+std::vector<float> handle_radii(const std::vector<Handle>& handles, const std::string& selected) {
+  std::vector<float> radii(handles.size(), 4.0f);
+  std::vector<std::size_t> points;  // indices of the point handles, in table order per node
+  for (std::size_t i = 0; i < handles.size(); ++i)
+    if (!handles[i].is_tangent) points.push_back(i);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Handle& h = handles[points[k]];
+    float nearest = 1e9f;
+    for (const std::size_t j : {k - 1, k + 1}) {
+      if (j >= points.size() || handles[points[j]].table.node != h.table.node) continue;
+      nearest = std::min(nearest, std::sqrt(distance2(h.screen, handles[points[j]].screen)));
+    }
+    const float cap = h.table.node == selected ? 7.0f : 6.0f;
+    radii[points[k]] = std::clamp(nearest / 3.0f, 2.0f, cap);
+  }
+  return radii;
+}
+
+const Handle* pick_handle(const std::vector<Handle>& handles, ImVec2 mouse,
+                          const PickedPoint& picked) {
+  constexpr float kReach2 = 100.0f;  // (10 px)^2
+  const Handle* best = nullptr;
+  float best_score = 1e30f;
+  for (const auto& h : handles) {
+    const float d2 = distance2(h.screen, mouse);
+    if (d2 >= kReach2) continue;
+    const float bonus = !h.is_tangent && picked.is(h.table.node, h.row) ? -2 * kReach2
+                        : h.is_tangent                                  ? -kReach2
+                                                                        : 0;
+    if (d2 + bonus < best_score) best_score = d2 + bonus, best = &h;
+  }
+  return best;
+}
 
 void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResult>& result,
                       const std::string& display_node) {
@@ -54,7 +93,8 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
   }
 }
 
-void Viewport::draw(Document& doc, const std::string& selected_node, bool is_busy) {
+void Viewport::draw(Document& doc, const std::string& selected_node, bool is_busy,
+                    PickedPoint& picked) {
   if (!renderer_) {
     renderer_ = std::make_unique<Renderer>();
     renderer_->set_scene(scene_);
@@ -133,15 +173,12 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   const ImVec2 m{io.MousePos.x - origin.x, io.MousePos.y - origin.y};
 
   // Control points and tangent handles, in screen space.
-  struct Handle {
-    ControlTable table;
-    int row;
-    bool is_tangent;
-    glm::vec3 world;
-    ImVec2 screen;
-  };
   std::vector<Handle> handles;
-  for (const auto& t : control_tables(doc.graph())) {
+  // Handles are shown with the guide curve (and while one is dragged), inside the viewport only.
+  const bool is_handles_shown = s.options.is_curve_shown || !s.drag_node.empty();
+  dl->PushClipRect(origin, {origin.x + size.x, origin.y + size.y}, true);
+  for (const auto& t :
+       is_handles_shown ? control_tables(doc.graph()) : std::vector<ControlTable>{}) {
     const auto& value = doc.graph().find_node(t.node)->params.at(t.param);
     const auto& table = std::get<graph::Table>(value);
     const bool is_selected = t.node == selected_node;
@@ -167,27 +204,29 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
       }
     }
   }
-  for (const auto& h : handles) {
+  const std::vector<float> radii = handle_radii(handles, selected_node);
+  for (std::size_t i = 0; i < handles.size(); ++i) {
+    const Handle& h = handles[i];
     const bool is_dragged =
         h.table.node == s.drag_node && h.row == s.drag_row && h.is_tangent == s.is_drag_tangent;
-    const ImU32 col =
-        h.is_tangent ? IM_COL32(120, 200, 255, 255)
-                     : (is_dragged ? IM_COL32(255, 255, 255, 255) : IM_COL32(255, 200, 60, 255));
+    const bool is_picked = !h.is_tangent && picked.is(h.table.node, h.row);
+    const ImU32 col = h.is_tangent                ? IM_COL32(120, 200, 255, 255)
+                      : (is_dragged || is_picked) ? IM_COL32(255, 255, 255, 255)
+                                                  : IM_COL32(255, 200, 60, 255);
+    const float r = radii[i];
     if (h.is_tangent)
-      dl->AddRectFilled({h.screen.x - 4, h.screen.y - 4}, {h.screen.x + 4, h.screen.y + 4}, col);
+      dl->AddRectFilled({h.screen.x - r, h.screen.y - r}, {h.screen.x + r, h.screen.y + r}, col);
     else
-      dl->AddCircleFilled(h.screen, h.table.node == selected_node ? 6.0f : 4.0f, col);
+      dl->AddCircleFilled(h.screen, r, col);
+    if (is_picked) dl->AddCircle(h.screen, r + 4, IM_COL32(255, 255, 255, 220), 0, 1.5f);
   }
+  dl->PopClipRect();
 
   // Input: handle drags first, then the camera.
   if (is_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    float best = 100.0f;  // 10 px
-    const Handle* hit = nullptr;
-    for (const auto& h : handles) {
-      const float dx = h.screen.x - io.MousePos.x, dy = h.screen.y - io.MousePos.y;
-      if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, hit = &h;
-    }
+    const Handle* hit = pick_handle(handles, io.MousePos, picked);
     if (hit) {
+      if (!hit->is_tangent) picked = {hit->table.node, hit->row};
       s.drag_node = hit->table.node;
       s.drag_param = hit->table.param;
       s.drag_row = hit->row;

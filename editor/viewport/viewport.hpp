@@ -6,11 +6,16 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <imgui.h>
 
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
+#include "editor/model/picked_point.hpp"
 #include "editor/viewport/camera.hpp"
 #include "editor/viewport/renderer.hpp"
+#include "editor/viewport/scene.hpp"
 
 namespace grotto::editor {
 
@@ -28,6 +33,23 @@ struct ViewportState {
   std::string message;
 };
 
+// A control point or tangent handle on screen.
+struct Handle {
+  ControlTable table;
+  int row = -1;
+  bool is_tangent = false;
+  glm::vec3 world{0};
+  ImVec2 screen;
+};
+// Radii in pixels, sized by spacing on screen: 128 points of a long cave at frame-all zoom must
+// not cover it. A third of the distance to the nearest neighbour on the curve, 2..6 px (up to 7
+// for the selected node); tangent handles 4 px.
+std::vector<float> handle_radii(const std::vector<Handle>& handles, const std::string& selected);
+// The handle under `mouse`, within 10 px: the picked point first, then tangent handles (one near
+// its own point stays draggable), then the nearest. Null when none is in reach.
+const Handle* pick_handle(const std::vector<Handle>& handles, ImVec2 mouse,
+                          const PickedPoint& picked);
+
 class Viewport {
  public:
   Viewport() = default;
@@ -35,8 +57,10 @@ class Viewport {
   // the last good scene stays, marked stale (is_stale(), with the first failure's message).
   void update(const Document& doc, const std::shared_ptr<const LiveResult>& result,
               const std::string& display_node);
-  // Draws the panel into the current ImGui window and handles its input.
-  void draw(Document& doc, const std::string& selected_node, bool is_busy);
+  // Draws the panel into the current ImGui window and handles its input. Pressing a control
+  // point picks it (`picked`, shared with the inspector's table); the picked point is drawn
+  // ringed and wins over overlapping handles.
+  void draw(Document& doc, const std::string& selected_node, bool is_busy, PickedPoint& picked);
 
   ViewportState& state() { return state_; }
   const Scene& scene() const { return scene_; }

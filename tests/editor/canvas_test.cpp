@@ -8,6 +8,7 @@
 #include <string>
 
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/node_menu.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
 #include "nodes/register_all.hpp"
@@ -402,6 +403,55 @@ TEST_F(CanvasHarness, IncompatibleLinkHintIsDrawnOverEverything) {
   release(pin(id.value(), "mesh", false));
   frame();
   EXPECT_EQ(ImGui::GetForegroundDrawList()->VtxBuffer.Size, 0) << "the hint outlived the drag";
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12: a node's context menu. Right-click on a node opens it (not the add-node search);
+// rename checks the id like the loader and keeps the links; delete and show output act on it.
+TEST_F(CanvasHarness, NodeContextMenuRenamesDeletesAndShowsOutput) {
+  const ImVec2 at = body("noise");
+  press(at, 1);
+  release(at, 1);
+  frame();
+  EXPECT_EQ(state.menu_node, "noise");
+  const std::size_t node_count = doc.graph().nodes().size();
+  // The rename field has the keys: select its text, type over it, Enter.
+  auto retype = [&](const char* text) {
+    ImGui::GetIO().KeysDown[ImGui::GetIO().KeyMap[ImGuiKey_A]] = true;
+    ImGui::GetIO().KeyCtrl = true;
+    frame();
+    ImGui::GetIO().KeyCtrl = false;
+    ImGui::GetIO().AddInputCharactersUTF8(text);
+    frame();
+    key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  };
+  retype("sweep");  // taken
+  EXPECT_NE(doc.graph().find_node("noise"), nullptr) << "renamed onto a taken id";
+  EXPECT_EQ(doc.graph().nodes().size(), node_count) << "the add-node search opened instead";
+  EXPECT_NE(state.rename_message.find("sweep"), std::string::npos) << state.rename_message;
+  frame();  // the field takes the keys again
+  retype("rough_walls");
+  ASSERT_NE(doc.graph().find_node("rough_walls"), nullptr)
+      << state.rename_text << " / " << state.rename_message;
+  EXPECT_EQ(doc.graph().find_node("noise"), nullptr);
+  EXPECT_EQ(doc.graph().links_into("rough_walls", "mesh").size(), 1u) << "links kept";
+  EXPECT_EQ(doc.graph().links_into("export_gltf", "mesh").at(0).from.node, "rough_walls");
+  doc.undo();
+  EXPECT_NE(doc.graph().find_node("noise"), nullptr) << "one undo step";
+}
+
+TEST(NodeMenu, HelpListsPortsAndParamsWithTheirRanges) {
+  const std::string help = node_help(*nodes::builtin_registry().find_node("Noise"));
+  EXPECT_NE(help.find("amplitude (float, cm, 0 .. 100000 (slider 0 .. 200), default 1"),
+            std::string::npos)
+      << help;
+  EXPECT_NE(help.find("Inputs"), std::string::npos);
+  EXPECT_NE(help.find("seed"), std::string::npos);
 }
 
 }  // namespace

@@ -177,3 +177,44 @@ TEST(EditorScene, DerivedTangentsMatchTheSplinesOwn) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+std::vector<Handle> row_of_points(int count, float spacing_px) {
+  std::vector<Handle> h;
+  for (int i = 0; i < count; ++i) {
+    Handle p;
+    p.table.node = "spline";
+    p.row = i;
+    p.screen = {100 + spacing_px * static_cast<float>(i), 100};
+    h.push_back(p);
+  }
+  return h;
+}
+
+// Issue 16: all 128 control points of long-cave-128 covered the cave at frame-all zoom. Points
+// are sized by their spacing on screen.
+TEST(EditorViewport, ControlPointsAreSizedByTheirSpacingOnScreen) {
+  for (const float r : handle_radii(row_of_points(128, 4), "")) EXPECT_EQ(r, 2.0f);
+  for (const float r : handle_radii(row_of_points(4, 300), "")) EXPECT_EQ(r, 6.0f);
+  const auto mid = handle_radii(row_of_points(3, 12), "");
+  EXPECT_FLOAT_EQ(mid[1], 4.0f);
+}
+
+// Issue 16: a point picked in the table wins where handles overlap; a tangent handle sitting on
+// its point stays draggable.
+TEST(EditorViewport, PickingPrefersThePickedPointThenTangentHandles) {
+  auto handles = row_of_points(3, 4);  // 4 px apart: all within reach of the mouse
+  EXPECT_EQ(pick_handle(handles, {104, 100}, {})->row, 1) << "the nearest";
+  EXPECT_EQ(pick_handle(handles, {104, 100}, {"spline", 2})->row, 2) << "the picked one";
+  Handle tangent = handles[0];
+  tangent.is_tangent = true;
+  tangent.screen = {102, 101};
+  handles.push_back(tangent);
+  EXPECT_TRUE(pick_handle(handles, {100, 100}, {})->is_tangent);
+  EXPECT_EQ(pick_handle(handles, {300, 300}, {}), nullptr) << "nothing within 10 px";
+}
+
+}  // namespace
+}  // namespace grotto::editor

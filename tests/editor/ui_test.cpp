@@ -69,12 +69,12 @@ class EditorUi : public ::testing::Test {
     fs::remove(dir_ / "env");
     // The inner shell records its pid and the display and auth file xvfb-run chose (the env file
     // last: it says both are there), then becomes the editor (same pid).
-    const std::string inner = "echo $$ $PPID > '" + (dir_ / "pid").string() +
-                              "' && echo \"$DISPLAY " + "$XAUTHORITY\" > '" +
-                              (dir_ / "env.tmp").string() + "' && mv '" +
-                              (dir_ / "env.tmp").string() + "' '" + (dir_ / "env").string() +
-                              "' && exec " + GROTTO_EDITOR_PATH + " --test-dir '" +
-                              (dir_ / "hook").string() + "' " + args + " '" + graph_.string() + "'";
+    const std::string inner =
+        "echo $$ $PPID > '" + (dir_ / "pid").string() + "' && echo \"$DISPLAY " +
+        "$XAUTHORITY\" > '" + (dir_ / "env.tmp").string() + "' && mv '" +
+        (dir_ / "env.tmp").string() + "' '" + (dir_ / "env").string() + "' && XDG_STATE_HOME='" +
+        (dir_ / "state").string() + "' exec " + GROTTO_EDITOR_PATH + " --test-dir '" +
+        (dir_ / "hook").string() + "' " + args + " '" + graph_.string() + "'";
     const std::string cmd = "cd '" + dir_.string() +
                             "' && xvfb-run -a -s '-screen 0 1600x900x24' sh -c \"" + escape(inner) +
                             "\" >'" + (dir_ / "editor.log").string() + "' 2>&1 &";
@@ -214,6 +214,17 @@ class EditorUi : public ::testing::Test {
   // batch several xdotool commands into one frame).
   bool wait_for_text_field() {
     return wait_state([](const json& s) { return s["is_typing"].get<bool>(); }, 20);
+  }
+  // File > Open, the whole path typed into the file browser's name field, Enter.
+  void open_through_menu(const fs::path& path) {
+    click_widget("items", "menu/File");
+    ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 30));
+    click_widget("items", "menu/Open");
+    ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Open graph"; }, 30));
+    ASSERT_TRUE(wait_for_text_field());
+    key("ctrl+a");
+    xdo("type --delay 10 '" + path.string() + "'");
+    key("Return");
   }
   // A point of the viewport away from the control points: its bottom-right corner.
   void click_viewport() { click(1590, 540); }
@@ -359,14 +370,7 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
 
   // File > Open of a file with the same content as the one already evaluated.
   fs::copy_file(graph_, dir_ / "same.json");
-  click_widget("items", "menu/File");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 30));
-  click_widget("items", "menu/Open");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Open graph"; }, 30));
-  ASSERT_TRUE(wait_for_text_field());
-  key("ctrl+a");
-  xdo("type --delay 10 '" + (dir_ / "same.json").string() + "'");
-  key("Return");
+  open_through_menu(dir_ / "same.json");
   ASSERT_TRUE(
       wait_state([](const json& s) { return s["modal"] == "Discard unsaved changes?"; }, 30))
       << "Open with unsaved changes did not ask";
@@ -410,6 +414,46 @@ TEST_F(EditorUi, AFailedEvaluationKeepsTheCaveAndAKillLeavesARecoveryFile) {
   start();
   EXPECT_TRUE(wait_state([](const json& s) { return s["modal"] == "Recover unsaved work?"; }, 30))
       << state().dump();
+}
+
+// Issue 16: a broken file's message was cut off at the window edge of the menu bar. A popup shows
+// all of it, with the file name, line and column; the work on screen stays.
+TEST_F(EditorUi, ABrokenFileShowsItsWholeMessageInAPopup) {
+  start();
+  const auto nodes = state()["node_count"].get<int>();
+  {
+    std::ofstream broken(dir_ / "broken.json");
+    broken << "{\n  \"format\": \"grotto-graph\",\n  \"version\": ]\n}\n";
+  }
+  open_through_menu(dir_ / "broken.json");
+  ASSERT_TRUE(
+      wait_state([](const json& s) { return s["modal"] == "Could not open the graph"; }, 30))
+      << state().dump();
+  EXPECT_NE(state()["status"].get<std::string>().find("line 3, column 14"), std::string::npos)
+      << state()["status"];
+  EXPECT_EQ(state()["node_count"], nodes) << "the work on screen was replaced";
+  click_widget("items", "popup/OK");
+  EXPECT_TRUE(wait_state([](const json& s) { return s["modal"] == ""; }, 30));
+}
+
+// Issue 12: Save As is a file browser: it shows the current folder and adds .json to a name typed
+// without it; the saved file then heads File > Open Recent's list.
+TEST_F(EditorUi, SaveAsSavesANameAsNameJson) {
+  start();
+  click_widget("items", "menu/File");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Save As"); }, 30));
+  click_widget("items", "menu/Save As");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Save graph as"; }, 30));
+  ASSERT_TRUE(wait_for_text_field());
+  key("ctrl+a");
+  xdo("type --delay 20 mycave");
+  key("Return");
+  ASSERT_TRUE(poll([&] { return fs::exists(dir_ / "mycave.json"); }, 30)) << state().dump();
+  EXPECT_TRUE(
+      wait_state([&](const json& s) { return s["path"] == (dir_ / "mycave.json").string(); }, 30));
+  EXPECT_FALSE(fs::exists(dir_ / "mycave")) << "saved without the extension";
+  EXPECT_NE(read_file(dir_ / "state" / "grotto" / "recent.txt").find("mycave.json"),
+            std::string::npos);
 }
 
 // Issue 12: Export .glb's default out/cave.glb failed when out/ did not exist.

@@ -62,6 +62,11 @@ TEST_F(SerializeTest, SavedFileHasSortedKeysAndSortedLinks) {
 
 TEST_F(SerializeTest, MalformedAndTruncatedJsonGiveTheByteOffset) {
   EXPECT_NE(load_error("{\"format\": ").find("malformed JSON at byte"), std::string::npos);
+  // Issue 16: the editor shows where: the line and column.
+  EXPECT_NE(load_error("{\n  \"format\": \"grotto-graph\",\n  \"version\": ]\n}")
+                .find("(line 3, column 14)"),
+            std::string::npos)
+      << load_error("{\n  \"format\": \"grotto-graph\",\n  \"version\": ]\n}");
   const std::string good = kGood;
   for (std::size_t cut : {std::size_t{1}, good.size() / 3, good.size() / 2, good.size() - 2})
     EXPECT_NE(load_error(good.substr(0, cut)).find("malformed JSON"), std::string::npos) << cut;
