@@ -109,6 +109,7 @@ if(GROTTO_BUILD_EDITOR)
     editor/file_browser_test.cpp
     editor/inspector_test.cpp
     editor/model_test.cpp
+    editor/nav_overlay_test.cpp
     editor/scene_test.cpp
   )
   target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_editor_viewport

@@ -14,6 +14,7 @@
 #include "editor/model/live_eval.hpp"
 #include "editor/model/picked_point.hpp"
 #include "editor/viewport/camera.hpp"
+#include "editor/viewport/nav_overlay.hpp"
 #include "editor/viewport/renderer.hpp"
 #include "editor/viewport/scene.hpp"
 
@@ -31,6 +32,11 @@ struct ViewportState {
   glm::vec3 drag_grab_offset{0};
   int axis = -1;  // -1 free (view plane), 0 X, 1 Y, 2 Z
   std::string message;
+  // The navigation overlay: shown, the Navigation node the editor adds to what it evaluates
+  // (set by whoever submits the graph), and the toggle's screen rectangle (for --test-dir).
+  bool is_nav_shown = false;
+  std::string nav_node;
+  std::array<float, 4> nav_toggle_rect{};
 };
 
 // A control point or tangent handle on screen.
@@ -63,7 +69,9 @@ class Viewport {
   void draw(Document& doc, const std::string& selected_node, bool is_busy, PickedPoint& picked);
 
   ViewportState& state() { return state_; }
+  const ViewportState& state() const { return state_; }
   const Scene& scene() const { return scene_; }
+  const NavOverlay& nav() const { return nav_; }
   // The revision of the result in the scene (uploaded; its picture may still be drawn).
   std::uint64_t shown_revision() const { return shown_revision_; }
   // The revision of the result whose picture is finished and on screen (for latency
@@ -81,6 +89,7 @@ class Viewport {
   std::unique_ptr<Renderer> renderer_;
   ViewportState state_;
   Scene scene_;
+  NavOverlay nav_;  // from the shown result, when state_.is_nav_shown
   std::shared_ptr<const LiveResult> shown_;
   std::string shown_display_;
   std::uint64_t shown_revision_ = 0;
