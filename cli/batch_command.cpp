@@ -100,10 +100,12 @@ int run_batch(const BatchArgs& args) {
     job.graph_path = f;
     job.output_path = (fs::path(args.out_dir) / (fs::path(f).stem().string() + ".glb")).string();
     job.cache = &cache;
-    // A --set applies to graphs that have that node; others are left alone.
-    if (auto g = graph::load_graph_file(f, nodes::builtin_registry()))
+    // A --set applies to graphs that have that node (or expose that param); others are left alone.
+    if (auto g = graph::load_graph_file(f, nodes::builtin_registry(), {"", asset_roots()}))
       for (const auto& o : sets)
-        if (g.value().find_node(o.node)) job.overrides.push_back(o);
+        if (o.node.empty() ? g.value().interface().find_param(o.param) != nullptr
+                           : g.value().find_node(o.node) != nullptr)
+          job.overrides.push_back(o);
     const Outcome o = run_job(job);
     total_ms += o.ms;
     json entry = {{"graph", f}, {"status", status_of(o.exit_code)}, {"exit_code", o.exit_code},

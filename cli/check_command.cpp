@@ -194,7 +194,7 @@ int run_check_wedge(const CheckArgs& args) {
       std::cerr << "error: [" << v.index << "] " << label << ": " << e << "\n";
     exit_code = std::max(exit_code, o.exit_code);
     json row = {{"index", v.index}, {"output", o.output_path}, {"ok", !o.report.is_null()}};
-    for (const auto& ov : v.overrides) row["params"][ov.node + "." + ov.param] = ov.value;
+    for (const auto& ov : v.overrides) row["params"][ov.key()] = ov.value;
     const json& r = o.report;
     row["passable"] = r.is_null() ? false : r["passable"].get<bool>();
     row["clearance"] = r.is_null() ? 0.0 : r["clearance_min_cm"].get<double>();

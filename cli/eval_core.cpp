@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "graph/compose.hpp"
 #include "graph/provenance.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
@@ -28,8 +29,12 @@ std::int64_t count_of(const std::vector<graph::PortSummary>& outputs, const std:
 graph::Expected<Override> parse_override(const std::string& text) {
   const auto eq = text.find('=');
   const auto dot = text.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
-    return usage("\"" + text + "\" must look like NODE.PARAM=VALUE");
+  if (eq == std::string::npos || eq == 0 || dot == 0 || dot + 1 == eq)
+    return usage("\"" + text +
+                 "\" must look like NODE.PARAM=VALUE or NAME=VALUE (a param the "
+                 "graph exposes)");
+  if (dot == std::string::npos || dot > eq)
+    return Override{"", text.substr(0, eq), text.substr(eq + 1)};
   return Override{text.substr(0, dot), text.substr(dot + 1, eq - dot - 1), text.substr(eq + 1)};
 }
 
@@ -54,10 +59,25 @@ graph::Expected<std::shared_ptr<graph::DiskCache>> attach_disk_cache(graph::Cach
 
 graph::Status apply_overrides(graph::Graph& g, const std::vector<Override>& overrides) {
   for (const auto& o : overrides) {
+    if (o.node.empty()) {
+      const graph::ExposedParam* p = g.interface().find_param(o.param);
+      if (!p) return g.set_exposed_value(o.param, false);  // reports the exposed names
+      auto value = graph::param_from_text(p->decl, o.value);
+      if (!value)
+        return graph::Error{"", "", "",
+                            "exposed param \"" + o.param + "\": " + value.error().message};
+      if (auto s = g.set_exposed_value(o.param, std::move(value).value()); !s) return s;
+      continue;
+    }
     const graph::Node* n = g.find_node(o.node);
-    if (!n) return graph::node_error(o.node, "is not in the graph (from override " + o.text() + ")");
+    if (!n)
+      return graph::node_error(o.node, "is not in the graph (from override " + o.text() + ")");
     const graph::ParamDecl* p = g.decl(*n).find_param(o.param);
     if (!p) return g.set_param(o.node, o.param, false);  // reports the unknown param with the list
+    if (n->composite && n->type == graph::kSubgraphType && o.param == "path") {
+      if (auto s = graph::set_subgraph_path(g, o.node, o.value); !s) return s;
+      continue;
+    }
     auto value = graph::param_from_text(*p, o.value);
     if (!value) return graph::param_error(o.node, o.param, value.error().message);
     if (auto s = g.set_param(o.node, o.param, std::move(value).value()); !s) return s;
@@ -65,16 +85,39 @@ graph::Status apply_overrides(graph::Graph& g, const std::vector<Override>& over
   return graph::ok_status();
 }
 
-graph::Expected<graph::Graph> load_for_eval(const std::string& path,
-                                            const std::vector<Override>& overrides) {
-  auto g = graph::load_graph_file(path, nodes::builtin_registry());
+std::vector<std::string>& asset_roots() {
+  static std::vector<std::string> roots;
+  return roots;
+}
+
+graph::Expected<graph::Graph> load_with_overrides(const std::string& path,
+                                                  const std::vector<Override>& overrides) {
+  graph::LoadOptions options;
+  options.asset_roots = asset_roots();
+  auto g = graph::load_graph_file(path, nodes::builtin_registry(), options);
   if (!g) return g.error();
   if (auto s = apply_overrides(g.value(), overrides); !s) return s.error();
   if (auto s = g.value().validate(); !s) return s.error();
   return std::move(g).value();
 }
 
-graph::Expected<graph::Endpoint> find_file_output(const graph::Graph& g, const std::string& node_id) {
+graph::Expected<graph::Graph> load_for_eval(const std::string& path,
+                                            const std::vector<Override>& overrides) {
+  auto g = load_with_overrides(path, overrides);
+  if (!g) return g.error();
+  for (const auto& port : g.value().interface().inputs)
+    return graph::Error{"", "", "",
+                        "the graph has an interface input \"" + port.name + "\" (" + port.type +
+                            ") that nothing feeds: it is a library graph; "
+                            "use it through a Subgraph node"};
+  auto flat = graph::flatten(g.value());
+  if (!flat) return flat.error();
+  if (auto s = flat.value().validate(); !s) return s.error();
+  return std::move(flat).value();
+}
+
+graph::Expected<graph::Endpoint> find_file_output(const graph::Graph& g,
+                                                  const std::string& node_id) {
   std::optional<graph::Endpoint> target;
   for (const auto& [id, node] : g.nodes()) {
     if (!node_id.empty() && id != node_id) continue;
@@ -98,7 +141,8 @@ Outcome run_job(const Job& job) {
   Outcome out;
   auto finish = [&](int code) {
     out.exit_code = code;
-    out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    out.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return out;
   };
   try {
@@ -113,7 +157,7 @@ Outcome run_job(const Job& job) {
       return finish(kExitBadInput);
     }
     std::map<std::string, std::string> overrides;
-    for (const auto& o : job.overrides) overrides[o.node + "." + o.param] = o.value;
+    for (const auto& o : job.overrides) overrides[o.key()] = o.value;
     auto hash = graph::stamp_provenance(g.value(), target.value().node, overrides);
     if (!hash) {
       out.errors.push_back(hash.error());
@@ -128,7 +172,8 @@ Outcome run_job(const Job& job) {
         if (n.status == graph::NodeStatus::kFailed) out.errors.push_back(n.error);
       return finish(out.result->has_bad_input() ? kExitBadInput : kExitEvalFailed);
     }
-    const graph::Value file = out.result->output(target.value().node, target.value().port, g.value());
+    const graph::Value file =
+        out.result->output(target.value().node, target.value().port, g.value());
     const std::string_view bytes = file.type->file_bytes(file.data.get());
     std::error_code ec;
     const auto parent = std::filesystem::path(job.output_path).parent_path();
@@ -169,6 +214,7 @@ json outcome_json(const Outcome& o, const graph::CacheStats& cache, const graph:
                 {"status", graph::node_status_name(n.status)},
                 {"ms", n.ms},
                 {"cache_hit", n.status == graph::NodeStatus::kCached},
+                {"bypassed", n.is_bypassed},
                 {"key", n.key.hex()},
                 {"outputs", std::move(outputs)}};
       if (n.status == graph::NodeStatus::kFailed || n.status == graph::NodeStatus::kUpstreamFailed)
@@ -178,16 +224,24 @@ json outcome_json(const Outcome& o, const graph::CacheStats& cache, const graph:
     }
   json errors = json::array();
   for (const auto& e : o.errors)
-    errors.push_back({{"node", e.node}, {"port", e.port}, {"param", e.param}, {"message", e.to_string()}});
-  json j = {{"ok", o.exit_code == kExitOk}, {"exit_code", o.exit_code}, {"output", o.output_path},
-            {"total_ms", o.ms}, {"nodes", std::move(nodes)}, {"errors", std::move(errors)},
-            {"vertices", o.vertices}, {"triangles", o.triangles}, {"bytes", o.bytes},
-            {"instances", o.instances}, {"volume_l", o.volume_l},
+    errors.push_back(
+        {{"node", e.node}, {"port", e.port}, {"param", e.param}, {"message", e.to_string()}});
+  json j = {{"ok", o.exit_code == kExitOk},
+            {"exit_code", o.exit_code},
+            {"output", o.output_path},
+            {"total_ms", o.ms},
+            {"nodes", std::move(nodes)},
+            {"errors", std::move(errors)},
+            {"vertices", o.vertices},
+            {"triangles", o.triangles},
+            {"bytes", o.bytes},
+            {"instances", o.instances},
+            {"volume_l", o.volume_l},
             {"graph_hash", o.graph_hash},
             {"cache", {{"hits", cache.hits}, {"misses", cache.misses}}}};
   if (disk) {
     const auto d = disk->stats();
-    j["disk_cache"] = {{"dir", disk->dir()}, {"hits", d.hits}, {"misses", d.misses},
+    j["disk_cache"] = {{"dir", disk->dir()}, {"hits", d.hits},       {"misses", d.misses},
                        {"stores", d.stores}, {"corrupt", d.corrupt}, {"evicted", d.evicted}};
   }
   return j;

@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,10 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "cli/batch_command.hpp"
 #include "cli/check_command.hpp"
 #include "cli/progress.hpp"
 #include "cli/render_command.hpp"
-#include "cli/batch_command.hpp"
 #include "cli/wedge.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/memory.hpp"
@@ -78,7 +79,8 @@ int run_eval(const std::string& graph_path, const std::string& out_path,
 
   if (is_stats) std::cout << cli::outcome_json(o, cache.stats(), disk.get()).dump(2) << "\n";
   if (o.exit_code != kExitOk) {
-    for (const auto& e : o.errors) std::cerr << "error: " << graph_path << ": " << e.to_string() << "\n";
+    for (const auto& e : o.errors)
+      std::cerr << "error: " << graph_path << ": " << e.to_string() << "\n";
     if (o.result)
       for (const auto& n : o.result->nodes)
         if (n.status == graph::NodeStatus::kUpstreamFailed)
@@ -97,11 +99,13 @@ int run_eval(const std::string& graph_path, const std::string& out_path,
                 graph::node_status_name(n.status), n.ms, outs.c_str());
   }
   for (const auto& n : o.result->nodes)
-    for (const auto& w : n.warnings) std::printf("  warning: node \"%s\": %s\n", n.id.c_str(), w.c_str());
-  std::printf("  %zu nodes evaluated (%d computed) in %.2f ms; wrote %lld vertices, %lld triangles, "
-              "%lld glTF nodes, %zu bytes\n",
-              o.result->nodes.size(), computed, o.ms, static_cast<long long>(o.vertices),
-              static_cast<long long>(o.triangles), static_cast<long long>(o.nodes), o.bytes);
+    for (const auto& w : n.warnings)
+      std::printf("  warning: node \"%s\": %s\n", n.id.c_str(), w.c_str());
+  std::printf(
+      "  %zu nodes evaluated (%d computed) in %.2f ms; wrote %lld vertices, %lld triangles, "
+      "%lld glTF nodes, %zu bytes\n",
+      o.result->nodes.size(), computed, o.ms, static_cast<long long>(o.vertices),
+      static_cast<long long>(o.triangles), static_cast<long long>(o.nodes), o.bytes);
   return kExitOk;
 }
 
@@ -114,6 +118,72 @@ int run_validate(const std::string& graph_path, const std::vector<std::string>& 
   return kExitOk;
 }
 
+// `grotto interface G [--json]`: what the graph offers when used as a Subgraph, and what
+// `--set NAME=VALUE` accepts.
+int run_interface(const std::string& graph_path, bool is_json) {
+  graph::LoadOptions options;
+  options.asset_roots = cli::asset_roots();
+  auto g = graph::load_graph_file(graph_path, nodes::builtin_registry(), options);
+  if (!g) return report_error(graph_path, g.error());
+  const graph::Interface& iface = g.value().interface();
+  auto bound = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json params = json::array();
+  for (const auto& p : iface.params) {
+    json drives = json::array();
+    for (const auto& t : p.targets) drives.push_back(t.to_string());
+    json j = {{"name", p.decl.name},
+              {"type", graph::param_type_name(p.decl.type)},
+              {"default", graph::param_to_json(p.decl, p.decl.default_value)},
+              {"min", bound(p.decl.min)},
+              {"max", bound(p.decl.max)},
+              {"soft_min", bound(p.soft_min)},
+              {"soft_max", bound(p.soft_max)},
+              {"unit", p.decl.unit},
+              {"doc", p.decl.doc},
+              {"drives", std::move(drives)}};
+    if (p.decl.type == graph::ParamType::kEnum) j["choices"] = p.decl.choices;
+    params.push_back(std::move(j));
+  }
+  auto ports = [](const std::vector<graph::InterfacePort>& list) {
+    json out = json::array();
+    for (const auto& port : list) {
+      json bound_to = json::array();
+      for (const auto& e : port.bound) bound_to.push_back(e.to_string());
+      out.push_back(
+          {{"name", port.name}, {"type", port.type}, {"doc", port.doc}, {"bound", bound_to}});
+    }
+    return out;
+  };
+  if (is_json) {
+    std::cout << json{{"graph", graph_path},
+                      {"params", std::move(params)},
+                      {"inputs", ports(iface.inputs)},
+                      {"outputs", ports(iface.outputs)}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::printf("%s: %zu exposed params, %zu inputs, %zu outputs\n", graph_path.c_str(),
+              iface.params.size(), iface.inputs.size(), iface.outputs.size());
+  for (const auto& p : iface.params) {
+    std::string drives;
+    for (const auto& t : p.targets) drives += (drives.empty() ? "" : ", ") + t.to_string();
+    std::printf("  param %-14s %-6s = %s%s%s: %s (drives %s)\n", p.decl.name.c_str(),
+                graph::param_type_name(p.decl.type),
+                graph::param_to_text(p.decl, p.decl.default_value).c_str(),
+                p.decl.unit.empty() ? "" : " ", p.decl.unit.c_str(), p.decl.doc.c_str(),
+                drives.c_str());
+  }
+  for (const auto* list : {&iface.inputs, &iface.outputs})
+    for (const auto& port : *list) {
+      std::string bound_to;
+      for (const auto& e : port.bound) bound_to += (bound_to.empty() ? "" : ", ") + e.to_string();
+      std::printf("  %s %-14s %-8s %s (%s)\n", list == &iface.inputs ? "in " : "out",
+                  port.name.c_str(), port.type.c_str(), port.doc.c_str(), bound_to.c_str());
+    }
+  return kExitOk;
+}
+
 int run_nodes(bool is_json) {
   const auto& registry = nodes::builtin_registry();
   if (is_json) {
@@ -121,7 +191,8 @@ int run_nodes(bool is_json) {
     return kExitOk;
   }
   for (const auto* d : registry.nodes()) {
-    std::printf("%s (%s, v%d): %s\n", d->type_id.c_str(), d->category.c_str(), d->version, d->doc.c_str());
+    std::printf("%s (%s, v%d): %s\n", d->type_id.c_str(), d->category.c_str(), d->version,
+                d->doc.c_str());
     for (const auto& p : d->inputs)
       std::printf("  in  %-14s %-8s %s%s\n", p.name.c_str(), p.type.c_str(),
                   p.is_required ? "" : "(optional) ", p.doc.c_str());
@@ -132,9 +203,9 @@ int run_nodes(bool is_json) {
       if (p.type == graph::ParamType::kInt || p.type == graph::ParamType::kFloat ||
           p.type == graph::ParamType::kRange || p.type == graph::ParamType::kVec3)
         range = " [" + json(p.min).dump() + ", " + json(p.max).dump() + "]";
-      std::printf("  param %-12s %-6s = %s%s%s%s: %s\n", p.name.c_str(), graph::param_type_name(p.type),
-                  graph::param_to_text(p, p.default_value).c_str(), range.c_str(),
-                  p.unit.empty() ? "" : " ", p.unit.c_str(), p.doc.c_str());
+      std::printf("  param %-12s %-6s = %s%s%s%s: %s\n", p.name.c_str(),
+                  graph::param_type_name(p.type), graph::param_to_text(p, p.default_value).c_str(),
+                  range.c_str(), p.unit.empty() ? "" : " ", p.unit.c_str(), p.doc.c_str());
     }
     std::printf("\n");
   }
@@ -149,7 +220,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(GROTTO_VERSION));
   app.require_subcommand(1);
   int threads = 0;
-  app.add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
+  app.add_option("--threads", threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--asset-root", cli::asset_roots(),
+                 "A folder outside the graph's own that Subgraph and LoadMesh paths may reach "
+                 "(repeatable); before or after the command");
+  app.fallthrough();  // the options above may also follow the subcommand
 
   std::string graph_path, out_path, node_id;
   std::vector<std::string> sets;
@@ -158,7 +234,9 @@ int main(int argc, char** argv) {
   auto* eval = app.add_subcommand("eval", "Evaluate a graph and write its .glb");
   eval->add_option("graph", graph_path, "Graph file (.json)")->required();
   eval->add_option("-o,--output", out_path, "Output .glb path")->required();
-  eval->add_option("--set", sets, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
+  eval->add_option("--set", sets,
+                   "Override a parameter: NODE.PARAM=VALUE, or NAME=VALUE for a param the graph "
+                   "exposes (repeatable)");
   eval->add_option("--node", node_id, "Export node to write, when the graph has several");
   eval->add_flag("--stats", is_stats, "Print JSON stats (per-node ms, cache hits, counts)");
   eval->add_flag("--quiet", is_quiet, "No progress on stderr");
@@ -166,18 +244,26 @@ int main(int argc, char** argv) {
   eval->add_option("--wedge", wedge_args.wedges,
                    "Evaluate every value: NODE.PARAM=A..B[:STEP] or =V1,V2,... (repeatable; "
                    "the cartesian product; -o is then a template with {NODE.PARAM} or {index})");
-  eval->add_option("--shard", wedge_args.shard, "Only the I-th of N round-robin slices of the wedge: I/N");
-  eval->add_option("--metrics", wedge_args.metrics_path, "Per-variant metrics file (.csv or .json)");
-  eval->add_option("--contact-sheet", wedge_args.contact_sheet_path,
-                   "With --wedge: a .png tiling the first 16 variants of the shard, seen from outside");
+  eval->add_option("--shard", wedge_args.shard,
+                   "Only the I-th of N round-robin slices of the wedge: I/N");
+  eval->add_option("--metrics", wedge_args.metrics_path,
+                   "Per-variant metrics file (.csv or .json)");
+  eval->add_option(
+      "--contact-sheet", wedge_args.contact_sheet_path,
+      "With --wedge: a .png tiling the first 16 variants of the shard, seen from outside");
   std::string cache_dir;
-  eval->add_option("--cache", cache_dir, "Persistent cache folder shared between runs (off by default)");
+  eval->add_option("--cache", cache_dir,
+                   "Persistent cache folder shared between runs (off by default)");
 
   cli::BatchArgs batch_args;
-  auto* batch = app.add_subcommand("batch", "Evaluate every graph of folders or files; report per graph");
-  batch->add_option("inputs", batch_args.inputs, "Folders (their *.json) and graph files")->required();
-  batch->add_option("-o,--output", batch_args.out_dir, "Output folder: one <name>.glb per graph")->required();
-  batch->add_option("--report", batch_args.report_path, "JSON report: status, error, timings, counts");
+  auto* batch =
+      app.add_subcommand("batch", "Evaluate every graph of folders or files; report per graph");
+  batch->add_option("inputs", batch_args.inputs, "Folders (their *.json) and graph files")
+      ->required();
+  batch->add_option("-o,--output", batch_args.out_dir, "Output folder: one <name>.glb per graph")
+      ->required();
+  batch->add_option("--report", batch_args.report_path,
+                    "JSON report: status, error, timings, counts");
   batch->add_option("--junit", batch_args.junit_path, "JUnit XML report, for CI systems");
   batch->add_option("--cache", batch_args.cache_dir, "Persistent cache folder shared between runs");
   batch->add_option("--set", batch_args.sets, "NODE.PARAM=VALUE for every graph that has NODE");
@@ -190,7 +276,14 @@ int main(int argc, char** argv) {
 
   auto* validate = app.add_subcommand("validate", "Check a graph without evaluating it");
   validate->add_option("graph", graph_path, "Graph file (.json)")->required();
-  validate->add_option("--set", sets, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
+  validate->add_option("--set", sets,
+                       "Override a parameter: NODE.PARAM=VALUE or NAME=VALUE (repeatable)");
+
+  auto* iface =
+      app.add_subcommand("interface", "List a graph's exposed params and interface ports");
+  iface->add_option("graph", graph_path, "Graph file (.json)")->required();
+  iface->add_flag("--json", is_json,
+                  "Machine-readable output (a \"params\" array, inputs, outputs)");
 
   auto* list = app.add_subcommand("nodes", "List every node type with its ports and parameters");
   list->add_flag("--json", is_json, "Machine-readable output");
@@ -218,6 +311,7 @@ int main(int argc, char** argv) {
     if (*check) return cli::run_check(check_args, load);
     if (*validate) return run_validate(graph_path, sets);
     if (*list) return run_nodes(is_json);
+    if (*iface) return run_interface(graph_path, is_json);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitEvalFailed;

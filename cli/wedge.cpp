@@ -161,7 +161,7 @@ int run_wedge(const WedgeArgs& args) {
   }
   // Check every wedged value once, up front, so a typo fails before hours of evaluation.
   {
-    auto g = load_for_eval(args.graph_path, sets);
+    auto g = load_with_overrides(args.graph_path, sets);
     if (!g) {
       std::cerr << "error: " << args.graph_path << ": " << g.error().to_string() << "\n";
       return kExitBadInput;
@@ -216,7 +216,7 @@ int run_wedge(const WedgeArgs& args) {
                 {"bytes", o.bytes},
                 {"ms", o.ms},
                 {"graph_hash", o.graph_hash}};
-    for (const auto& ov : v.overrides) row["params"][ov.node + "." + ov.param] = ov.value;
+    for (const auto& ov : v.overrides) row["params"][ov.key()] = ov.value;
     if (!o.errors.empty()) row["error"] = o.errors.front().to_string();
     metrics.push_back(std::move(row));
   }

@@ -15,10 +15,11 @@ namespace grotto::cli {
 struct Wedge {
   std::string node, param;
   std::vector<std::string> values;  // as text, parsed by the param's own rules later
-  std::string key() const { return node + "." + param; }
+  std::string key() const { return node.empty() ? param : node + "." + param; }
 };
 
-// "NODE.PARAM=A..B" (whole numbers, inclusive, optional ":STEP"), or "NODE.PARAM=V1,V2,..."
+// "NODE.PARAM=A..B" or "NAME=A..B" for an exposed param (whole numbers, inclusive, optional
+// ":STEP"), or "NODE.PARAM=V1,V2,..."
 // (";" separates values of vec3 and range params, whose values contain commas). At most
 // kMaxVariants values.
 graph::Expected<Wedge> parse_wedge(const std::string& text);

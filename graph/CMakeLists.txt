@@ -1,12 +1,14 @@
 # The DAG core. Knows no geometry: it moves opaque typed values (STYLE.md section 1).
 add_library(grotto_graph STATIC
   cache.cpp
+  compose.cpp
   disk_cache.cpp
   error.cpp
   evaluator.cpp
   format.cpp
   graph.cpp
   hash.cpp
+  interface.cpp
   memory.cpp
   node_decl.cpp
   param.cpp

@@ -4,6 +4,7 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <cassert>
 
 #include <chrono>
 #include <mutex>
@@ -21,11 +22,23 @@ double ms_since(Clock::time_point start) {
 Hash128 node_key(const Graph& graph, const Node& node, const std::map<std::string, Hash128>& keys) {
   const NodeDecl& decl = graph.decl(node);
   Hasher h;
+  if (node.is_bypassed && !decl.pass_through.empty()) {
+    // A bypassed node's outputs are its pass-through inputs: its params do not matter.
+    h.add("bypassed").add(decl.type_id);
+    for (const auto& pass : decl.pass_through) {
+      h.add(pass.input).add(pass.output);
+      for (const auto& l : graph.links_into(node.id, pass.input))
+        h.add(keys.at(l.from.node)).add(l.from.port);
+    }
+    return h.digest();
+  }
   h.add(decl.type_id).add(static_cast<std::uint64_t>(decl.version));
-  for (const auto& p : decl.params) h.add(p.name).add(param_to_json(p, node.params.at(p.name)).dump());
+  for (const auto& p : decl.params)
+    h.add(p.name).add(param_to_json(p, node.params.at(p.name)).dump());
   for (const auto& in : decl.inputs) {
     h.add(in.name);
-    for (const auto& l : graph.links_into(node.id, in.name)) h.add(keys.at(l.from.node)).add(l.from.port);
+    for (const auto& l : graph.links_into(node.id, in.name))
+      h.add(keys.at(l.from.node)).add(l.from.port);
   }
   return h.digest();
 }
@@ -46,12 +59,18 @@ std::vector<PortSummary> summarize(const NodeDecl& decl, const CachedOutputs& ou
 
 const char* node_status_name(NodeStatus status) {
   switch (status) {
-    case NodeStatus::kComputed: return "computed";
-    case NodeStatus::kCached: return "cached";
-    case NodeStatus::kFailed: return "failed";
-    case NodeStatus::kUpstreamFailed: return "upstream_failed";
-    case NodeStatus::kCancelled: return "cancelled";
-    case NodeStatus::kNotNeeded: return "not_needed";
+    case NodeStatus::kComputed:
+      return "computed";
+    case NodeStatus::kCached:
+      return "cached";
+    case NodeStatus::kFailed:
+      return "failed";
+    case NodeStatus::kUpstreamFailed:
+      return "upstream_failed";
+    case NodeStatus::kCancelled:
+      return "cancelled";
+    case NodeStatus::kNotNeeded:
+      return "not_needed";
   }
   return "?";
 }
@@ -76,7 +95,8 @@ const NodeReport* EvalResult::report(const std::string& id) const {
   return nullptr;
 }
 
-Value EvalResult::output(const std::string& node, const std::string& port, const Graph& graph) const {
+Value EvalResult::output(const std::string& node, const std::string& port,
+                         const Graph& graph) const {
   auto it = outputs.find(node);
   const Node* n = graph.find_node(node);
   if (it == outputs.end() || !n) return {};
@@ -86,7 +106,8 @@ Value EvalResult::output(const std::string& node, const std::string& port, const
 
 std::map<std::string, Hash128> cache_keys(const Graph& graph) {
   std::map<std::string, Hash128> keys;
-  for (const auto& id : graph.topological_order()) keys[id] = node_key(graph, *graph.find_node(id), keys);
+  for (const auto& id : graph.topological_order())
+    keys[id] = node_key(graph, *graph.find_node(id), keys);
   return keys;
 }
 
@@ -98,6 +119,11 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
 
   std::map<std::string, std::size_t> index_of;
   for (std::size_t i = 0; i < order.size(); ++i) index_of[order[i]] = i;
+  // twin[i]: the first node of the order with node i's key (i itself when none came before).
+  std::vector<std::size_t> twin(order.size());
+  std::map<Hash128, std::size_t> first_with_key;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    twin[i] = first_with_key.emplace(keys.at(order[i]), i).first->second;
   EvalResult result;
   result.nodes.resize(order.size());
   std::vector<std::shared_ptr<const CachedOutputs>> produced(order.size());
@@ -129,6 +155,23 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
       report.error = node_error(node.id, "evaluation cancelled");
       return finish();
     }
+    if (twin[i] != i) {
+      // Same content as an earlier node (e.g. two instances of one subgraph): its work is shared.
+      ensure(twin[i]);
+      const NodeReport& first = result.nodes[twin[i]];
+      report.warnings = first.warnings;
+      report.outputs = first.outputs;
+      report.is_bypassed = first.is_bypassed;
+      if (produced[twin[i]]) {
+        produced[i] = produced[twin[i]];
+        report.status = NodeStatus::kCached;
+      } else {
+        report.status = first.status;
+        report.error = first.error;
+        report.error.node = node.id;
+      }
+      return finish();
+    }
     if (auto cached = cache.find(report.key)) {
       produced[i] = cached;
       report.status = NodeStatus::kCached;
@@ -137,9 +180,16 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
       return finish();
     }
 
+    const bool is_bypassed = node.is_bypassed && !decl.pass_through.empty();
+    auto is_passed = [&](const std::string& input) {
+      for (const auto& pass : decl.pass_through)
+        if (pass.input == input) return true;
+      return false;
+    };
     std::vector<std::size_t> sources;
     for (const auto& l : graph.links())
-      if (l.to.node == node.id) sources.push_back(index_of.at(l.from.node));
+      if (l.to.node == node.id && (!is_bypassed || is_passed(l.to.port)))
+        sources.push_back(index_of.at(l.from.node));
     std::sort(sources.begin(), sources.end());
     sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
     if (options.is_parallel && sources.size() > 1) {
@@ -157,6 +207,7 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     // Gather inputs; any failed or missing upstream stops this node.
     std::vector<std::vector<Value>> inputs(decl.inputs.size());
     for (std::size_t p = 0; p < decl.inputs.size(); ++p) {
+      if (is_bypassed && !is_passed(decl.inputs[p].name)) continue;
       for (const auto& l : graph.links_into(node.id, decl.inputs[p].name)) {
         const std::size_t src = index_of.at(l.from.node);
         if (!produced[src]) {
@@ -173,8 +224,9 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
         Value v = produced[src]->outputs[static_cast<std::size_t>(out)];
         if (!v) {
           report.status = NodeStatus::kFailed;
-          report.error = port_error(node.id, decl.inputs[p].name,
-                                    l.from.to_string() + " produced nothing (is its own input connected?)");
+          report.error =
+              port_error(node.id, decl.inputs[p].name,
+                         l.from.to_string() + " produced nothing (is its own input connected?)");
           report.error.is_bad_input = true;
           return finish();
         }
@@ -182,10 +234,41 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
       }
       if (decl.inputs[p].is_required && inputs[p].empty()) {
         report.status = NodeStatus::kFailed;
-        report.error = port_error(node.id, decl.inputs[p].name,
-                                  "required input is not connected (expects " + decl.inputs[p].type + ")");
+        report.error =
+            port_error(node.id, decl.inputs[p].name,
+                       "required input is not connected (expects " + decl.inputs[p].type + ")");
         return finish();
       }
+    }
+    if (is_bypassed) {
+      auto outputs = std::make_shared<CachedOutputs>();
+      outputs->outputs.resize(decl.outputs.size());
+      for (const auto& pass : decl.pass_through) {
+        std::size_t in = 0;
+        while (decl.inputs[in].name != pass.input) ++in;  // declared: checked at registration
+        if (inputs[in].empty()) {
+          if (&pass != &decl.pass_through.front()) continue;
+          report.status = NodeStatus::kFailed;
+          report.error = port_error(node.id, pass.input,
+                                    "the node is bypassed, so it passes this input on, but "
+                                    "nothing is connected to it");
+          return finish();
+        }
+        outputs->outputs[static_cast<std::size_t>(decl.output_index(pass.output))] =
+            inputs[in].front();
+      }
+      report.is_bypassed = true;
+      report.outputs = summarize(decl, *outputs);
+      report.status = NodeStatus::kComputed;
+      produced[i] = std::move(outputs);
+      return finish();
+    }
+    if (node.composite) {
+      report.status = NodeStatus::kFailed;
+      report.error =
+          node_error(node.id, "internal error: a " + node.type +
+                                  " node reached the evaluator (flatten the graph first)");
+      return finish();
     }
     const ParamSet params(decl.params, node.params);
     if (decl.validate) {
@@ -202,6 +285,7 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     ExecContext ctx(node.id, decl, params, std::move(inputs), options.cancel);
     const Registry& registry = graph.registry();
     ctx.resolve_type = [&registry](std::string_view name) { return registry.find_port_type(name); };
+    ctx.base_dir = graph.file_context().dir;
     if (options.on_progress)
       ctx.on_progress = [&options, &callback_mutex, &id = node.id](double fraction) {
         std::lock_guard lock(callback_mutex);
@@ -240,7 +324,8 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
   // it feeds is a cache hit (the editor shows Noise's mesh, which also feeds Scatter).
   std::vector<bool> is_consumed(order.size(), false);
   for (const auto& l : graph.links())
-    if (index_of.count(l.from.node) && index_of.count(l.to.node)) is_consumed[index_of.at(l.from.node)] = true;
+    if (index_of.count(l.from.node) && index_of.count(l.to.node))
+      is_consumed[index_of.at(l.from.node)] = true;
   for (const auto& t : options.targets)
     if (auto it = index_of.find(t); it != index_of.end()) is_consumed[it->second] = false;
   std::vector<std::size_t> sinks;

@@ -41,6 +41,7 @@ struct NodeReport {
   Hash128 key;          // cache key
   std::vector<PortSummary> outputs;
   std::vector<std::string> warnings;  // ExecContext::warn, also on a cache hit
+  bool is_bypassed = false;  // passed its input through (status kComputed, ms 0)
 };
 
 struct EvalOptions {

@@ -1,6 +1,7 @@
 #include "graph/node_decl.hpp"
 
 #include <cassert>
+#include <filesystem>
 
 namespace grotto::graph {
 
@@ -87,6 +88,12 @@ void ExecContext::fail_param(std::string param, std::string message) {
 }
 void ExecContext::fail_input(std::string port, std::string message) {
   if (!failure_) failure_ = Failure{std::move(port), "", std::move(message), false};
+}
+
+std::string ExecContext::resolve_file(const std::string& value) const {
+  const std::filesystem::path p(value);
+  if (p.is_absolute() || base_dir.empty()) return value;
+  return (std::filesystem::path(base_dir) / p).string();
 }
 
 }  // namespace grotto::graph

@@ -46,7 +46,7 @@ struct PortDecl {
   std::string name;  // snake_case, stable once shipped
   std::string type;  // a registered PortTypeInfo name
   bool is_required = true;  // inputs only: evaluation fails when nothing is connected
-  bool is_multi = false;    // inputs only: accepts several links (ordered by source id)
+  bool is_multi = false;  // inputs only: accepts several links (ordered by source id)
   std::string doc;
 };
 
@@ -81,16 +81,28 @@ class ExecContext;
 using ExecuteFn = std::function<void(ExecContext&)>;
 using ValidateFn = std::function<std::optional<ParamIssue>(const ParamSet&)>;
 
+// Bypass: an input a bypassed node hands on, unchanged, as an output of the same port type.
+struct PassThrough {
+  std::string input, output;
+};
+
 struct NodeDecl {
-  std::string type_id;   // UpperCamel, stable once shipped ("Sweep")
+  std::string type_id;  // UpperCamel, stable once shipped ("Sweep")
   std::string category;  // "Curve", "Mesh", "Output"...: colours and groups nodes in the editor
-  std::string doc;       // one line
-  int version = 1;       // bump when the same params give different output; part of cache keys
+  std::string doc;  // one line
+  int version = 1;  // bump when the same params give different output; part of cache keys
   std::vector<PortDecl> inputs;
   std::vector<PortDecl> outputs;
   std::vector<ParamDecl> params;
-  ValidateFn validate;   // optional cross-parameter checks, run on load/validate and before execute
-  ExecuteFn execute;     // must not throw; reports failure through the context
+  ValidateFn validate;  // optional cross-parameter checks, run on load/validate and before execute
+  // The pairs a bypassed node passes through (docs/graph-format.md): it does not run; each
+  // pair's output is the value on its input (the first pair's input must be connected, the
+  // others are passed when connected), other outputs are empty. Empty: bypass is refused.
+  std::vector<PassThrough> pass_through;
+  // Subgraph and Group: each node of these types carries its own declaration, made from the
+  // graph inside it (graph/compose.hpp); the graph is flattened before evaluation.
+  bool is_composite = false;
+  ExecuteFn execute;  // must not throw; reports failure through the context
 
   const PortDecl* find_input(std::string_view name) const;
   const PortDecl* find_output(std::string_view name) const;
@@ -143,6 +155,12 @@ class ExecContext {
   std::vector<Value>& outputs() { return outputs_; }
   // Set by the evaluator before execute: resolves a port type name to its info.
   std::function<const PortTypeInfo*(std::string_view)> resolve_type;
+  // Set by the evaluator before execute: the folder relative file-path params start from (the
+  // top-level graph's folder; "" = the working directory). Paths were checked when the graph
+  // was flattened (graph/compose.hpp).
+  std::string base_dir;
+  // A file-path param's value as a path to open: `base_dir`/value, or value if absolute.
+  std::string resolve_file(const std::string& value) const;
 
  private:
   std::string node_id_;

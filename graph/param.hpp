@@ -68,6 +68,9 @@ struct ParamDecl {
   std::vector<ColumnDecl> columns;   // kTable only
   std::string unit;
   std::string doc;  // one line, for a level designer
+  // kString only: a file path. In a graph file it is relative to that file, and it must stay
+  // inside the top-level graph's folder or an asset root (graph/compose.hpp).
+  bool is_file_path = false;
 
   int column_index(std::string_view column) const;  // -1 when absent
 };

@@ -28,8 +28,12 @@ Expected<std::string> stamp_provenance(Graph& g, const std::string& export_node,
   for (const auto& [id, n] : g.nodes())
     if (auto it = n.params.find("seed"); it != n.params.end() && std::holds_alternative<std::int64_t>(it->second))
       seeds[id + ".seed"] = std::get<std::int64_t>(it->second);
+  json exposed = json::object();
+  for (const auto& e : g.interface().params)
+    exposed[e.decl.name] = param_to_json(e.decl, e.decl.default_value);
   extras["grotto"] = {{"graph_hash", hash}, {"version", grotto_version()},
                       {"seeds", std::move(seeds)}, {"overrides", json(overrides)}};
+  if (!exposed.empty()) extras["grotto"]["exposed"] = std::move(exposed);
   if (auto s = g.set_param(export_node, "asset_extras", extras.dump()); !s) return s.error();
   return hash;
 }

@@ -79,6 +79,13 @@ std::vector<std::string> declaration_problems(const NodeDecl& decl, const Regist
   check_ports(decl.outputs, "output");
   for (const auto& p : decl.outputs)
     if (p.is_multi) problems.push_back(where + ", output \"" + p.name + "\": outputs cannot be multi");
+  for (const auto& pass : decl.pass_through) {
+    const PortDecl* in = decl.find_input(pass.input);
+    const PortDecl* out = decl.find_output(pass.output);
+    if (!in || !out || in->type != out->type || in->is_multi)
+      problems.push_back(where + ": pass-through " + pass.input + " -> " + pass.output +
+                         " must join a single input and an output of the same type");
+  }
   for (const auto& p : decl.params) {
     const std::string at = where + ", param \"" + p.name + "\"";
     if (!is_snake_case(p.name)) problems.push_back(at + ": name is not snake_case");
@@ -146,6 +153,9 @@ std::string registry_json(const Registry& registry) {
     nodes.push_back({{"type", d->type_id}, {"category", d->category}, {"doc", d->doc},
                      {"version", d->version}, {"inputs", ports(d->inputs, true)},
                      {"outputs", ports(d->outputs, false)}, {"params", std::move(params)}});
+    json pass = json::array();
+    for (const auto& p : d->pass_through) pass.push_back({{"input", p.input}, {"output", p.output}});
+    nodes.back()["bypass"] = std::move(pass);
   }
   return json{{"port_types", std::move(types)}, {"nodes", std::move(nodes)}}.dump(2) + "\n";
 }

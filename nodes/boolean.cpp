@@ -26,6 +26,7 @@ graph::NodeDecl declaration() {
   };
   d.outputs = {{"mesh", kMeshType, true, false,
                 "The carved cave: closed, 2-manifold, outward, no self-intersections"}};
+  d.pass_through = {{"solid", "mesh"}};  // bypassed: as with enabled off
   d.params = {
       graph::bool_param("enabled", true,
                         "Apply intersections (paper Table 2 default: false). When off, the solid "

@@ -26,21 +26,23 @@ graph::NodeDecl declaration() {
   graph::NodeDecl d;
   d.type_id = "LoadMesh";
   d.category = "Asset";
-  d.doc = "Reads the triangle meshes of a glTF binary (.glb) file into one mesh, node "
-          "transforms applied";
+  d.doc =
+      "Reads the triangle meshes of a glTF binary (.glb) file into one mesh, node "
+      "transforms applied";
   d.version = 1;
   d.outputs = {{"mesh", kMeshType, true, false, "Every triangle mesh in the file, merged"}};
   d.params = {
       graph::string_param("path", "", 4096,
-                          "Path of the .glb file; relative paths start from the working "
-                          "directory"),
+                          "Path of the .glb file, relative to the graph file; it must stay in "
+                          "the top-level graph's folder or an asset root (--asset-root)"),
   };
+  d.params.front().is_file_path = true;
   return d;
 }
 
 // ---- Execute -----------------------------------------------------------------------------
 void execute(graph::ExecContext& ctx) {
-  const std::string& path = ctx.params().get_string("path");
+  const std::string path = ctx.resolve_file(ctx.params().get_string("path"));
   if (path.empty()) return ctx.fail_param("path", "is empty: give the path of a .glb file");
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);

@@ -24,6 +24,7 @@ graph::NodeDecl declaration() {
       {"mesh", kMeshType, true, false, "Displaced mesh with recomputed normals"},
       {"tunnel", kMeshType, true, false, "Displaced second mesh (only when its input is connected)"},
   };
+  d.pass_through = {{"mesh", "mesh"}, {"tunnel", "tunnel"}};  // bypassed: no displacement
   d.params = {
       graph::float_param("amplitude", 1.0, 0, 1e5, "cm",
                          "Largest displacement of any vertex (paper Table 2: 1.0)"),

@@ -1,11 +1,13 @@
 #include "nodes/register_all.hpp"
 
+#include "graph/compose.hpp"
 #include "nodes/port_types.hpp"
 
 namespace grotto::nodes {
 
 void register_all(graph::Registry& registry) {
   register_port_types(registry);
+  graph::register_composite_types(registry);
   register_boolean(registry);
   register_contact_sheet(registry);
   register_export_gltf(registry);

@@ -37,7 +37,7 @@ def graph(points, sweep, noise, subdivisions=16):
     rows = [{"position": [float(c) for c in p], "radius_scale": 1.0} for p in points]
     return {
         "format": "grotto-graph",
-        "version": 1,
+        "version": 2,
         "nodes": {
             "spline": {"type": "Spline", "ui": {"x": 0.0, "y": 0.0},
                        "params": {"points": rows, "subdivisions": subdivisions,
@@ -97,23 +97,21 @@ BRANCHES = {
 
 
 def branching():
+    """Three passages, each a Subgraph of lib/passage.json, carved into one cave. Same cave as the
+    flat graph with three Spline -> Sweep -> Noise chains it replaces: the flattened ids
+    (passage_main/noise...) sort like the old ones (noise_main...), so Merge joins the meshes in
+    the same order."""
     nodes, links = {}, []
     for row, (name, points) in enumerate(sorted(BRANCHES.items())):
-        y = 220.0 * row
         rows = [{"position": [float(c) for c in p], "radius_scale": s} for p, s in points]
-        nodes["spline_" + name] = {"type": "Spline", "ui": {"x": 0.0, "y": y},
-                                   "params": {"points": rows, "subdivisions": 16,
-                                              "tangent_mode": "catmull_rom"}}
-        nodes["sweep_" + name] = {"type": "Sweep", "ui": {"x": 260.0, "y": y},
-                                  "params": dict(TABLE2_SWEEP)}
-        nodes["noise_" + name] = {"type": "Noise", "ui": {"x": 520.0, "y": y},
-                                  "params": dict(DEFAULT_NOISE)}
+        params = {"path": "lib/passage.json", "points": rows, "outer_radius": 300.0,
+                  "inner_radius": 250.0, "amplitude": DEFAULT_NOISE["amplitude"],
+                  "noise_scale": DEFAULT_NOISE["scale"]}
+        nodes["passage_" + name] = {"type": "Subgraph", "ui": {"x": 0.0, "y": 220.0 * row},
+                                    "params": params}
         links += [
-            {"from": "spline_%s.curve" % name, "to": "sweep_%s.curve" % name},
-            {"from": "sweep_%s.tube" % name, "to": "noise_%s.mesh" % name},
-            {"from": "sweep_%s.tunnel" % name, "to": "noise_%s.tunnel" % name},
-            {"from": "noise_%s.mesh" % name, "to": "tubes.meshes"},
-            {"from": "noise_%s.tunnel" % name, "to": "tunnels.meshes"},
+            {"from": "passage_%s.tube" % name, "to": "tubes.meshes"},
+            {"from": "passage_%s.tunnel" % name, "to": "tunnels.meshes"},
         ]
     nodes["tubes"] = {"type": "Merge", "ui": {"x": 780.0, "y": 0.0}, "params": {}}
     nodes["tunnels"] = {"type": "Merge", "ui": {"x": 780.0, "y": 220.0}, "params": {}}
@@ -126,8 +124,9 @@ def branching():
         {"from": "tunnels.mesh", "to": "boolean.cut"},
         {"from": "boolean.mesh", "to": "export.mesh"},
     ]
-    return {"format": "grotto-graph", "version": 1, "nodes": nodes,
-            "links": sorted(links, key=lambda l: (l["from"], l["to"]))}
+    doc = {"format": "grotto-graph", "version": 2, "nodes": nodes,
+           "links": sorted(links, key=lambda l: (l["from"], l["to"]))}
+    return with_seed(doc, ["passage_%s.seed" % n for n in sorted(BRANCHES)])
 
 
 EXPORT_PARAMS = {"asset_extras": "", "gpu_instancing": False, "mesh_name": "cave"}
@@ -161,14 +160,125 @@ def scattered(doc):
     return doc
 
 
+SEED_RANGE = (0.0, 4294967295.0)
+
+
+def exposed(type_, default, drives, doc, unit="", lo=None, hi=None, soft=None):
+    """An exposed param as graph/serialize.cpp writes it (drives sorted; bounds as floats)."""
+    p = {"type": type_, "default": default, "doc": doc, "unit": unit, "drives": sorted(drives)}
+    if lo is not None:
+        p["min"], p["max"] = float(lo), float(hi)
+    if soft is not None:
+        p["soft_min"], p["soft_max"] = float(soft[0]), float(soft[1])
+    return p
+
+
+def drive(doc, name, param):
+    """Moves node params into the interface: the interface holds a driven param's value."""
+    iface = doc.setdefault("interface", {}).setdefault("params", {})
+    iface[name] = param
+    for target in param["drives"]:
+        node, key = target.split(".")
+        doc["nodes"][node]["params"].pop(key, None)
+    return doc
+
+
+def with_seed(doc, drives):
+    """Every shipped top-level graph exposes `seed` (docs/graph-format.md)."""
+    return drive(doc, "seed", exposed("int", 0, drives, "Seed of the cave's variation", "",
+                                      *SEED_RANGE, soft=(0, 100)))
+
+
+# graphs/lib/passage.json: one passage, Spline -> Sweep -> Noise, as a reusable node.
+def passage():
+    doc = graph(PAPER_POINTS[:2], TABLE2_SWEEP, DEFAULT_NOISE)
+    del doc["nodes"]["export"]
+    doc["links"] = [
+        {"from": "spline.curve", "to": "sweep.curve"},
+        {"from": "sweep.tube", "to": "noise.mesh"},
+        {"from": "sweep.tunnel", "to": "noise.tunnel"},
+    ]
+    rows = doc["nodes"]["spline"]["params"]["points"]
+    drive(doc, "points", exposed("table", rows, ["spline.points"],
+                                 "Control points the passage runs through, in order", "cm",
+                                 2, 4096))
+    drive(doc, "outer_radius", exposed("float", 300.0, ["sweep.outer_radius"],
+                                       "Outer radius of the tube (its wall's outside)", "cm",
+                                       1, 1e6, soft=(50, 1000)))
+    drive(doc, "inner_radius", exposed("float", 250.0, ["sweep.inner_radius"],
+                                       "Radius of the passage itself (less than outer_radius)",
+                                       "cm", 0.5, 1e6, soft=(40, 900)))
+    drive(doc, "amplitude", exposed("float", DEFAULT_NOISE["amplitude"], ["noise.amplitude"],
+                                    "Largest displacement of the walls by noise", "cm", 0, 1e5,
+                                    soft=(0, 150)))
+    drive(doc, "noise_scale", exposed("float", DEFAULT_NOISE["scale"], ["noise.scale"],
+                                      "Spatial frequency of the noise", "1/cm", 0, 10,
+                                      soft=(0, 0.02)))
+    drive(doc, "seed", exposed("int", 0, ["noise.seed"], "Seed of the walls' noise", "",
+                               *SEED_RANGE, soft=(0, 100)))
+    doc["interface"]["outputs"] = {
+        "curve": {"type": "Curve", "doc": "The passage's spline samples", "from": "spline.curve"},
+        "tube": {"type": "Mesh", "doc": "The noisy thick-walled tube (Boolean's solid)",
+                 "from": "noise.mesh"},
+        "tunnel": {"type": "Mesh", "doc": "The noisy passage volume (Boolean's cut)",
+                   "from": "noise.tunnel"},
+    }
+    return doc
+
+
+# graphs/lib/dressing.json: rocks on the floor and stalactites on the ceiling of a cave.
+def dressing():
+    nodes = {
+        "rock": {"type": "Rock", "ui": {"x": 0.0, "y": 220.0}, "params": dict(ROCK_PARAMS)},
+        "stalactite": {"type": "Stalactite", "ui": {"x": 0.0, "y": 440.0},
+                       "params": dict(STALACTITE_PARAMS)},
+        "scatter": {"type": "Scatter", "ui": {"x": 260.0, "y": 220.0},
+                    "params": dict(SCATTER_PARAMS)},
+    }
+    doc = {"format": "grotto-graph", "version": 2, "nodes": nodes, "links": [
+        {"from": "rock.mesh", "to": "scatter.floor_asset"},
+        {"from": "stalactite.mesh", "to": "scatter.ceiling_asset"},
+    ]}
+    drive(doc, "spacing", exposed("float", SCATTER_PARAMS["spacing"], ["scatter.spacing"],
+                                  "Distance between placements along the curve", "cm", 0.01, 1e6,
+                                  soft=(25, 1000)))
+    drive(doc, "floor_density", exposed("float", 0.5, ["scatter.floor_density"],
+                                        "Probability that a floor hit gets a rock", "", 0, 1))
+    drive(doc, "ceiling_density", exposed("float", 0.5, ["scatter.ceiling_density"],
+                                          "Probability that a ceiling hit gets a stalactite", "",
+                                          0, 1))
+    drive(doc, "seed", exposed("int", 0, ["rock.seed", "scatter.seed", "stalactite.seed"],
+                               "Seed of the placements and of the assets' shapes", "",
+                               *SEED_RANGE, soft=(0, 100)))
+    doc["interface"]["inputs"] = {
+        "cave": {"type": "Mesh", "doc": "The final cave mesh the rays hit", "to": ["scatter.cave"]},
+        "curve": {"type": "Curve", "doc": "A passage's curve, sampled every spacing cm",
+                  "to": ["scatter.curve"]},
+    }
+    doc["interface"]["outputs"] = {
+        "instances": {"type": "Instances", "doc": "Placed rocks and stalactites",
+                      "from": "scatter.instances"},
+        "rays": {"type": "Lines", "doc": "The rays cast (paper Figure 4), for debugging",
+                 "from": "scatter.rays"},
+    }
+    return doc
+
+
 def write(path, doc):
     with open(path, "w") as f:
         f.write(json.dumps(doc, indent=2, sort_keys=True) + "\n")
 
 
 if __name__ == "__main__":
-    write("graphs/paper-default.json", scattered(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
-    write("graphs/paper-table2.json", graph(PAPER_POINTS, TABLE2_SWEEP, TABLE2_NOISE))
-    write("graphs/long-cave-128.json", scattered(graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE)))
-    write("graphs/self-crossing.json", carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)))
+    scattered_seed = ["noise.seed", "scatter.seed"]
+    write("graphs/paper-default.json",
+          with_seed(scattered(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)), scattered_seed))
+    write("graphs/paper-table2.json",
+          with_seed(graph(PAPER_POINTS, TABLE2_SWEEP, TABLE2_NOISE), ["noise.seed"]))
+    write("graphs/long-cave-128.json",
+          with_seed(scattered(graph(long_cave_points(), TABLE2_SWEEP, DEFAULT_NOISE)), scattered_seed))
+    write("graphs/self-crossing.json",
+          with_seed(carved(graph(PAPER_POINTS, TABLE2_SWEEP, DEFAULT_NOISE)), ["noise.seed"]))
     write("graphs/branching.json", branching())
+    write("graphs/lib/passage.json", passage())
+    write("graphs/lib/dressing.json", dressing())

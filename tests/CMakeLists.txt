@@ -34,6 +34,7 @@ grotto_test(grotto_kernel_tests
 
 grotto_test(grotto_graph_tests
   graph/cache_test.cpp
+  graph/compose_test.cpp
   graph/disk_cache_test.cpp
   graph/graph_test.cpp
   graph/param_test.cpp
@@ -61,6 +62,7 @@ target_link_libraries(grotto_node_tests PRIVATE grotto_nodes)
 grotto_test(grotto_io_tests
   io/cli_test.cpp
   io/check_cli_test.cpp
+  io/compose_cli_test.cpp
   io/loader_corpus_test.cpp
   io/render_cli_test.cpp
   io/scale_test.cpp

@@ -353,7 +353,9 @@ std::vector<Case> make_cases(const Options& o, const fuzz::NodeDecls& decls) {
   }
   std::vector<std::pair<std::string, std::shared_ptr<const json>>> sources;
   for (const std::string& g : o.graphs)
-    sources.emplace_back(fs::path(g).stem().string(), std::make_shared<const json>(load_json(g)));
+    sources.emplace_back(fs::path(g).stem().string(),
+                         std::make_shared<const json>(fuzz::inline_subgraphs(
+                             load_json(g), fs::path(g).parent_path().string())));
   for (std::uint64_t i = o.first_case; i < o.first_case + o.case_count; ++i) {
     const auto& [name, graph] = sources[i % sources.size()];
     fuzz::FuzzCase fc = fuzz::mutate_graph(*graph, decls, o.seed, i);

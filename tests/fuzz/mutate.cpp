@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <utility>
 
@@ -59,9 +61,16 @@ double round_to_display(double v) {
 
 std::string text_of(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
+// A node of the graph, possibly inside groups (format version 2): where its JSON is, and its
+// id path for edit descriptions ("passage_main/spline").
+struct NodeRef {
+  json::json_pointer at;  // the node object
+  std::string label;
+};
+
 // One fuzzed param of one node of the graph.
 struct ParamRef {
-  std::string node_id;
+  NodeRef node;
   std::string param;
 };
 
@@ -85,17 +94,7 @@ class Mutator {
  public:
   Mutator(json graph, const NodeDecls& decls, Rng& rng)
       : graph_(std::move(graph)), decls_(decls), rng_(rng) {
-    for (const auto& [id, node] : graph_.at("nodes").items()) {
-      const std::string type = node.at("type").get<std::string>();
-      if (!decls_.count(type)) continue;
-      if (type == "Spline") splines_.push_back(id);
-      if (fuzzed_params().count(type)) {
-        for (const std::string& p : fuzzed_params().at(type)) {
-          if (decls_.at(type).count(p)) params_.push_back({id, p});
-        }
-      }
-      if (type == "Sweep") sweeps_.push_back(id);
-    }
+    collect(json::json_pointer(), "", 0);
   }
 
   bool has_targets() const { return !splines_.empty() || !params_.empty(); }
@@ -112,36 +111,76 @@ class Mutator {
   json take() && { return std::move(graph_); }
 
  private:
-  json& params_of(const std::string& node_id) {
-    json& node = graph_["nodes"][node_id];
-    if (!node.contains("params")) node["params"] = json::object();
-    return node["params"];
+  // Every node of the graph at `body` (the file, or a group's "graph"), groups entered.
+  void collect(const json::json_pointer& body, const std::string& prefix, int depth) {
+    if (depth > 8 || !graph_[body].contains("nodes")) return;
+    for (const auto& [id, node] : graph_[body].at("nodes").items()) {
+      const json::json_pointer at = body / "nodes" / id;
+      const std::string type = node.at("type").get<std::string>();
+      if (type == "Group" && node.contains("graph")) {
+        collect(at / "graph", prefix + id + "/", depth + 1);
+        continue;
+      }
+      if (!decls_.count(type)) continue;
+      const NodeRef ref{at, prefix + id};
+      if (type == "Spline") splines_.push_back(ref);
+      if (fuzzed_params().count(type)) {
+        for (const std::string& p : fuzzed_params().at(type)) {
+          if (decls_.at(type).count(p)) params_.push_back({ref, p});
+        }
+      }
+      if (type == "Sweep") sweeps_.push_back(ref);
+    }
   }
 
-  const json& decl_of(const std::string& node_id, const std::string& param) const {
-    const std::string type = graph_.at("nodes").at(node_id).at("type").get<std::string>();
+  // Where a param's value lives: in its node's params, or, when an exposed param of the
+  // enclosing graph drives it, where that one's value lives (a group node's params, or the
+  // file's interface default), so the edit is one a designer can make and the loader accepts.
+  json& slot(const json::json_pointer& node_at, const std::string& param, const json& fallback) {
+    const json::json_pointer body = node_at.parent_pointer().parent_pointer();
+    const std::string target = node_at.back() + "." + param;
+    json& graph_json = graph_[body];
+    if (graph_json.contains("interface") && graph_json["interface"].contains("params")) {
+      for (auto& [name, e] : graph_json["interface"]["params"].items()) {
+        const json& drives = e.at("drives");
+        const bool is_driver =
+            drives.is_string() ? drives == target
+                               : std::find(drives.begin(), drives.end(), target) != drives.end();
+        if (!is_driver) continue;
+        if (body.empty()) {
+          if (!e.contains("default")) e["default"] = fallback;
+          return e["default"];
+        }
+        const json def = e.contains("default") ? e["default"] : fallback;
+        return slot(body.parent_pointer(), name, def);  // body is the group node's "graph"
+      }
+    }
+    json& node = graph_[node_at];
+    if (!node.contains("params")) node["params"] = json::object();
+    if (!node["params"].contains(param)) node["params"][param] = fallback;
+    return node["params"][param];
+  }
+
+  const json& decl_of(const NodeRef& node, const std::string& param) const {
+    const std::string type = graph_[node.at].at("type").get<std::string>();
     return decls_.at(type).at(param);
   }
 
   // The declaration of one column of the Spline's `points` table.
-  const json& column_of(const std::string& spline_id, const std::string& name) const {
-    for (const json& col : decl_of(spline_id, "points").at("columns")) {
+  const json& column_of(const NodeRef& spline, const std::string& name) const {
+    for (const json& col : decl_of(spline, "points").at("columns")) {
       if (col.at("name") == name) return col;
     }
     throw std::runtime_error("Spline points have no column \"" + name + "\"");
   }
 
   // The param's value in the graph, else its declared default.
-  json current(const std::string& node_id, const std::string& param) {
-    json& ps = params_of(node_id);
-    return ps.contains(param) ? ps[param] : decl_of(node_id, param).at("default");
+  json& value_of(const NodeRef& node, const std::string& param) {
+    return slot(node.at, param, decl_of(node, param).at("default"));
   }
+  json current(const NodeRef& node, const std::string& param) { return value_of(node, param); }
 
-  json& points_of(const std::string& spline_id) {
-    json& ps = params_of(spline_id);
-    if (!ps.contains("points")) ps["points"] = decl_of(spline_id, "points").at("default");
-    return ps["points"];
-  }
+  json& points_of(const NodeRef& spline) { return value_of(spline, "points"); }
 
   // A number in [lo, hi]: log-uniform when the range spans decades, so small values are reached.
   double spread(double lo, double hi) {
@@ -174,9 +213,9 @@ class Mutator {
   std::string param_edit() {
     const ParamRef& t = params_[rng_.below(params_.size())];
     const std::string& param = t.param;
-    const json& decl = decl_of(t.node_id, param);
+    const json& decl = decl_of(t.node, param);
     const std::string kind = decl.at("type").get<std::string>();
-    const json before = current(t.node_id, param);
+    const json before = current(t.node, param);
     json after;
     if (kind == "bool") {
       after = !before.get<bool>();
@@ -205,33 +244,32 @@ class Mutator {
         after = v;
       }
     }
-    params_of(t.node_id)[param] = after;
-    return t.node_id + ": " + param + " " + text_of(before) + " -> " + text_of(after);
+    value_of(t.node, param) = after;
+    return t.node.label + ": " + param + " " + text_of(before) + " -> " + text_of(after);
   }
 
   // Both radii at once, inner below outer, so thick or huge tubes are reached without the
   // loader refusing inner >= outer.
   std::string sweep_radii_edit() {
-    const std::string& id = sweeps_[rng_.below(sweeps_.size())];
+    const NodeRef& id = sweeps_[rng_.below(sweeps_.size())];
     const double outer_max = decl_of(id, "outer_radius").at("max").get<double>();
     const double outer =
         std::round(rng_.chance(0.8) ? rng_.uniform(20, 2000) : spread(2, outer_max));
     const double inner = std::max(0.5, std::round(outer * rng_.uniform(0.3, 0.98)));
-    json& ps = params_of(id);
     const std::string before =
         text_of(current(id, "inner_radius")) + "/" + text_of(current(id, "outer_radius"));
-    ps["outer_radius"] = outer;
-    ps["inner_radius"] = inner;
-    return id + ": inner_radius/outer_radius " + before + " -> " + number(inner) + "/" +
+    value_of(id, "outer_radius") = outer;
+    value_of(id, "inner_radius") = inner;
+    return id.label + ": inner_radius/outer_radius " + before + " -> " + number(inner) + "/" +
            number(outer);
   }
 
   std::string point_edit() {
-    const std::string& id = splines_[rng_.below(splines_.size())];
+    const NodeRef& id = splines_[rng_.below(splines_.size())];
     json& points = points_of(id);
     const std::size_t n = points.size();
     const std::size_t i = rng_.below(n);
-    const std::string at = id + ": points[" + std::to_string(i) + "]";
+    const std::string at = id.label + ": points[" + std::to_string(i) + "]";
     json& point = points[i];
     json& pos = point["position"];
     const std::size_t axis = rng_.below(3);
@@ -271,7 +309,7 @@ class Mutator {
     if (pick < 0.75 && n >= 2) {  // two points swapped
       const std::size_t j = (i + 1 + rng_.below(n - 1)) % n;
       std::swap(points[i]["position"], points[j]["position"]);
-      return id + ": points[" + std::to_string(i) + "] <-> points[" + std::to_string(j) +
+      return id.label + ": points[" + std::to_string(i) + "] <-> points[" + std::to_string(j) +
              "] positions swapped";
     }
     if (pick < 0.86) {  // local radius
@@ -301,12 +339,40 @@ class Mutator {
   json graph_;
   const NodeDecls& decls_;
   Rng& rng_;
-  std::vector<std::string> splines_;
-  std::vector<std::string> sweeps_;
+  std::vector<NodeRef> splines_;
+  std::vector<NodeRef> sweeps_;
   std::vector<ParamRef> params_;
 };
 
 }  // namespace
+
+json inline_subgraphs(const json& graph, const std::string& dir, int depth) {
+  json out = graph;
+  if (depth > 8 || !out.contains("nodes")) return out;
+  for (auto& [id, node] : out["nodes"].items()) {
+    const std::string type = node.value("type", "");
+    if (type == "Group" && node.contains("graph")) {
+      node["graph"] = inline_subgraphs(node["graph"], dir, depth + 1);
+      continue;
+    }
+    if (type != "Subgraph") continue;
+    json params = node.value("params", json::object());
+    const std::string path =
+        (std::filesystem::path(dir) / params.at("path").get<std::string>()).string();
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read subgraph \"" + path + "\"");
+    json inner = json::parse(in);
+    json body =
+        inline_subgraphs(inner, std::filesystem::path(path).parent_path().string(), depth + 1);
+    body.erase("format");
+    body.erase("version");
+    params.erase("path");
+    node["type"] = "Group";
+    node["params"] = params;
+    node["graph"] = std::move(body);
+  }
+  return out;
+}
 
 FuzzCase mutate_graph(const json& graph, const NodeDecls& decls, std::uint64_t seed,
                       std::uint64_t case_index) {

@@ -42,7 +42,13 @@ struct FuzzCase {
   std::vector<nlohmann::json> patches;
 };
 
-// Applies 1 to 3 edits to `graph`, chosen from (seed, case_index) alone: the same three values
+// The graph with every Subgraph node replaced by a Group holding that file's graph (paths
+// relative to `dir`, the graph's folder), so a case is one self-contained file that can be
+// written anywhere and kept as a regression. Throws std::runtime_error for an unreadable file.
+nlohmann::json inline_subgraphs(const nlohmann::json& graph, const std::string& dir, int depth = 0);
+
+// Applies 1 to 3 edits (to nodes inside groups too; a param an exposed param drives is edited
+// where its value lives) to `graph`, chosen from (seed, case_index) alone: the same three values
 // always give the same case. Nodes whose types are missing from `decls` are left alone.
 FuzzCase mutate_graph(const nlohmann::json& graph, const NodeDecls& decls, std::uint64_t seed,
                       std::uint64_t case_index);

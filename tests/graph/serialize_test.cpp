@@ -83,7 +83,7 @@ TEST_F(SerializeTest, UnknownKeysAreRejectedWhereTheyAre) {
                 .find("unknown top-level key \"extra\""),
             std::string::npos);
   EXPECT_EQ(load_error(with_nodes(R"({"a": {"type": "Const", "colour": 1}})")),
-            "node \"a\": unknown key \"colour\" (expected \"type\", \"params\", \"ui\")");
+            "node \"a\": unknown key \"colour\" (expected \"type\", \"params\", \"ui\", \"bypass\")");
   EXPECT_EQ(load_error(with_nodes(R"({"a": {"type": "Const", "params": {"valu": 1}}})")),
             "node \"a\", param \"valu\": Const has no such parameter (known: value, fail, throws)");
 }

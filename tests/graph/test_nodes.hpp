@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graph/compose.hpp"
 #include "graph/graph.hpp"
 #include "graph/registry.hpp"
 
@@ -80,6 +81,7 @@ inline graph::Registry make_test_registry(ExecCounter& counter) {
                 {"b", "Number", false, false, "second"},
                 {"many", "Number", false, true, "any number more"}};
   add.outputs = {{"out", "Number", true, false, "the sum"}};
+  add.pass_through = {{"a", "out"}};
   add.params = {graph::float_param("bias", 0, -1000, 1000, "", "added to the sum"),
                 graph::float_param("limit", 1000, 0, 1000, "", "must not be below bias")};
   add.validate = [](const graph::ParamSet& ps) -> std::optional<graph::ParamIssue> {
@@ -119,6 +121,7 @@ inline graph::Registry make_test_registry(ExecCounter& counter) {
                       2, 16, "rows")};
   label.execute = [](graph::ExecContext&) {};
   r.add_node(label);
+  graph::register_composite_types(r);
   return r;
 }
 

@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "graph/compose.hpp"
 #include "nodes/kernels/boolean.hpp"
 #include "tests/common/mesh_checks.hpp"
 #include "tests/nodes/node_test_util.hpp"
@@ -14,10 +15,12 @@ using namespace grotto;
 
 namespace {
 
+// Flattened (graph/compose.hpp): branching's passages are Subgraphs, "passage_main/spline"...
 graph::Graph load_shipped(const std::string& name) {
   auto g = graph::load_graph_file(tests::source_dir() + "/graphs/" + name, nodes::builtin_registry());
   if (!g) ADD_FAILURE() << g.error().to_string();
-  return g ? std::move(g).value() : graph::Graph(nodes::builtin_registry());
+  auto flat = g ? graph::flatten(g.value()) : graph::Expected<graph::Graph>(g.error());
+  return flat ? std::move(flat).value() : graph::Graph(nodes::builtin_registry());
 }
 
 void expect_carved_cave(const kernels::Mesh& m) {
@@ -113,13 +116,14 @@ TEST(BooleanNode, SelfCrossingGraphGivesOneWalkableCave) {
 TEST(BooleanNode, BranchingGraphIsOneConnectedCave) {
   auto g = load_shipped("branching.json");
   graph::Cache cache;
-  auto r = graph::evaluate(g, cache, targets({"boolean", "spline_main", "spline_north", "spline_south"}));
+  auto r = graph::evaluate(
+      g, cache, targets({"boolean", "passage_main/spline", "passage_north/spline", "passage_south/spline"}));
   ASSERT_TRUE(r.ok()) << (r.report("boolean") ? r.report("boolean")->error.to_string() : "");
   const auto* cave = tests::output_of<kernels::Mesh>(r, g, "boolean", "mesh");
   ASSERT_NE(cave, nullptr);
   expect_carved_cave(*cave);
-  const auto* main = tests::output_of<kernels::Curve>(r, g, "spline_main", "curve");
-  for (const char* name : {"spline_main", "spline_north", "spline_south"}) {
+  const auto* main = tests::output_of<kernels::Curve>(r, g, "passage_main/spline", "curve");
+  for (const char* name : {"passage_main/spline", "passage_north/spline", "passage_south/spline"}) {
     const auto* curve = tests::output_of<kernels::Curve>(r, g, name, "curve");
     ASSERT_NE(curve, nullptr);
     expect_walkable(*cave, *curve, name);

@@ -31,7 +31,8 @@ TEST(Registry, EveryBuiltinDeclarationIsValid) {
   ASSERT_GE(r.nodes().size(), 4u);
   for (const auto* d : r.nodes()) {
     const auto problems = graph::declaration_problems(*d, r);
-    EXPECT_TRUE(problems.empty()) << d->type_id << ": " << (problems.empty() ? "" : problems.front());
+    EXPECT_TRUE(problems.empty()) << d->type_id << ": "
+                                  << (problems.empty() ? "" : problems.front());
   }
 }
 
@@ -42,7 +43,8 @@ TEST(Registry, EveryNodeFileIsRegisteredAndEveryTypeHasAFile) {
   for (const auto& e : std::filesystem::directory_iterator(tests::source_dir() + "/nodes"))
     if (e.path().extension() == ".cpp" && !not_nodes.count(e.path().stem().string()))
       files.insert(e.path().stem().string());
-  for (const auto* d : nodes::builtin_registry().nodes()) types.insert(snake_of(d->type_id));
+  for (const auto* d : nodes::builtin_registry().nodes())
+    if (!d->is_composite) types.insert(snake_of(d->type_id));  // Subgraph, Group: graph/compose
   EXPECT_EQ(files, types);
 }
 
@@ -65,11 +67,13 @@ TEST(Registry, JsonListingHasEveryPortAndParam) {
       EXPECT_FALSE(p["doc"].get<std::string>().empty());
     }
   }
-  EXPECT_TRUE(seen.count("Spline") && seen.count("Sweep") && seen.count("Noise") && seen.count("ExportGltf"));
+  EXPECT_TRUE(seen.count("Spline") && seen.count("Sweep") && seen.count("Noise") &&
+              seen.count("ExportGltf"));
 }
 
 TEST(Registry, ShippedGraphsLoadValidateAndAreCanonical) {
-  for (const auto& e : std::filesystem::directory_iterator(tests::source_dir() + "/graphs")) {
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(tests::source_dir() + "/graphs")) {
     if (e.path().extension() != ".json") continue;
     auto g = graph::load_graph_file(e.path().string(), nodes::builtin_registry());
     ASSERT_TRUE(g) << e.path() << ": " << g.error().to_string();
