@@ -5,6 +5,7 @@
 add_library(grotto_editor_model STATIC
   model/commands.cpp
   model/document.cpp
+  model/grouping.cpp
   model/live_eval.cpp
   model/recovery.cpp
 )
@@ -15,6 +16,7 @@ target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
 # Node canvas and inspector: Dear ImGui draw lists and widgets only, no GL or window.
 add_library(grotto_editor_canvas STATIC
   canvas/canvas.cpp
+  canvas/grouping.cpp
   canvas/inspector.cpp
 )
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI

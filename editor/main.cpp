@@ -55,6 +55,7 @@ struct Options {
   bool is_measure = false;
   std::string select;  // a node to select at start (for documentation screenshots)
   std::string cache_dir;  // persistent cache shared with `grotto eval --cache`
+  std::vector<std::string> asset_roots;  // --asset-root DIR (repeatable), as for grotto
   // Test hook: write DIR/state.json whenever the visible state changes, and DIR/shot.png when
   // F12 is pressed (for the real-input UI test).
   std::string test_dir;
@@ -71,6 +72,8 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.select = argv[++i];
     } else if (a == "--cache" && i + 1 < argc) {
       o.cache_dir = argv[++i];
+    } else if (a == "--asset-root" && i + 1 < argc) {
+      o.asset_roots.push_back(argv[++i]);
     } else if (a == "--test-dir" && i + 1 < argc) {
       o.test_dir = argv[++i];
     } else if (a == "--measure") {
@@ -78,7 +81,8 @@ bool parse_args(int argc, char** argv, Options& o) {
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') || !o.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
-                   "[--measure] [--select NODE]] [--cache DIR] [--test-dir DIR]\n");
+                   "[--measure] [--select NODE]] [--cache DIR] [--asset-root DIR]... "
+                   "[--test-dir DIR]\n");
       return false;
     } else {
       o.graph_path = a;
@@ -634,6 +638,7 @@ int main(int argc, char** argv) {
       app.live.attach_disk_cache(disk.value());
     }
     app.is_screenshot = !opt.screenshot_path.empty();
+    app.doc.set_asset_roots(opt.asset_roots);
     if (!opt.graph_path.empty())
       app.open_now(opt.graph_path);
     else

@@ -107,6 +107,7 @@ if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
     editor/canvas_test.cpp
     editor/export_test.cpp
+    editor/grouping_test.cpp
     editor/model_test.cpp
     editor/scene_test.cpp
   )

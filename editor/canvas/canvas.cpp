@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "editor/canvas/grouping.hpp"
 #include "editor/model/commands.hpp"
 
 namespace grotto::editor {
@@ -249,6 +250,7 @@ void add_node_menu(Document& doc, CanvasState& s) {
   std::transform(needle.begin(), needle.end(), needle.begin(), ::tolower);
   std::string chosen;
   for (const auto* d : doc.registry().nodes()) {
+    if (d->is_composite) continue;  // made from a selection (Ctrl+G) or a file, not empty
     std::string hay = d->type_id + " " + d->category + " " + d->doc;
     std::transform(hay.begin(), hay.end(), hay.begin(), ::tolower);
     if (!needle.empty() && hay.find(needle) == std::string::npos) continue;
@@ -572,6 +574,8 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
       s.message = "paste: " + pasted.error().to_string();
   } else if (ctrl && pressed('D')) {
     if (auto st = duplicate_selection(doc, 40, 40); !st) s.message = st.error().to_string();
+  } else if (ctrl && pressed('G')) {
+    handle_group_key(doc, s, selected, io.KeyShift);
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_A))) {
     for (const auto& [id, n] : doc.graph().nodes()) doc.selection().insert(id);
   } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||

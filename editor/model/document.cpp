@@ -1,5 +1,6 @@
 #include "editor/model/document.hpp"
 
+#include <filesystem>
 #include <utility>
 
 #include "graph/serialize.hpp"
@@ -79,7 +80,7 @@ void Document::reset() {
 }
 
 graph::Status Document::open(const std::string& path) {
-  auto loaded = graph::load_graph_file(path, *registry_);
+  auto loaded = graph::load_graph_file(path, *registry_, {"", asset_roots_});
   if (!loaded) return loaded.error();
   undo_.clear();
   redo_.clear();
@@ -93,7 +94,9 @@ graph::Status Document::open(const std::string& path) {
 }
 
 graph::Status Document::restore(const std::string& json_text, const std::string& path) {
-  auto loaded = graph::load_graph(json_text, *registry_);
+  // Subgraph and LoadMesh paths start from the document's folder, as when it is opened.
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  auto loaded = graph::load_graph(json_text, *registry_, {dir, asset_roots_});
   if (!loaded) return loaded.error();
   undo_.clear();
   redo_.clear();

@@ -63,6 +63,11 @@ class Document {
   graph::Status save();
   graph::Status save_as(const std::string& path);
 
+  // Folders outside the document's own that its Subgraph and LoadMesh paths may reach (the
+  // editor's `--asset-root`, like grotto's); used by the next open() or restore().
+  void set_asset_roots(std::vector<std::string> roots) { asset_roots_ = std::move(roots); }
+  const std::vector<std::string>& asset_roots() const { return asset_roots_; }
+
   Selection& selection() { return selection_; }
   const Selection& selection() const { return selection_; }
 
@@ -85,6 +90,7 @@ class Document {
   std::uint64_t revision_ = 0;
   std::uint64_t state_id_ = 0, saved_state_id_ = 0, next_state_id_ = 1;
   std::string path_;
+  std::vector<std::string> asset_roots_;
   Selection selection_;
 };
 

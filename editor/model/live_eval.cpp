@@ -1,5 +1,6 @@
 #include "editor/model/live_eval.hpp"
 
+#include "graph/compose.hpp"
 #include "graph/provenance.hpp"
 
 #include <chrono>
@@ -14,11 +15,13 @@ double now_ms() {
 
 }  // namespace
 
-std::shared_ptr<const graph::Graph> with_provenance(const std::shared_ptr<const graph::Graph>& graph) {
+std::shared_ptr<const graph::Graph> with_provenance(
+    const std::shared_ptr<const graph::Graph>& graph) {
   auto stamped = std::make_shared<graph::Graph>(*graph);
   for (const auto& [id, node] : graph->nodes())
     for (const auto& port : graph->decl(node).outputs)
-      if (const auto* type = graph->registry().find_port_type(port.type); type && type->file_bytes) {
+      if (const auto* type = graph->registry().find_port_type(port.type);
+          type && type->file_bytes) {
         graph::stamp_provenance(*stamped, id, {});  // a node without asset_extras is left alone
         break;
       }
@@ -41,6 +44,21 @@ LiveEvaluator::~LiveEvaluator() {
 
 bool LiveEvaluator::submit(std::shared_ptr<const graph::Graph> graph, std::uint64_t revision,
                            std::vector<std::string> targets) {
+  if (graph::has_composites(*graph)) {
+    // Groups and Subgraphs run as their inner nodes ("group/inner"), as in `grotto eval`; a
+    // target group stands for all of its inner nodes. If the graph cannot be expanded, it is
+    // evaluated as it is and its composite nodes report failure.
+    if (auto flat = graph::flatten(*graph)) {
+      std::vector<std::string> inner;
+      for (const auto& t : targets) {
+        if (flat.value().find_node(t)) inner.push_back(t);
+        for (const auto& [id, node] : flat.value().nodes())
+          if (id.rfind(t + "/", 0) == 0) inner.push_back(id);
+      }
+      targets = std::move(inner);
+      graph = std::make_shared<const graph::Graph>(std::move(flat).value());
+    }
+  }
   auto keys = graph::cache_keys(*graph);
   std::lock_guard lock(mutex_);
   if (has_submitted_ && keys == last_keys_ && targets == last_targets_) return false;

@@ -47,7 +47,9 @@ class LiveEvaluator {
   LiveEvaluator(const LiveEvaluator&) = delete;
   LiveEvaluator& operator=(const LiveEvaluator&) = delete;
 
-  // Queues `graph` for evaluation of `targets` (empty = every node). Returns false and does
+  // Queues `graph` for evaluation of `targets` (empty = every node). A graph with groups or
+  // Subgraphs is flattened first (graph/compose.hpp): the result and its `graph` use the inner
+  // ids ("group/inner"), and a target group means all of its inner nodes. Returns false and does
   // nothing when the graph's cache keys and targets equal the last submission's: moving nodes
   // or selecting never re-evaluates. Never blocks on the evaluation.
   bool submit(std::shared_ptr<const graph::Graph> graph, std::uint64_t revision,

@@ -10,6 +10,7 @@
 #include "editor/canvas/canvas.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
+#include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
 namespace grotto::editor {
@@ -241,6 +242,7 @@ TEST_F(CanvasHarness, AddNodeMenuSearchesAndEnterAddsTheFirstMatch) {
 
 TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
   for (const auto* d : doc.registry().nodes()) {
+    if (d->is_composite) continue;  // Subgraph, Group: made from a file or a selection
     auto id = add_node(doc, d->type_id, 0, 0);
     ASSERT_TRUE(id.ok()) << d->type_id;
     state.active_node = id.value();
@@ -418,6 +420,31 @@ TEST_F(CanvasHarness, IncompatibleLinkHintIsDrawnOverEverything) {
   release(pin(id.value(), "mesh", false));
   frame();
   EXPECT_EQ(ImGui::GetForegroundDrawList()->VtxBuffer.Size, 0) << "the hint outlived the drag";
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 13: Ctrl+G collapses the selection into a group; Ctrl+Shift+G puts it back; undoable.
+TEST_F(CanvasHarness, CtrlGGroupsTheSelectionAndCtrlShiftGUngroups) {
+  const std::string before = graph::save_graph(doc.graph());
+  doc.selection() = {"sweep", "noise"};
+  key('G', true);
+  ASSERT_TRUE(doc.graph().find_node("group")) << state.message;
+  EXPECT_FALSE(doc.graph().find_node("sweep"));
+  EXPECT_EQ(doc.graph().links_into("group", "curve").size(), 1u);  // the cut spline.curve link
+  EXPECT_EQ(doc.graph().links_into("export_gltf", "mesh").front().from.node, "group");
+  ImGuiIO& io = ImGui::GetIO();
+  io.KeyShift = true;
+  key('G', true);
+  io.KeyShift = false;
+  EXPECT_FALSE(doc.graph().find_node("group"));
+  EXPECT_EQ(graph::save_graph(doc.graph()), before);
+  key(ImGui::GetKeyIndex(ImGuiKey_Z), true);  // undo the ungroup
+  EXPECT_TRUE(doc.graph().find_node("group"));
 }
 
 }  // namespace
