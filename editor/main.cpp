@@ -53,6 +53,7 @@ struct Options {
   std::string graph_path, screenshot_path;
   int frames = 3;
   bool is_measure = false;
+  bool is_orbit = false;  // --measure --orbit: turn the camera by 1 degree every frame
   std::string select;  // a node to select at start (for documentation screenshots)
   std::string cache_dir;  // persistent cache shared with `grotto eval --cache`
   std::vector<std::string> asset_roots;  // --asset-root DIR (repeatable), as for grotto
@@ -78,10 +79,12 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.test_dir = argv[++i];
     } else if (a == "--measure") {
       o.is_measure = true;
+    } else if (a == "--orbit") {
+      o.is_orbit = true;
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') || !o.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
-                   "[--measure] [--select NODE]] [--cache DIR] [--asset-root DIR]... "
+                   "[--measure [--orbit]] [--select NODE]] [--cache DIR] [--asset-root DIR]... "
                    "[--test-dir DIR]\n");
       return false;
     } else {
@@ -170,7 +173,19 @@ struct App {
   // Queues the current graph; a new evaluation first writes the recovery file, so a crash or a
   // kill during it leaves the work that started it.
   void submit() {
-    if (live.submit(with_provenance(doc.snapshot()), doc.revision(), targets()) && !is_screenshot)
+    auto graph = with_provenance(doc.snapshot());
+    auto wanted = targets();
+    ViewportState& vs = viewport.state();
+    vs.nav_node.clear();
+    if (vs.is_nav_shown) {
+      NavProbe probe = with_nav_probe(graph);
+      if (!probe.node.empty()) {
+        graph = std::move(probe.graph);
+        wanted.push_back(probe.node);
+        vs.nav_node = probe.node;
+      }
+    }
+    if (live.submit(std::move(graph), doc.revision(), std::move(wanted)) && !is_screenshot)
       if (auto st = autosaver.flush(doc); !st)
         set_status("autosave failed: " + st.error().to_string(), true);
   }
@@ -467,7 +482,7 @@ struct App {
     if (cam.is_fly && !ImGui::GetIO().WantTextInput)
       for (const int k : {'W', 'A', 'S', 'D', 'Q', 'E'})
         is_flying = is_flying || ImGui::IsKeyDown(k);
-    return live.status().is_busy || !pending_export.empty() || is_flying;
+    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing();
   }
 
   void frame(float width, float height) {
@@ -476,6 +491,7 @@ struct App {
     submit();
     const auto latest = live.latest();
     viewport.update(doc, latest, canvas.display_node);
+    canvas.derived_tangents = derived_tangents(viewport.scene(), doc.graph());
     finish_export();
     if (!is_screenshot) (void)autosaver.tick(doc, now_s());
     open_modal.clear();
@@ -544,10 +560,17 @@ struct App {
     j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
     j += ", \"undo_count\": " + std::to_string(doc.undo_count());
     j += ", \"is_busy\": " + std::string(live.status().is_busy ? "true" : "false");
-    j += ", \"shown_revision\": " + std::to_string(viewport.shown_revision());
+    j += ", \"shown_revision\": " + std::to_string(viewport.picture_revision());
     j += ", \"triangles\": " + std::to_string(sc.triangle_count);
     j += ", \"instances\": " + std::to_string(sc.instance_count);
     j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
+    j += ", \"nav\": {\"is_shown\": " +
+         std::string(viewport.state().is_nav_shown ? "true" : "false") +
+         ", \"has_result\": " + (viewport.nav().has_result ? "true" : "false") +
+         ", \"is_passable\": " + (viewport.nav().is_passable ? "true" : "false") +
+         ", \"is_blocked\": " + (viewport.nav().is_blocked ? "true" : "false") +
+         ", \"edges\": " + std::to_string(viewport.nav().edges.size() / 2) +
+         ", \"summary\": " + json_string(viewport.nav().summary) + "}";
     j += ", \"modal\": " + json_string(open_modal);
     j += ", \"is_typing\": " + std::string(ImGui::GetIO().WantTextInput ? "true" : "false");
     j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
@@ -580,7 +603,21 @@ struct App {
     }
     rects("nodes", nodes);
     rects("params", canvas.param_rects);
-    rects("items", item_rects);
+    j += ", \"values\": {";  // the active node's params, as grotto nodes writes them
+    if (const auto* n = doc.graph().find_node(canvas.active_node)) {
+      bool is_first_value = true;
+      for (const auto& p : doc.graph().decl(*n).params)
+        if (const auto it = n->params.find(p.name); it != n->params.end()) {
+          j += (is_first_value ? "" : ", ") + json_string(p.name) + ": " +
+               json_string(graph::param_to_text(p, it->second));
+          is_first_value = false;
+        }
+    }
+    j += "}";
+    auto items = item_rects;
+    const auto& nav_rect = viewport.state().nav_toggle_rect;
+    items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
+    rects("items", items);
     return j + "}\n";
   }
 };
@@ -614,7 +651,7 @@ int main(int argc, char** argv) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   ImGui::StyleColorsDark();
-  ImGui::GetIO().ConfigInputTextCursorBlink = false;  // no animation while idle
+  grotto::editor::configure_editor_io(ImGui::GetIO());
   ImGui_ImplGlfw_InitForOpenGL(window, false);  // WindowEvents installs the callbacks
   ImGui_ImplOpenGL3_Init("#version 330 core");
   grotto::editor::WindowEvents events(window);
@@ -639,6 +676,7 @@ int main(int argc, char** argv) {
     }
     app.is_screenshot = !opt.screenshot_path.empty();
     app.doc.set_asset_roots(opt.asset_roots);
+    if (app.is_screenshot && !opt.is_measure) app.viewport.set_frame_budget_ms(1e9);
     if (!opt.graph_path.empty())
       app.open_now(opt.graph_path);
     else
@@ -726,9 +764,10 @@ int main(int argc, char** argv) {
 
       if (app.is_screenshot) {
         const bool is_current =
-            !app.live.status().is_busy && app.viewport.shown_revision() == app.doc.revision();
+            !app.live.status().is_busy && app.viewport.picture_revision() == app.doc.revision();
         ready_frames = is_current ? ready_frames + 1 : 0;
         const bool is_timed_out = now_s() - start > 120;
+        if (opt.is_measure && opt.is_orbit) app.viewport.state().camera.orbit(1.0f, 0.0f);
         if (opt.is_measure && (ready_frames > 0 || edit_time > 0)) {
           gl::Finish();
           const double t = now_s();

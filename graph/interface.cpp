@@ -101,6 +101,13 @@ Status Graph::expose_param(ExposedParam param) {
     if (std::isfinite(param.soft_min) || std::isfinite(param.soft_max))
       return interface_error(at + ": the soft range must lie inside min and max, low to high");
   }
+  if (std::isfinite(param.soft_min) && std::isfinite(param.soft_max)) {
+    d.soft_min = param.soft_min;  // the inspector's slider for the exposed param
+    d.soft_max = param.soft_max;
+  } else if (d.soft_min < d.min || d.soft_max > d.max) {
+    d.soft_min = -kNoLimit;  // the driven param's soft range does not fit the exposed range
+    d.soft_max = kNoLimit;
+  }
   if (auto e = check_param_value(d, d.default_value))
     return interface_error(at + ": default " + *e);
   for (const auto& t : param.targets)

@@ -198,14 +198,14 @@ class EditorUi : public ::testing::Test {
     xdo("click 1");
   }
   void key(const std::string& keys) { xdo("key --clearmodifiers " + keys); }
-  // Ctrl+click on an inspector number field turns it into a text field; type `value`, Enter.
+  // A plain click on an inspector number field turns it into a text field; type `value`, Enter.
   void type_param(const std::string& param, const std::string& value) {
     const json r = settled_state()["params"][param];
     ASSERT_TRUE(r.is_array()) << "the inspector shows no param " << param;
     move_to((r[0].get<double>() + r[2].get<double>()) / 2,
             (r[1].get<double>() + r[3].get<double>()) / 2);
-    xdo("keydown ctrl click 1 keyup ctrl");
-    ASSERT_TRUE(wait_for_text_field()) << "Ctrl+click did not open a text field on " << param;
+    xdo("click 1");
+    ASSERT_TRUE(wait_for_text_field()) << "a click did not open a text field on " << param;
     key("ctrl+a");
     xdo("type --delay 20 " + value);
     key("Return");
@@ -238,6 +238,25 @@ class EditorUi : public ::testing::Test {
     return static_cast<int>(colours.size());
   }
 
+  // F12's shot.png: the number of its pixels for which `is_match(r, g, b)`, or -1 when no
+  // picture came. With GROTTO_TEST_DUMP set, the picture is kept there as `keep_as`.
+  int shot_pixels(const std::function<bool(int, int, int)>& is_match, const std::string& keep_as) {
+    const fs::path shot = dir_ / "hook" / "shot.png";
+    fs::remove(shot);
+    key("F12");
+    if (!poll([&] { return fs::exists(shot); }, 20)) return -1;
+    if (const char* dump = std::getenv("GROTTO_TEST_DUMP"); dump && *dump)
+      fs::copy_file(shot, fs::path(dump) / keep_as, fs::copy_options::overwrite_existing);
+    int w = 0, h = 0, n = 0;
+    unsigned char* px = stbi_load(shot.string().c_str(), &w, &h, &n, 3);
+    if (!px) return -1;
+    int count = 0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
+      count += is_match(px[3 * i], px[3 * i + 1], px[3 * i + 2]) ? 1 : 0;
+    stbi_image_free(px);
+    return count;
+  }
+
   fs::path dir_, graph_;
   std::string display_, xauth_, window_;
   int pid_ = 0;  // the editor
@@ -259,7 +278,9 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
       << "typing the seed made no edit\n"
       << state().dump();
   ASSERT_TRUE(wait_idle());
-  EXPECT_EQ(state()["triangles"], tris);
+  // Another noise seed carves the crossing into a few more or fewer triangles.
+  const auto seed_1_tris = state()["triangles"].get<int>();
+  EXPECT_GT(seed_1_tris, 1000);
 
   type_param("seed", "0");  // back to the state evaluated first: all cache hits
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30));
@@ -271,7 +292,7 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
       << "Ctrl+Z with the viewport focused did nothing";
   ASSERT_TRUE(wait_idle());
-  EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after undo";
+  EXPECT_EQ(state()["triangles"], seed_1_tris) << "the cave vanished after undo";
   key("ctrl+shift+z");
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30))
       << "Ctrl+Shift+Z with the viewport focused did nothing";
@@ -281,6 +302,38 @@ TEST_F(EditorUi, ReturningToAComputedStateKeepsTheCaveAndUndoWorksFromTheViewpor
   EXPECT_TRUE(is_running());
 }
 
+// Issue 12: Noise amplitude was a logarithmic slider over 0..100,000 cm (a 180 px drag went from
+// 40 to 22,030 cm) and only Ctrl+click typed. Now a drag scrubs its soft range 0..200 cm, and a
+// plain click types any value up to the hard limit, committed once on Enter.
+TEST_F(EditorUi, NumberFieldsScrubTheSoftRangeAndTakeAClickToType) {
+  start("--select noise");
+  ASSERT_EQ(state()["values"]["amplitude"], "40.0");
+  const json r = settled_state()["params"]["amplitude"];
+  ASSERT_TRUE(r.is_array());
+  const int x = static_cast<int>((r[0].get<double>() + r[2].get<double>()) / 2),
+            y = static_cast<int>((r[1].get<double>() + r[3].get<double>()) / 2);
+  move_to(x, y);
+  xdo("mousedown 1");
+  for (int dx = 20; dx <= 180; dx += 20) {
+    move_to(x + dx, y);
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  }
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
+      << "the drag made no edit\n"
+      << state().dump();
+  const double dragged = std::stod(state()["values"]["amplitude"].get<std::string>());
+  EXPECT_GT(dragged, 40.0);
+  EXPECT_LE(dragged, 200.0) << "a 180 px drag went past the soft range";
+  EXPECT_FALSE(state()["is_typing"].get<bool>()) << "a drag opened the text field";
+
+  type_param("amplitude", "5000");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 2; }, 30)) << state().dump();
+  EXPECT_EQ(std::stod(state()["values"]["amplitude"].get<std::string>()), 5000.0);
+  ASSERT_TRUE(wait_idle());
+  EXPECT_GT(state()["triangles"].get<int>(), 1000);
+}
+
 // Issue 16: more ways back to a state computed before, each of which made the cave vanish:
 // toggling a node's show-output ring on and off, Ctrl+D, Ctrl+C/Ctrl+V, File > Open of a file with
 // the same content. Also: after Ctrl+A a plain click selects only that node.
@@ -288,10 +341,13 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
   start();
   const auto tris = state()["triangles"].get<int>();
   ASSERT_GT(tris, 1000);
-  auto cave_is_drawn = [&](const char* what) {
+  // A change of what is shown is no edit (the revision stays), so the count is waited for.
+  auto shows = [&](const char* what, int expected) {
     ASSERT_TRUE(wait_idle()) << what;
-    EXPECT_EQ(state()["triangles"], tris) << "the cave vanished after " << what;
+    EXPECT_TRUE(wait_state([&](const json& s) { return s["triangles"] == expected; }, 30))
+        << what << ": " << state()["triangles"] << " triangles shown, not " << expected;
   };
+  auto cave_is_drawn = [&](const char* what) { shows(what, tris); };
   // The ring at the right of Noise's title bar.
   const json noise = settled_state()["nodes"]["noise"];
   const double zoom = state()["zoom"].get<double>();
@@ -299,24 +355,25 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
                ring_y = noise[1].get<double>() + 12 * zoom;
   click(ring_x, ring_y);
   ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "noise"; }, 30));
-  cave_is_drawn("showing Noise's output");
+  // Noise's two outputs, tube and tunnel (paper-default: 18560 + 9280), before the Boolean.
+  shows("showing Noise's output", 27840);
   click(ring_x, ring_y);
   ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 30));
   cave_is_drawn("toggling the show-output ring off");
 
   move_to(300, 850);
   key("ctrl+a");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 7; }, 30));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 8; }, 30));
   click_widget("nodes", "noise");
   ASSERT_TRUE(wait_state([](const json& s) { return s["selection"] == json{"noise"}; }, 30))
       << "a click after Ctrl+A kept the selection: " << state()["selection"].dump();
 
   key("ctrl+d");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 8; }, 30));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 30));
   cave_is_drawn("Ctrl+D");
   key("ctrl+c");
   key("ctrl+v");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 9; }, 30));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 10; }, 30));
   cave_is_drawn("Ctrl+V");
 
   // File > Open of a file with the same content as the one already evaluated.
@@ -334,7 +391,7 @@ TEST_F(EditorUi, EverydayEditsBackToAComputedStateKeepTheCave) {
       << "Open with unsaved changes did not ask";
   click_widget("items", "popup/Discard changes");
   ASSERT_TRUE(wait_state([&](const json& s) {
-    return s["path"] == (dir_ / "same.json").string() && s["node_count"] == 7;
+    return s["path"] == (dir_ / "same.json").string() && s["node_count"] == 8;
   }));
   cave_is_drawn("File > Open of the same content");
 }
@@ -424,6 +481,48 @@ TEST_F(EditorUi, NewWithUnsavedChangesAsksFirst) {
   ASSERT_TRUE(wait_state([](const json& s) { return s["node_count"] == 0; }, 30));
   EXPECT_FALSE(state()["is_dirty"].get<bool>());
   EXPECT_FALSE(fs::exists(recovery)) << "the user discarded: the recovery file goes";
+}
+
+// Issue 15: the viewport's "navmesh" toggle, clicked with the mouse, has the editor check the cave
+// as `grotto check` does and draw the navmesh, the path and the blocked spot over the picture.
+// paper-table2 keeps Table 2's Apply Intersections off: its walk stops at the crossing's walls.
+TEST_F(EditorUi, NavmeshToggleDrawsTheNavmeshAndMarksTheBlockedSpot) {
+  fs::copy_file(source_dir() + "/graphs/paper-table2.json", graph_,
+                fs::copy_options::overwrite_existing);
+  start();
+  ASSERT_FALSE(state()["nav"]["is_shown"].get<bool>());
+  auto is_overlay_cyan = [](int r, int g, int b) { return b > 190 && g > 150 && r < 150; };
+  auto is_marker_red = [](int r, int g, int b) { return r > 200 && g < 90 && b < 90; };
+  const int cyan_before = shot_pixels(is_overlay_cyan, "navmesh-off.png");
+  const int red_before = shot_pixels(is_marker_red, "navmesh-off.png");
+  ASSERT_GE(cyan_before, 0);
+
+  click_widget("items", "viewport.navmesh");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nav"]["is_shown"].get<bool>(); }, 30))
+      << "clicking the navmesh toggle did not tick it\n"
+      << state().dump();
+  move_to(1590, 540);  // off the toggle (once the click is in): no tooltip over the summary
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nav"]["has_result"].get<bool>(); }, 90))
+      << "the navigation check did not reach the viewport\n"
+      << state().dump() << log();
+  ASSERT_TRUE(wait_idle());
+  const json shown = settled_state();
+  EXPECT_TRUE(shown["nav"]["is_shown"].get<bool>());
+  EXPECT_FALSE(shown["nav"]["is_passable"].get<bool>());
+  EXPECT_TRUE(shown["nav"]["is_blocked"].get<bool>());
+  EXPECT_GT(shown["nav"]["edges"].get<int>(), 50);
+  EXPECT_NE(shown["nav"]["summary"].get<std::string>().find("blocked"), std::string::npos)
+      << shown["nav"].dump();
+  EXPECT_FALSE(shown["is_dirty"].get<bool>()) << "showing the navmesh must not edit the graph";
+  const int cyan_after = shot_pixels(is_overlay_cyan, "navmesh-on.png");
+  const int red_after = shot_pixels(is_marker_red, "navmesh-on.png");
+  EXPECT_GT(cyan_after, cyan_before + 500) << "no navmesh drawn";
+  EXPECT_GT(red_after, red_before + 40) << "no blocked marker or red path drawn";
+
+  click_widget("items", "viewport.navmesh");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["nav"]["is_shown"].get<bool>(); }, 30));
+  ASSERT_TRUE(wait_idle());
+  EXPECT_LT(shot_pixels(is_overlay_cyan, "navmesh-off-again.png"), cyan_before + 200);
 }
 
 }  // namespace
