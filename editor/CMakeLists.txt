@@ -5,6 +5,7 @@
 add_library(grotto_editor_model STATIC
   model/commands.cpp
   model/document.cpp
+  model/grouping.cpp
   model/live_eval.cpp
   model/recovery.cpp
 )
@@ -16,6 +17,7 @@ target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
 add_library(grotto_editor_canvas STATIC
   canvas/canvas.cpp
   canvas/file_browser.cpp
+  canvas/grouping.cpp
   canvas/inspector.cpp
   canvas/node_menu.cpp
   canvas/number_field.cpp

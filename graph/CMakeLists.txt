@@ -7,11 +7,13 @@ target_link_libraries(grotto_format PRIVATE grotto_warnings)
 # The DAG core. Knows no geometry: it moves opaque typed values (STYLE.md section 1).
 add_library(grotto_graph STATIC
   cache.cpp
+  compose.cpp
   disk_cache.cpp
   error.cpp
   evaluator.cpp
   graph.cpp
   hash.cpp
+  interface.cpp
   memory.cpp
   node_decl.cpp
   param.cpp

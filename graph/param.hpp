@@ -71,6 +71,9 @@ struct ParamDecl {
   std::vector<ColumnDecl> columns;   // kTable only
   std::string unit;
   std::string doc;  // one line, for a level designer
+  // kString only: a file path. In a graph file it is relative to that file, and it must stay
+  // inside the top-level graph's folder or an asset root (graph/compose.hpp).
+  bool is_file_path = false;
   // kInt/kFloat/kVec3/kRange: the soft range, the values designers use (e.g. a noise amplitude of
   // 0..200 cm of a hard 0..100000). The editor's slider and drag span it; a typed value may go
   // past it up to min/max. Only the editor reads it: it never checks or changes a value. Infinite

@@ -35,6 +35,7 @@ grotto_test(grotto_kernel_tests
 
 grotto_test(grotto_graph_tests
   graph/cache_test.cpp
+  graph/compose_test.cpp
   graph/disk_cache_test.cpp
   graph/graph_test.cpp
   graph/param_test.cpp
@@ -62,6 +63,7 @@ target_link_libraries(grotto_node_tests PRIVATE grotto_nodes)
 grotto_test(grotto_io_tests
   io/cli_test.cpp
   io/check_cli_test.cpp
+  io/compose_cli_test.cpp
   io/loader_corpus_test.cpp
   io/render_cli_test.cpp
   io/scale_test.cpp
@@ -111,6 +113,7 @@ if(GROTTO_BUILD_EDITOR)
     editor/canvas_test.cpp
     editor/export_test.cpp
     editor/file_browser_test.cpp
+    editor/grouping_test.cpp
     editor/inspector_test.cpp
     editor/model_test.cpp
     editor/nav_overlay_test.cpp

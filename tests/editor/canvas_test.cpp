@@ -11,6 +11,7 @@
 #include "editor/canvas/node_menu.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
+#include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 #include "tests/editor/imgui_test_context.hpp"
 
@@ -226,6 +227,7 @@ TEST_F(CanvasHarness, AddNodeMenuSearchesAndEnterAddsTheFirstMatch) {
 
 TEST_F(CanvasHarness, InspectorDrawsEveryParamOfEveryNodeType) {
   for (const auto* d : doc.registry().nodes()) {
+    if (d->is_composite) continue;  // Subgraph, Group: made from a file or a selection
     auto id = add_node(doc, d->type_id, 0, 0);
     ASSERT_TRUE(id.ok()) << d->type_id;
     state.active_node = id.value();
@@ -452,6 +454,23 @@ TEST(NodeMenu, HelpListsPortsAndParamsWithTheirRanges) {
       << help;
   EXPECT_NE(help.find("Inputs"), std::string::npos);
   EXPECT_NE(help.find("seed"), std::string::npos);
+// Issue 13: Ctrl+G collapses the selection into a group; Ctrl+Shift+G puts it back; undoable.
+TEST_F(CanvasHarness, CtrlGGroupsTheSelectionAndCtrlShiftGUngroups) {
+  const std::string before = graph::save_graph(doc.graph());
+  doc.selection() = {"sweep", "noise"};
+  key('G', true);
+  ASSERT_TRUE(doc.graph().find_node("group")) << state.message;
+  EXPECT_FALSE(doc.graph().find_node("sweep"));
+  EXPECT_EQ(doc.graph().links_into("group", "curve").size(), 1u);  // the cut spline.curve link
+  EXPECT_EQ(doc.graph().links_into("export_gltf", "mesh").front().from.node, "group");
+  ImGuiIO& io = ImGui::GetIO();
+  io.KeyShift = true;
+  key('G', true);
+  io.KeyShift = false;
+  EXPECT_FALSE(doc.graph().find_node("group"));
+  EXPECT_EQ(graph::save_graph(doc.graph()), before);
+  key(ImGui::GetKeyIndex(ImGuiKey_Z), true);  // undo the ungroup
+  EXPECT_TRUE(doc.graph().find_node("group"));
 }
 
 }  // namespace
