@@ -611,7 +611,7 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
   } else if (ctrl && pressed('D')) {
     run(CanvasCommand::kDuplicate);
   } else if (ctrl && pressed('G')) {
-    handle_group_key(doc, s, selected, io.KeyShift);
+    handle_group_key(doc, s, {doc.selection().begin(), doc.selection().end()}, io.KeyShift);
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_A))) {
     run(CanvasCommand::kSelectAll);
   } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||
