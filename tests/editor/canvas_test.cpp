@@ -454,6 +454,8 @@ TEST(NodeMenu, HelpListsPortsAndParamsWithTheirRanges) {
       << help;
   EXPECT_NE(help.find("Inputs"), std::string::npos);
   EXPECT_NE(help.find("seed"), std::string::npos);
+}
+
 // Issue 13: Ctrl+G collapses the selection into a group; Ctrl+Shift+G puts it back; undoable.
 TEST_F(CanvasHarness, CtrlGGroupsTheSelectionAndCtrlShiftGUngroups) {
   const std::string before = graph::save_graph(doc.graph());
