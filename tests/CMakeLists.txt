@@ -26,6 +26,7 @@ grotto_test(grotto_kernel_tests
   kernels/gltf_test.cpp
   kernels/navigation_test.cpp
   kernels/noise_test.cpp
+  kernels/overlap_test.cpp
   kernels/render_test.cpp
   kernels/scatter_test.cpp
   kernels/spline_test.cpp

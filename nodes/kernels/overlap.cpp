@@ -1,5 +1,14 @@
 #include "nodes/kernels/overlap.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include "nodes/kernels/embree.hpp"
 
 namespace grotto::kernels {
@@ -48,9 +57,7 @@ void collide(void* user, RTCCollision* collisions, unsigned count) {
   }
 }
 
-}  // namespace
-
-KernelResult<bool> for_each_overlapping_pair(
+KernelResult<bool> embree_pairs(
     const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
     const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
   if (boxes.empty() || (among && among->empty())) return true;
@@ -74,6 +81,192 @@ KernelResult<bool> for_each_overlapping_pair(
     return KernelError{KernelErrc::kFailed, "", "Embree could not intersect the box hierarchies."};
   }
   return true;
+}
+
+// ---- Uniform grid ------------------------------------------------------------------------
+// A swept cave's triangles are all about the same size, so a grid whose cells are about one
+// box wide puts each box in 1 to 8 cells and each cell holds a handful of boxes: candidate
+// pairs come from shared cells, each reported only in the cell that holds the low corner of
+// the two boxes' intersection, so exactly once. Building it is a parallel sort, several times
+// cheaper than a BVH. Boxes of very different sizes, or spread over more cells than the keys
+// hold, go to the BVH instead.
+
+// A box in one cell; in a cell, entries run by the box's low x, so the pair loop sweeps along x
+// and stops at the first box that starts past the current one's end.
+struct Entry {
+  std::uint64_t cell;
+  float lo_x;
+  std::uint32_t box;
+  bool operator<(const Entry& o) const {
+    if (cell != o.cell) return cell < o.cell;
+    if (lo_x != o.lo_x) return lo_x < o.lo_x;
+    return box < o.box;
+  }
+};
+
+constexpr int kAxisBits = 21;
+constexpr std::int64_t kAxisCells = std::int64_t{1} << kAxisBits;
+constexpr std::uint64_t kMaxCellsPerBox = 4096;
+constexpr float kCellScale = 2.0f;  // cell edge over the median box extent
+
+struct Grid {
+  glm::vec3 origin{0.0f};
+  float inverse_size = 1.0f;
+  std::int64_t index(float x, int axis) const {
+    return static_cast<std::int64_t>(std::floor((x - origin[axis]) * inverse_size));
+  }
+  std::uint64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return (static_cast<std::uint64_t>(i) << (2 * kAxisBits)) |
+           (static_cast<std::uint64_t>(j) << kAxisBits) | static_cast<std::uint64_t>(k);
+  }
+  // The box's cell range per axis, inclusive.
+  void range(const Box3& b, std::int64_t lo[3], std::int64_t hi[3]) const {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = index(b.lo[a], a);
+      hi[a] = index(b.hi[a], a);
+    }
+  }
+  std::uint64_t count(const Box3& b) const {
+    std::int64_t lo[3], hi[3];
+    range(b, lo, hi);
+    return static_cast<std::uint64_t>(hi[0] - lo[0] + 1) *
+           static_cast<std::uint64_t>(hi[1] - lo[1] + 1) *
+           static_cast<std::uint64_t>(hi[2] - lo[2] + 1);
+  }
+  template <typename F>
+  void for_each_cell(const Box3& b, F&& f) const {
+    std::int64_t lo[3], hi[3];
+    range(b, lo, hi);
+    for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t k = lo[2]; k <= hi[2]; ++k) f(key(i, j, k));
+  }
+};
+
+bool boxes_touch(const Box3& a, const Box3& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
+// The grid for these boxes, or nothing when they do not suit one (non-finite, a spread past
+// the keys, or so many cells per box that the BVH is cheaper).
+std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
+  Grid g;
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+  std::vector<float> extents;
+  const std::size_t stride = std::max<std::size_t>(1, boxes.size() / 4096);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Box3& b = boxes[i];
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(b.lo[a]) || !std::isfinite(b.hi[a]) || b.lo[a] > b.hi[a])
+        return std::nullopt;
+    }
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+    if (i % stride == 0)
+      extents.push_back(std::max({b.hi.x - b.lo.x, b.hi.y - b.lo.y, b.hi.z - b.lo.z}));
+  }
+  auto middle = extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2);
+  std::nth_element(extents.begin(), middle, extents.end());
+  const float spread = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  // About one typical box per cell; never more cells along an axis than the key holds.
+  const float size = std::max({kCellScale * *middle, spread / static_cast<float>(kAxisCells / 2), 1e-6f});
+  g.origin = lo;
+  g.inverse_size = 1.0f / size;
+  for (int a = 0; a < 3; ++a)
+    if (g.index(hi[a], a) >= kAxisCells) return std::nullopt;
+  return g;
+}
+
+// The grid route; nothing when the boxes do not suit a grid.
+std::optional<KernelResult<bool>> grid_pairs(
+    const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
+    const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
+  const auto grid = make_grid(boxes);
+  if (!grid) return std::nullopt;
+  const std::size_t n = boxes.size();
+  std::vector<char> is_among;
+  std::vector<std::uint64_t> among_cells;  // sorted, unique: the cells an `among` box touches
+  if (among) {
+    is_among.assign(n, 0);
+    for (std::uint32_t i : *among) is_among[i] = 1;
+    for (std::uint32_t i : *among) {
+      if (grid->count(boxes[i]) > kMaxCellsPerBox) return std::nullopt;
+      grid->for_each_cell(boxes[i], [&](std::uint64_t c) { among_cells.push_back(c); });
+    }
+    tbb::parallel_sort(among_cells.begin(), among_cells.end());
+    among_cells.erase(std::unique(among_cells.begin(), among_cells.end()), among_cells.end());
+  }
+  // With `among`, a box enters only the cells an `among` box touches.
+  auto is_wanted = [&](std::uint64_t c) {
+    return !among || std::binary_search(among_cells.begin(), among_cells.end(), c);
+  };
+  std::vector<std::uint32_t> offsets(n + 1, 0);
+  std::atomic<bool> is_too_spread{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      if (grid->count(boxes[i]) > kMaxCellsPerBox) {
+        is_too_spread.store(true, std::memory_order_relaxed);
+        return;
+      }
+      std::uint32_t count = 0;
+      grid->for_each_cell(boxes[i], [&](std::uint64_t c) { count += is_wanted(c) ? 1 : 0; });
+      offsets[i + 1] = count;
+    }
+  });
+  if (is_too_spread) return std::nullopt;
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    total += offsets[i + 1];
+    if (total > 16 * std::uint64_t{n} + 65536) return std::nullopt;  // sizes too varied
+    offsets[i + 1] = static_cast<std::uint32_t>(total);
+  }
+  std::vector<Entry> entries(offsets[n]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      std::uint32_t at = offsets[i];
+      grid->for_each_cell(boxes[i], [&](std::uint64_t c) {
+        if (is_wanted(c)) entries[at++] = Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i)};
+      });
+    }
+  });
+  tbb::parallel_sort(entries.begin(), entries.end());
+  std::vector<std::uint32_t> runs;  // first entry of each cell, then the end
+  for (std::uint32_t e = 0; e < entries.size(); ++e)
+    if (e == 0 || entries[e].cell != entries[e - 1].cell) runs.push_back(e);
+  runs.push_back(static_cast<std::uint32_t>(entries.size()));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      const std::uint64_t cell = entries[runs[k]].cell;
+      for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
+        const std::uint32_t s = entries[x].box;
+        const Box3& a = boxes[s];
+        for (std::uint32_t y = x + 1; y < runs[k + 1] && entries[y].lo_x <= a.hi.x; ++y) {
+          const std::uint32_t t = entries[y].box;
+          if (among && !is_among[s] && !is_among[t]) continue;
+          const Box3& b = boxes[t];
+          if (!boxes_touch(a, b)) continue;
+          // Reported only in the cell of the overlap's low corner, which both boxes enter.
+          const std::uint64_t corner =
+              grid->key(grid->index(std::max(a.lo.x, b.lo.x), 0),
+                        grid->index(std::max(a.lo.y, b.lo.y), 1),
+                        grid->index(std::max(a.lo.z, b.lo.z), 2));
+          if (corner == cell) pair(s, t);
+        }
+      }
+    }
+  });
+  return KernelResult<bool>(true);
+}
+
+}  // namespace
+
+KernelResult<bool> for_each_overlapping_pair(
+    const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
+    const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
+  if (boxes.empty() || (among && among->empty())) return true;
+  if (auto done = grid_pairs(boxes, among, pair)) return std::move(*done);
+  return embree_pairs(boxes, among, pair);
 }
 
 }  // namespace grotto::kernels

@@ -1,0 +1,124 @@
+// The broad phase behind Boolean's intersection tests: every overlapping pair of boxes must be
+// reported, whichever route (grid or BVH) the boxes take.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <mutex>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "nodes/kernels/overlap.hpp"
+
+namespace grotto::kernels {
+namespace {
+
+using Pair = std::pair<std::uint32_t, std::uint32_t>;
+
+bool touch(const Box3& a, const Box3& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
+// Every touching pair (s < t), by testing all of them.
+std::set<Pair> brute_force(const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among) {
+  std::vector<char> is_among(boxes.size(), among ? 0 : 1);
+  if (among)
+    for (std::uint32_t i : *among) is_among[i] = 1;
+  std::set<Pair> out;
+  for (std::uint32_t s = 0; s < boxes.size(); ++s)
+    for (std::uint32_t t = s + 1; t < boxes.size(); ++t)
+      if ((is_among[s] || is_among[t]) && touch(boxes[s], boxes[t])) out.emplace(s, t);
+  return out;
+}
+
+// The touching pairs the broad phase reports (s < t), and how often each came.
+std::set<Pair> reported(const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
+                        std::size_t* repeats = nullptr) {
+  std::mutex lock;
+  std::vector<Pair> all;
+  auto done = for_each_overlapping_pair(boxes, among, [&](std::uint32_t s, std::uint32_t t) {
+    if (!touch(boxes[s], boxes[t])) return;
+    std::lock_guard<std::mutex> guard(lock);
+    all.emplace_back(std::min(s, t), std::max(s, t));
+  });
+  EXPECT_TRUE(done.ok());
+  std::set<Pair> out(all.begin(), all.end());
+  if (repeats) *repeats = all.size() - out.size();
+  return out;
+}
+
+// Small boxes scattered over a slab, like a tube's triangles: the grid route.
+std::vector<Box3> small_boxes(std::size_t count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> place(0.0f, 400.0f), size(5.0f, 30.0f);
+  std::vector<Box3> boxes;
+  for (std::size_t i = 0; i < count; ++i) {
+    const glm::vec3 lo(place(rng), place(rng), 0.1f * place(rng));
+    boxes.push_back(Box3{lo, lo + glm::vec3(size(rng), size(rng), size(rng))});
+  }
+  return boxes;
+}
+
+TEST(Overlap, ReportsEveryTouchingPairOfSmallBoxes) {
+  const auto boxes = small_boxes(3000, 1);
+  const auto expected = brute_force(boxes, nullptr);
+  ASSERT_GT(expected.size(), 1000u);
+  std::size_t repeats = 0;
+  EXPECT_EQ(reported(boxes, nullptr, &repeats), expected);
+  EXPECT_EQ(repeats, 0u);  // the grid reports each pair in one cell only
+}
+
+TEST(Overlap, ReportsPairsThatOnlyShareAFaceOrACorner) {
+  // A lattice of unit cubes: neighbours touch along faces, edges and corners only, exactly on
+  // cell boundaries wherever the grid puts them.
+  std::vector<Box3> boxes;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const glm::vec3 lo(static_cast<float>(i), static_cast<float>(j), static_cast<float>(k));
+        boxes.push_back(Box3{lo, lo + glm::vec3(1.0f)});
+      }
+  const auto expected = brute_force(boxes, nullptr);
+  ASSERT_EQ(expected.size(), 3830u);  // neighbours along the 13 directions of a half-space
+  EXPECT_EQ(reported(boxes, nullptr), expected);
+}
+
+TEST(Overlap, AmongLimitsPairsToTheChosenBoxes) {
+  const auto boxes = small_boxes(3000, 2);
+  std::vector<std::uint32_t> among;
+  for (std::uint32_t i = 0; i < boxes.size(); i += 37) among.push_back(i);
+  const auto expected = brute_force(boxes, &among);
+  ASSERT_GT(expected.size(), 50u);
+  EXPECT_EQ(reported(boxes, &among), expected);
+}
+
+TEST(Overlap, BoxesOfVeryDifferentSizesAreAllFound) {
+  // A few boxes spanning the whole slab among thousands of small ones: too many cells per box
+  // for the grid, so they take the BVH; the answer must not change.
+  auto boxes = small_boxes(2000, 3);
+  boxes.push_back(Box3{glm::vec3(-1000.0f), glm::vec3(5000.0f, 5000.0f, 60.0f)});
+  boxes.push_back(Box3{glm::vec3(100.0f, 100.0f, 0.0f), glm::vec3(300.0f, 120.0f, 5.0f)});
+  const auto expected = brute_force(boxes, nullptr);
+  ASSERT_GT(expected.size(), 2000u);
+  EXPECT_EQ(reported(boxes, nullptr), expected);
+}
+
+TEST(Overlap, IdenticalAndFlatBoxesPairUp) {
+  std::vector<Box3> boxes(40, Box3{glm::vec3(1.0f, 2.0f, 3.0f), glm::vec3(1.0f, 5.0f, 3.0f)});
+  const auto expected = brute_force(boxes, nullptr);
+  ASSERT_EQ(expected.size(), 40u * 39u / 2u);
+  EXPECT_EQ(reported(boxes, nullptr), expected);
+}
+
+TEST(Overlap, NothingToPairReportsNothing) {
+  EXPECT_TRUE(reported({}, nullptr).empty());
+  const auto boxes = small_boxes(10, 4);
+  const std::vector<std::uint32_t> none;
+  EXPECT_TRUE(reported(boxes, &none).empty());
+}
+
+}  // namespace
+}  // namespace grotto::kernels
