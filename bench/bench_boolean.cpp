@@ -48,6 +48,15 @@ Inputs inputs(const char* name) {
   return {kernels::displace_mesh(*tube, np).value(), kernels::displace_mesh(*tunnel, np).value()};
 }
 
+// The kernel's own per-phase wall times of the last iteration, as counters (ms).
+void add_timings(benchmark::State& state, const kernels::BooleanStats& stats) {
+  state.counters["check_ms"] = stats.timings.check_ms;
+  state.counters["broad_ms"] = stats.timings.broad_phase_ms;
+  state.counters["localise_ms"] = stats.timings.localise_ms;
+  state.counters["cgal_ms"] = stats.timings.carve_ms;
+  state.counters["finish_ms"] = stats.timings.finish_ms;
+}
+
 void carve(benchmark::State& state, const char* name, bool is_localised) {
   const Inputs in = inputs(name);
   kernels::BooleanParams params;
@@ -72,6 +81,7 @@ void carve(benchmark::State& state, const char* name, bool is_localised) {
   state.counters["in_tri_per_s"] = benchmark::Counter(
       static_cast<double>(in.tube.triangle_count() + in.tunnel.triangle_count()),
       benchmark::Counter::kIsIterationInvariantRate);
+  add_timings(state, stats);
 }
 
 // One crossing near the start, then a tail of `tail` 15 m segments that meets nothing: with the
@@ -103,11 +113,13 @@ void carve_one_crossing(benchmark::State& state) {
   state.counters["in_triangles"] = static_cast<double>(swept.tube.triangle_count() + swept.tunnel.triangle_count());
   state.counters["carved_triangles"] = static_cast<double>(stats.carved_input_triangles);
   state.counters["spans"] = static_cast<double>(stats.localised_spans);
+  add_timings(state, stats);
 }
 
 BENCHMARK(carve_one_crossing)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json", true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(carve, looping_128, "looping-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 // The global route (every triangle through CGAL), for comparison.
 BENCHMARK_CAPTURE(carve_global, paper_default, "paper-default.json", false)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -59,6 +60,20 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 using OriginMap = SurfaceMesh::Property_map<FaceIndex, std::int64_t>;
 constexpr std::int64_t kUnknownOrigin = -1;
 constexpr std::int64_t kCapOrigin = -2;  // a temporary cap of the localised route
+// Milliseconds since the last call (or construction), for BooleanStats::timings.
+class Lap {
+ public:
+  double next() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 std::int64_t make_origin(std::size_t triangle, bool is_from_cut) {
   return 4 * static_cast<std::int64_t>(triangle) + (is_from_cut ? 2 : 0);
 }
@@ -1113,6 +1128,7 @@ struct BitsHash {
 // in input order, and vertices are numbered by first use.
 KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
                                    bool has_uvs, const BooleanParams& params, BooleanStats stats) {
+  Lap lap;
   // Point ids: the combined weld groups for copied triangles (and carved corners on the seam),
   // fresh ids past them for every other carved position.
   const std::size_t carved_count = pieces.carved.size();
@@ -1139,9 +1155,17 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   std::vector<bool> is_carved(count, false);
   std::fill_n(is_carved.begin(), carved_count, true);
 
+  // The surface check and the rounding check read the same triangles: both at once.
+  const bool is_rounding_checked = params.check_rounding && carved_count > 0;
   EdgeTable table;
-  const std::string problem =
-      manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table);
+  std::string problem;
+  std::vector<bool> marks;
+  tbb::parallel_invoke(
+      [&] { problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table); },
+      [&] {
+        if (is_rounding_checked)
+          stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
+      });
   if (!problem.empty()) {
     return KernelError{KernelErrc::kFailed, "",
                        "The carved cave is not a closed surface after rounding to float32 (" +
@@ -1149,9 +1173,7 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
                            "); move the cave closer to the origin or change the noise "
                            "slightly."};
   }
-  if (params.check_rounding && carved_count > 0) {
-    std::vector<bool> marks;
-    stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
+  if (is_rounding_checked) {
     CGAL::Bbox_3 broken;
     for (std::size_t t = 0; t < count; ++t) {
       const Tri& w = welded[t];
@@ -1261,6 +1283,7 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
     }
   }
   result.stats = stats;
+  result.stats.timings.finish_ms += lap.next();
   return result;
 }
 
@@ -1548,15 +1571,18 @@ void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster
 std::optional<KernelResult<BooleanResult>> carve_locally(
     const Mesh& solid, const Mesh& cut, const Combined& c, const BooleanParams& params,
     TrackingState& state, const std::function<void(double)>& progress,
-    std::optional<KernelError>& failure) {
+    const BooleanStats::Timings& timings, std::optional<KernelError>& failure) {
   if (c.cancelled == 0 || solid.sections.size() != solid.vertex_count() ||
       cut.sections.size() != cut.vertex_count()) {
     return std::nullopt;
   }
   BooleanStats stats;
+  stats.timings = timings;
   stats.cancelled_face_pairs = c.cancelled;
+  Lap lap;
   std::vector<bool> solid_dirty, cut_dirty;
   find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats);
+  stats.timings.broad_phase_ms = lap.next();
   state.poll();
   progress(0.15);
   for (std::uint32_t margin : {1u, 2u, 4u, 8u}) {
@@ -1585,8 +1611,8 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       if (!caps_are_clear(hull_soup, cut_soup)) continue;  // try a wider margin
       const auto clusters = cluster_spans(hull_soup, cut_soup, spans->span_count);
       std::vector<Soup> hull_parts, cut_parts;
-      split_by_cluster(hull_soup, clusters, hull_parts);
-      split_by_cluster(cut_soup, clusters, cut_parts);
+      tbb::parallel_invoke([&] { split_by_cluster(hull_soup, clusters, hull_parts); },
+                           [&] { split_by_cluster(cut_soup, clusters, cut_parts); });
       // CGAL's cost grows with a cluster's triangles (~20 us each, more where they intersect):
       // a cluster past the global route's limit is refused before any work, as the whole
       // cave would be.
@@ -1602,6 +1628,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
                                   "move passages that run side by side apart."};
         return std::nullopt;
       }
+      stats.timings.localise_ms += lap.next();
       // Clusters touch nothing of each other's: carved on their own, in parallel. Each result
       // only depends on its own inputs; they are joined in cluster order.
       std::vector<std::vector<CornerTriangle>> carved(hull_parts.size());
@@ -1623,6 +1650,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         is_done[k] = append_carved(sk, solid, cut, c, carved[k]) ? 1 : 0;
       });
       progress(0.85);
+      stats.timings.carve_ms = lap.next();
       for (std::size_t k = 0; k < carved.size(); ++k) {
         if (!is_done[k]) {
           failure = errors[k];
@@ -1663,12 +1691,30 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
     stats.localised_spans = spans->span_count;
     stats.carved_input_triangles = hull_soup.triangles.size() + cut_soup.triangles.size();
     stats.copied_triangles = pieces.copied.size();
+    stats.timings.localise_ms += lap.next();
     const bool has_uvs = !solid.uvs.empty() || !cut.uvs.empty();
     auto result = finish(std::move(pieces), solid, c, has_uvs, params, stats);
     progress(1.0);
     return result;
   }
   return std::nullopt;
+}
+
+// mean_box_overlaps over the solid's uncancelled triangles and the cut's.
+double estimate_overlaps(const Mesh& solid, const Mesh& cut, const Combined& combined) {
+  std::vector<Box3> boxes;
+  boxes.reserve(solid.triangle_count() + cut.triangle_count());
+  auto add = [&](const Tri& t) {
+    const glm::vec3& a = combined.group_position[t[0]];
+    const glm::vec3& b = combined.group_position[t[1]];
+    const glm::vec3& d = combined.group_position[t[2]];
+    boxes.push_back(Box3{glm::min(a, glm::min(b, d)), glm::max(a, glm::max(b, d))});
+  };
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    if (!combined.solid_gone[t]) add(combined.corners(solid, t, false));
+  const std::size_t solid_count = boxes.size();
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t) add(combined.corners(cut, t, true));
+  return mean_box_overlaps(boxes, solid_count);
 }
 
 KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const BooleanParams& params) {
@@ -1691,6 +1737,8 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
     reported = f;
     if (params.report_progress) params.report_progress(f);
   };
+  Lap lap;
+  BooleanStats::Timings timings;
   TrackingState state;
   state.params = &params;
   // CGAL's refinement creates faces in proportion to the intersections; a few times the input
@@ -1702,39 +1750,33 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   if (auto error = check_arrays(solid, "solid")) return *error;
   if (auto error = check_arrays(cut, "cut")) return *error;
   const Combined combined = combine(solid, cut);
-  if (auto error = validate(solid, combined, false, "solid")) return *error;
-  if (auto error = validate(cut, combined, true, "cut")) return *error;
-  {
-    std::vector<Box3> boxes;
-    boxes.reserve(solid.triangle_count() + cut.triangle_count());
-    auto add = [&](const Tri& t) {
-      const glm::vec3& a = combined.group_position[t[0]];
-      const glm::vec3& b = combined.group_position[t[1]];
-      const glm::vec3& d = combined.group_position[t[2]];
-      boxes.push_back(Box3{glm::min(a, glm::min(b, d)), glm::max(a, glm::max(b, d))});
-    };
-    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-      if (!combined.solid_gone[t]) add(combined.corners(solid, t, false));
-    const std::size_t solid_count = boxes.size();
-    for (std::size_t t = 0; t < cut.triangle_count(); ++t) add(combined.corners(cut, t, true));
-    // A swept cave's triangle touches the boxes of 10 to 60 others (its neighbours, and the
-    // other passage at a crossing); walls shredded by noise far above the wall thickness, or a
-    // tube far wider than its bends, touch hundreds to thousands, and CGAL would take minutes.
-    const double overlaps = mean_box_overlaps(boxes, solid_count);
-    if (overlaps > kMaxMeanOverlaps) {
-      return KernelError{KernelErrc::kFailed, "solid",
-                         "The walls pass through each other almost everywhere (each triangle "
-                         "touches about " +
-                             std::to_string(std::lround(overlaps)) +
-                             " others; a cave's touch under 60), so carving would take far too "
-                             "long. Lower the Noise amplitude (keep it near the wall thickness, "
-                             "outer_radius - inner_radius) or its scale, or make the tube "
-                             "narrower than its bends."};
-    }
+  // The two inputs' checks and the cost estimate read only `combined`: all three at once, the
+  // errors then reported in a fixed order (solid, cut, cost).
+  std::optional<KernelError> solid_error, cut_error;
+  double overlaps = 0;
+  tbb::parallel_invoke([&] { solid_error = validate(solid, combined, false, "solid"); },
+                       [&] { cut_error = validate(cut, combined, true, "cut"); },
+                       [&] { overlaps = estimate_overlaps(solid, cut, combined); });
+  if (solid_error) return *solid_error;
+  if (cut_error) return *cut_error;
+  // A swept cave's triangle touches the boxes of 10 to 60 others (its neighbours, and the
+  // other passage at a crossing); walls shredded by noise far above the wall thickness, or a
+  // tube far wider than its bends, touch hundreds to thousands, and CGAL would take minutes.
+  if (overlaps > kMaxMeanOverlaps) {
+    return KernelError{KernelErrc::kFailed, "solid",
+                       "The walls pass through each other almost everywhere (each triangle "
+                       "touches about " +
+                           std::to_string(std::lround(overlaps)) +
+                           " others; a cave's touch under 60), so carving would take far too "
+                           "long. Lower the Noise amplitude (keep it near the wall thickness, "
+                           "outer_radius - inner_radius) or its scale, or make the tube "
+                           "narrower than its bends."};
   }
+  timings.check_ms = lap.next();
   std::optional<KernelError> local_failure;
   if (params.is_localised) {
-    if (auto local = carve_locally(solid, cut, combined, params, state, progress, local_failure)) {
+    if (auto local =
+            carve_locally(solid, cut, combined, params, state, progress, timings, local_failure)) {
       // A cluster that rounds badly may round cleanly when carved with everything else.
       if (local->ok()) return std::move(*local);
       local_failure = local->error();
@@ -1752,6 +1794,8 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
 
   // Global route: every triangle through CGAL.
   BooleanStats stats;
+  lap.next();
+  stats.timings.check_ms = timings.check_ms;
   SurfaceMesh s = input_mesh(solid, false);
   SurfaceMesh c = input_mesh(cut, true);
   SurfaceMesh hull;
@@ -1761,6 +1805,7 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   }
   progress(0.1);
   if (auto error = carve(s, c, state, stats, progress, 0.1, 0.8)) return *error;
+  stats.timings.carve_ms = lap.next();
   Pieces pieces;
   if (!append_carved(s, solid, cut, combined, pieces.carved)) {
     return KernelError{KernelErrc::kFailed, "",

@@ -60,6 +60,14 @@ struct BooleanStats {
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
   std::size_t copied_triangles = 0;  // solid triangles copied unchanged
   std::size_t lifted_vertices = 0;  // cut vertices moved off a patch it shares with the hull
+  // Where the wall time went, ms (not part of any output; benchmarks and --stats read them).
+  struct Timings {
+    double check_ms = 0;  // weld, cancellation, input validation, overlap estimate
+    double broad_phase_ms = 0;  // localised route: every triangle tested for intersections
+    double localise_ms = 0;  // spans, caps, clusters
+    double carve_ms = 0;  // CGAL (all clusters, or the whole meshes)
+    double finish_ms = 0;  // weld, rounding check, fragments, output mesh
+  } timings;
 };
 
 struct BooleanResult {
