@@ -119,6 +119,7 @@ void carve_one_crossing(benchmark::State& state) {
 BENCHMARK(carve_one_crossing)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json", true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(carve, self_crossing, "self-crossing.json", true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(carve, looping_128, "looping-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 // The global route (every triangle through CGAL), for comparison.

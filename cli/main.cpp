@@ -215,6 +215,7 @@ int run_nodes(bool is_json) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  graph::restart_with_huge_pages(argv);
   graph::keep_freed_memory_for_reuse();
   CLI::App app{"Grotto: procedural 3D caves from node graphs"};
   app.set_version_flag("--version", std::string(GROTTO_VERSION));

@@ -9,4 +9,13 @@ namespace grotto::graph {
 // freed memory in the process for reuse instead. Call once at start-up; harmless elsewhere.
 void keep_freed_memory_for_reuse();
 
+// The page faults left are the first touch of each 4 KB page of the heap (~20% of a 128-point
+// cave's CPU time here). glibc backs its heaps with transparent huge pages when the tunable
+// glibc.malloc.hugetlb=1 is set, but it reads tunables only when a process starts. So, called
+// first thing in main: when the tunable is not set (and GROTTO_HUGE_PAGES is not "0"), this
+// execs the same program again with it added to GLIBC_TUNABLES, once (the new process sees the
+// tunable and goes on). Returns only when no restart happened (already set, opted out, not
+// glibc, or the exec failed); the output never depends on it.
+void restart_with_huge_pages(char** argv);
+
 }  // namespace grotto::graph

@@ -179,9 +179,13 @@ struct OriginVisitor : PMP::Corefinement::Default_visitor<SurfaceMesh> {
 
 using FacePairs = std::vector<std::pair<FaceIndex, FaceIndex>>;
 
+// On all cores; sorted, so that what is read from the pairs does not depend on the schedule.
 FacePairs self_intersecting_pairs(const SurfaceMesh& m) {
   FacePairs pairs;
-  PMP::self_intersections<CGAL::Sequential_tag>(m, std::back_inserter(pairs));
+  PMP::self_intersections<CGAL::Parallel_if_available_tag>(m, std::back_inserter(pairs));
+  for (auto& [a, b] : pairs)
+    if (b < a) std::swap(a, b);
+  std::sort(pairs.begin(), pairs.end());
   return pairs;
 }
 
@@ -1020,7 +1024,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
     r.is_fixed = PMP::experimental::autorefine_and_remove_self_intersections(
                      *r.mesh, PMP::parameters::visitor(v)) &&
                  is_sound(*r.mesh, true) &&
-                 !PMP::does_self_intersect<CGAL::Sequential_tag>(*r.mesh);
+                 !PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(*r.mesh);
   };
   tbb::parallel_invoke([&] { repair(repairs[0]); }, [&] { repair(repairs[1]); });
   for (const Repair& r : repairs)
