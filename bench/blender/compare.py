@@ -158,9 +158,10 @@ def main():
             runs.append({"grotto": g_wall, "grotto_cpu": g_cpu, "blender": inner["total_s"],
                          "blender_eval": inner["eval_s"], "blender_process": b_wall})
             print("N=%d run %d: grotto %.3f s (cpu %.3f s), blender tree+export %.3f s "
-                  "(tree %.3f s), blender process %.3f s, load %s"
-                  % (n, r + 1, g_wall, g_cpu, inner["total_s"], inner["eval_s"], b_wall,
-                     load_text()), file=sys.stderr)
+                  "(tree %.3f s), blender process %.3f s, blender cave edges not on 2 faces %s, "
+                  "load %s" % (n, r + 1, g_wall, g_cpu, inner["total_s"], inner["eval_s"], b_wall,
+                               inner.get("cave_edges_not_two_faces"), load_text()),
+                  file=sys.stderr)
         rows.append((n, runs))
         caves.append((n, stats.stats(g_glb), stats.stats(b_glb)))
     load_after = load_text()
@@ -180,25 +181,25 @@ def main():
 
     print("\n| N | triangles Grotto / Blender | size (cm, glTF x y z) Grotto / Blender "
           "| largest size difference | crossings carved Grotto / Blender (expected) "
-          "| instances Grotto / Blender |")
-    print("| --- | --- | --- | --- | --- | --- |")
+          "| edges not shared by 2 triangles Grotto / Blender | instances Grotto / Blender |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     problems = []
     for n, g, b in caves:
         diff = max(abs(a - c) / max(abs(a), 1.0) for a, c in zip(g["size"], b["size"]))
-        print("| %d | %s / %s | %s / %s | %.1f %% | %s / %s (%d) | %d / %d |" % (
+        print("| %d | %s / %s | %s / %s | %.1f %% | %s / %s (%d) | %d / %d | %d / %d |" % (
             n, format(g["triangles"], ","), format(b["triangles"], ","),
             " × ".join("%.0f" % v for v in g["size"]), " × ".join("%.0f" % v for v in b["size"]),
-            100 * diff, g["crossings"], b["crossings"], n // 8, g["instances"], b["instances"]))
+            100 * diff, g["crossings"], b["crossings"], n // 8,
+            g["non_manifold_or_open_edges"], b["non_manifold_or_open_edges"],
+            g["instances"], b["instances"]))
         if diff > SIZE_TOLERANCE:
             problems.append("N=%d: the bounds differ by %.1f %%" % (n, 100 * diff))
         if abs(g["triangles"] - b["triangles"]) > TRIANGLE_TOLERANCE * g["triangles"]:
             problems.append("N=%d: triangle counts %d and %d" % (n, g["triangles"], b["triangles"]))
         for name, cave in (("Grotto", g), ("Blender", b)):
             if cave["crossings"] != n // 8:
-                problems.append("N=%d: %s's cave has %s crossings carved, not %d (euler %d, "
-                                "%d open or non-manifold edges)"
-                                % (n, name, cave["crossings"], n // 8, cave["euler"],
-                                   cave["non_manifold_or_open_edges"]))
+                problems.append("N=%d: %s's cave has %s crossings carved, not %d (euler %d)"
+                                % (n, name, cave["crossings"], n // 8, cave["euler"]))
     if problems:
         fail("the two caves differ: " + "; ".join(problems))
 

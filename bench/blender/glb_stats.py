@@ -7,8 +7,11 @@ The cave is the mesh with the most triangles; every other node with a mesh (or e
 EXT_mesh_gpu_instancing instance) counts as an instance. Topology: the carved cave of a path
 with k crossings is one closed surface of genus 2k + 1 (the passage's and the outer hull's
 genus k each, joined by the two annular end caps), so its Euler characteristic is -4k and
-`crossings` = (2 * components - 2 - euler) / 4 when it is closed; an uncarved crossing
-(walls left standing) does not change the genus and is not counted.
+`crossings` = (2 * components - 2 - euler) / 4; an uncarved crossing (walls left standing)
+does not change the genus and is not counted. `non_manifold_or_open_edges` counts the edges
+not shared by exactly two triangles once positions are welded: 0 for a closed 2-manifold cave.
+A few such edges from slivers (a degenerate triangle on one edge adds one vertex, two edges
+and one face) leave the Euler characteristic, and so the count, unchanged.
 
 Plain Python 3, no numpy: usage `glb_stats.py FILE.glb`.
 """
@@ -142,7 +145,7 @@ def topology(positions, triangles):
     open_edges = sum(1 for n in edges.values() if n != 2)
     return {"welded_vertices": len(used), "components": components, "euler": euler,
             "non_manifold_or_open_edges": open_edges,
-            "crossings": crossings(components, euler) if open_edges == 0 else None}
+            "crossings": crossings(components, euler)}
 
 
 def stats(path):
@@ -165,21 +168,20 @@ def stats(path):
         for r in range(3):
             v = world[r][0] * p[0] + world[r][1] * p[1] + world[r][2] * p[2] + world[r][3]
             lo[r], hi[r] = min(lo[r], v), max(hi[r], v)
-    instances = 0
+    per_mesh = {}
     for n, _ in nodes:
         if n is node:
             continue
         gpu = n.get("extensions", {}).get("EXT_mesh_gpu_instancing")
-        if gpu:
-            first = next(iter(gpu["attributes"].values()))
-            instances += doc["accessors"][first]["count"]
-        else:
-            instances += 1
+        count = doc["accessors"][next(iter(gpu["attributes"].values()))]["count"] if gpu else 1
+        name = doc["meshes"][n["mesh"]].get("name", str(n["mesh"]))
+        per_mesh[name] = per_mesh.get(name, 0) + count
+    instances = sum(per_mesh.values())
     out = {"file": path, "cave_mesh": doc["meshes"][cave].get("name", str(cave)),
            "vertices": len(positions), "triangles": len(triangles),
            "bounds_min": [round(v, 1) for v in lo], "bounds_max": [round(v, 1) for v in hi],
            "size": [round(h - l, 1) for l, h in zip(lo, hi)], "instances": instances,
-           "instance_meshes": len(sizes) - 1}
+           "instance_meshes": len(sizes) - 1, "instances_per_mesh": per_mesh}
     out.update(topology(positions, triangles))
     return out
 

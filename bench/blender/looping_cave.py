@@ -26,17 +26,23 @@ Blender"):
   channels of one octave of Perlin noise (Noise Texture colour, detail 0) at scale 1/250,
   amplitude A = 20 cm: Grotto's displacement (nodes/kernels/noise.hpp) with Blender's noise.
 - Boolean: Mesh Boolean, Difference, Self Intersection on (the hull crosses itself N/8 times):
-  the union of the hull minus the union of the tunnel, as Grotto's Boolean (docs/boolean.md).
-- Scatter: a point every 200 cm of the curve (one candidate, on the curve), one ray down and
-  one up against the carved cave; floor hits within 60 degrees of horizontal get a rock (an
-  icosphere of 1,280 triangles, radius 20) with probability 0.15, ceiling hits a stalactite
-  (a 12-sided cone, 10 rings, radius 22, length 120) with probability 0.5, scale 0.8-1.5.
-- Export: glTF binary with the modifier applied; each instance becomes a glTF node that
-  references one shared mesh per asset.
+  the union of the hull minus the union of the tunnel, as Grotto's Boolean (docs/boolean.md);
+  then Triangulate (Beauty), as Grotto writes triangles.
+- Scatter: a point every 200 cm of the curve (one candidate, moved sideways by up to
+  0.8 x 250 cm), one ray down and one up against the carved cave; floor hits within 60 degrees
+  of horizontal get a rock (an icosphere of 1,280 triangles, radius 20) with probability 0.15,
+  ceiling hits a stalactite (a 12-sided cone, 10 rings, radius 22, length 120) with
+  probability 0.5, scale 0.8-1.5. Random draws differ from Grotto's, so the counts differ a
+  little.
+- Export: the evaluated cave copied once into a plain mesh object and each instance into an
+  object sharing its asset's mesh (as_plain_objects says why), then glTF binary: each
+  instance is a glTF node referencing one of two shared meshes, as Grotto's ExportGltf writes.
 
 It prints one machine-readable line on stdout:
     BLENDER_BENCH {"count": 8, "eval_s": ..., "export_s": ..., "total_s": ..., ...}
-eval_s is the depsgraph evaluation of the tree, export_s the glTF export, total_s both.
+eval_s is the depsgraph evaluation of the tree, export_s the copy and the glTF export, total_s
+both; Blender's start-up and the tree's construction are not in them (compare-blender.sh also
+times the whole process). --render writes a Workbench picture after the timed part.
 """
 import argparse
 import importlib.util
@@ -47,8 +53,9 @@ import sys
 import time
 
 import bmesh
-import mathutils
 import bpy
+import mathutils
+import numpy  # Blender's glTF exporter needs it too
 
 SUBDIVISIONS = 16      # samples per segment (Grotto Spline `subdivisions`)
 RESOLUTION = 32        # points around the profile (Sweep `resolution`)
@@ -58,6 +65,7 @@ AMPLITUDE = 20.0       # cm (Noise `amplitude`, one octave)
 NOISE_SCALE = 1.0 / 250.0  # 1/cm (Noise `scale`)
 END_TRIM = 40.0        # cm cut off each end of the hull's curve (see above)
 SPACING = 200.0        # cm (Scatter `spacing`, one candidate)
+OFFSET_FRACTION = 0.8  # Scatter `offset_fraction`
 RAY_LENGTH = 1000.0    # cm, longer than the passage is wide
 MAX_SLOPE_DEG = 60.0   # Scatter `max_slope_deg`
 FLOOR_DENSITY = 0.15   # Scatter `floor_density`
@@ -279,8 +287,18 @@ def build_tree(path, rock, stalactite):
     cave = t.out(t.node("GeometryNodeTriangulate", {"Mesh": t.out(boolean, "Mesh")},
                         quad_method="BEAUTY", ngon_method="BEAUTY"))
 
-    points = t.out(t.node("GeometryNodeCurveToPoints", {"Curve": curve, "Length": SPACING},
-                          mode="LENGTH"), "Points")
+    samples = t.node("GeometryNodeCurveToPoints", {"Curve": curve, "Length": SPACING},
+                     mode="LENGTH")
+    # One candidate per sample, moved sideways (horizontal, across the passage) by a random
+    # amount within offset_fraction x the passage radius, as Grotto's Scatter does.
+    side = t.vmath("NORMALIZE", t.vmath("CROSS_PRODUCT", t.out(samples, "Tangent"),
+                                        (0.0, 0.0, 1.0)))
+    lateral = t.node("FunctionNodeRandomValue", {"Min": -OFFSET_FRACTION * INNER_RADIUS,
+                                                 "Max": OFFSET_FRACTION * INNER_RADIUS,
+                                                 "Seed": 20}, data_type="FLOAT")
+    points = t.out(t.node("GeometryNodeSetPosition", {
+        "Geometry": t.out(samples, "Points"), "Offset": t.vmath("SCALE", side,
+                                                                 t.out(lateral, 1))}))
     cos_slope = math.cos(math.radians(MAX_SLOPE_DEG))
     floor = scattered(t, points, cave, (0.0, 0.0, -1.0), FLOOR_DENSITY, cos_slope, 0,
                       object_info(t, rock, True), None)
@@ -371,10 +389,18 @@ def main():
                               export_animations=False, export_extras=False)
     t2 = time.perf_counter()
     instances = len(exported) - 1
+    # Edges of the exported cave not shared by exactly two faces, in Blender's own topology
+    # (before the .glb welds equal positions): 0 for a closed 2-manifold mesh.
+    mesh = exported[0].data
+    loop_edges = numpy.empty(len(mesh.loops), dtype=numpy.int64)
+    mesh.loops.foreach_get("edge_index", loop_edges)
+    uses = numpy.bincount(loop_edges, minlength=len(mesh.edges))
+    open_edges = int(numpy.count_nonzero(uses != 2))
     print("BLENDER_BENCH " + json.dumps({
         "count": len(points), "eval_s": round(t1 - t0, 4), "export_s": round(t2 - t1, 4),
         "total_s": round(t2 - t0, 4), "blender": bpy.app.version_string,
-        "instances": instances, "output": args.output}, sort_keys=True))
+        "instances": instances, "cave_edges_not_two_faces": open_edges,
+        "output": args.output}, sort_keys=True))
     sys.stdout.flush()
     if args.render:
         render_preview(exported[0], os.path.abspath(args.render))
