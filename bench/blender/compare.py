@@ -153,10 +153,11 @@ def main():
         runs = []
         for r in range(args.repeat):
             g_wall, g_cpu, _ = timed(g_cmd)
-            b_wall, _, out = timed(b_cmd, env)
+            b_wall, b_cpu, out = timed(b_cmd, env)
             inner = blender_timing(out)
             runs.append({"grotto": g_wall, "grotto_cpu": g_cpu, "blender": inner["total_s"],
-                         "blender_eval": inner["eval_s"], "blender_process": b_wall})
+                         "blender_eval": inner["eval_s"], "blender_process": b_wall,
+                         "blender_cpu": b_cpu})
             print("N=%d run %d: grotto %.3f s (cpu %.3f s), blender tree+export %.3f s "
                   "(tree %.3f s), blender process %.3f s, blender cave edges not on 2 faces %s, "
                   "load %s" % (n, r + 1, g_wall, g_cpu, inner["total_s"], inner["eval_s"], b_wall,
@@ -170,13 +171,14 @@ def main():
           "start, %s at the end%s.\n" % (version, args.repeat, load_before, load_after,
                                          ", both under nice -n %d" % args.nice if args.nice else ""))
     print("| N | Grotto `eval` process | Grotto CPU / wall | Blender tree + export "
-          "| Blender process | ratio (tree + export / Grotto) |")
-    print("| --- | --- | --- | --- | --- | --- |")
+          "| Blender process | Blender CPU / wall | ratio (tree + export / Grotto) |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     for n, runs in rows:
-        print("| %d | %s s | %s | %s s | %s s | %s× |" % (
+        print("| %d | %s s | %s | %s s | %s s | %s | %s× |" % (
             n, span([r["grotto"] for r in runs]),
             span([r["grotto_cpu"] / r["grotto"] for r in runs]),
             span([r["blender"] for r in runs]), span([r["blender_process"] for r in runs]),
+            span([r["blender_cpu"] / r["blender_process"] for r in runs]),
             span([r["blender"] / r["grotto"] for r in runs], "%.1f")))
 
     print("\n| N | triangles Grotto / Blender | size (cm, glTF x y z) Grotto / Blender "
