@@ -7,6 +7,10 @@ Run in Blender's background mode (bench/compare-blender.sh does it for you):
     blender -b --factory-startup --python-exit-code 1 -P bench/blender/looping_cave.py -- \
         --count 8 -o out/blender-8.glb [--graph GRAPH.json] [--render out/blender-8.png]
 
+With a pyenv or venv python3 first on PATH, a system Blender's embedded Python takes that
+prefix and loses the system packages (numpy, which the glTF exporter needs): run it with
+PATH=/usr/bin:$PATH, as compare-blender.sh does.
+
 The control points are scripts/make-example-graphs.py's `looping_points(count)` (imported, not
 copied), or the Spline points of --graph, turned back from glTF's Y-up to Blender's Z-up
 ((x, y, z) -> (x, -z, y)); the exporter turns them Y-up again, so both .glb files share axes.
