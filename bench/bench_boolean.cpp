@@ -55,12 +55,16 @@ void add_timings(benchmark::State& state, const kernels::BooleanStats& stats) {
   state.counters["localise_ms"] = stats.timings.localise_ms;
   state.counters["cgal_ms"] = stats.timings.carve_ms;
   state.counters["finish_ms"] = stats.timings.finish_ms;
+  state.counters["clusters"] = static_cast<double>(stats.carved_clusters);
+  state.counters["united"] = static_cast<double>(stats.united_clusters);
 }
 
-void carve(benchmark::State& state, const char* name, bool is_localised) {
+void carve(benchmark::State& state, const char* name, bool is_localised,
+           bool is_united_by_span = true) {
   const Inputs in = inputs(name);
   kernels::BooleanParams params;
   params.is_localised = is_localised;
+  params.is_united_by_span = is_united_by_span;
   std::size_t triangles = 0;
   kernels::BooleanStats stats;
   for (auto _ : state) {
@@ -120,6 +124,9 @@ BENCHMARK(carve_one_crossing)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmar
 
 BENCHMARK_CAPTURE(carve, paper_default, "paper-default.json", true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(carve, self_crossing, "self-crossing.json", true)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The same with every cluster autorefined as one mesh (is_united_by_span off): what uniting the
+// spans one by one saves.
+BENCHMARK_CAPTURE(carve, self_crossing_autorefined, "self-crossing.json", true, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(carve, looping_128, "looping-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(carve, long_cave_128, "long-cave-128.json", true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 // The global route (every triangle through CGAL), for comparison.

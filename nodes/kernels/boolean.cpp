@@ -142,6 +142,8 @@ struct TrackingState {
   const BooleanParams* params = nullptr;
   std::size_t face_budget = 0;
   std::size_t created = 0;
+  bool is_copy_reversed = true;  // a difference copies the cut's faces reversed; a union does not
+  std::size_t intersection_points = 0;
 
   OriginMap& map_of(const SurfaceMesh& m) {
     for (auto& [mesh, map] : maps)
@@ -170,7 +172,13 @@ struct OriginVisitor : PMP::Corefinement::Default_visitor<SurfaceMesh> {
   void after_face_copy(FaceIndex from, const SurfaceMesh& source, FaceIndex to,
                        SurfaceMesh& target) {
     const std::int64_t o = state->map_of(source)[from];
-    state->map_of(target)[to] = (&source != &target && o >= 0) ? (o ^ 1) : o;
+    const bool is_reversed = state->is_copy_reversed && &source != &target && o >= 0;
+    state->map_of(target)[to] = is_reversed ? (o ^ 1) : o;
+  }
+  template <typename Halfedge>
+  void intersection_point_detected(std::size_t, int, Halfedge, Halfedge, const SurfaceMesh&,
+                                   const SurfaceMesh&, bool, bool) {
+    ++state->intersection_points;
   }
   void progress_filtering_intersections(double) const { state->poll(); }
   void triangulating_faces_step() const {}
@@ -979,8 +987,8 @@ std::size_t lift_shared_patches(const SurfaceMesh& hull, SurfaceMesh& cut) {
 // "f:origin" maps; `state` tracks origins through CGAL's refinement.
 std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& state,
                                  BooleanStats& stats, const std::function<void(double)>& progress,
-                                 double from, double to) {
-  stats.lifted_vertices += lift_shared_patches(s, c);
+                                 double from, double to, bool is_united = false) {
+  if (!is_united) stats.lifted_vertices += lift_shared_patches(s, c);
   state.maps = {{&s, s.property_map<FaceIndex, std::int64_t>("f:origin").first},
                 {&c, c.property_map<FaceIndex, std::int64_t>("f:origin").first}};
   // Self-union first: corefining self-intersecting inputs returns true with a wrong,
@@ -1026,7 +1034,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
                  is_sound(*r.mesh, true) &&
                  !PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(*r.mesh);
   };
-  tbb::parallel_invoke([&] { repair(repairs[0]); }, [&] { repair(repairs[1]); });
+  if (!is_united) tbb::parallel_invoke([&] { repair(repairs[0]); }, [&] { repair(repairs[1]); });
   for (const Repair& r : repairs)
     if (!r.is_fixed) return unresolved(r.name, r.place.empty() ? place_of(*r.mesh) : r.place);
   if (progress) progress(from + 0.6 * (to - from));
@@ -1048,6 +1056,90 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
   }
   if (progress) progress(to);
   return std::nullopt;
+}
+
+// ---- Self-union of a cluster, span by span --------------------------------------------------
+//
+// A cluster is usually two or more spans that meet each other, each free of self-intersections
+// on its own (a crossing of two passages). Their union by corefinement, one span at a time, costs
+// a fraction of autorefining the whole cluster as one mesh (measured: 3-4 ms against 9-17 ms per
+// mesh of 1,152 faces). When a span meets itself, or CGAL refuses, or the union is not a sound,
+// intersection-free solid, the caller autorefines the cluster instead, as before.
+
+// The soup's spans as closed meshes of their own, in span order; false when a span is not one.
+bool split_by_span(const Soup& soup, std::vector<SurfaceMesh>& out) {
+  std::map<std::int32_t, std::vector<std::size_t>> by_span;
+  for (std::size_t t = 0; t < soup.triangles.size(); ++t) by_span[soup.spans[t]].push_back(t);
+  out.assign(by_span.size(), SurfaceMesh{});
+  std::size_t k = 0;
+  for (const auto& [span, triangles] : by_span) {
+    Soup part;
+    std::unordered_map<std::uint32_t, std::uint32_t> local;
+    for (std::size_t t : triangles) {
+      Tri tri;
+      for (int i = 0; i < 3; ++i) {
+        const std::uint32_t v = soup.triangles[t][i];
+        auto [it, is_new] = local.try_emplace(v, static_cast<std::uint32_t>(part.points.size()));
+        if (is_new) part.points.push_back(soup.points[v]);
+        tri[i] = it->second;
+      }
+      part.triangles.push_back(tri);
+      part.origins.push_back(soup.origins[t]);
+    }
+    if (!to_closed_mesh(part, out[k++])) return false;
+  }
+  return true;
+}
+
+// The union of `pieces` in `out` (the first piece, grown); false when it does not apply.
+bool unite_pieces(std::vector<SurfaceMesh>& pieces, TrackingState& state, std::size_t& count,
+                  SurfaceMesh& out) {
+  if (pieces.size() < 2) return false;
+  for (SurfaceMesh& piece : pieces)
+    if (PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(piece)) return false;
+  out = std::move(pieces[0]);
+  state.is_copy_reversed = false;
+  for (std::size_t i = 1; i < pieces.size(); ++i) {
+    state.maps = {{&out, out.property_map<FaceIndex, std::int64_t>("f:origin").first},
+                  {&pieces[i], pieces[i].property_map<FaceIndex, std::int64_t>("f:origin").first}};
+    OriginVisitor visitor;
+    visitor.state = &state;
+    state.poll();
+    if (!PMP::corefine_and_compute_union(out, pieces[i], out, PMP::parameters::visitor(visitor),
+                                         PMP::parameters::default_values(),
+                                         PMP::parameters::default_values())) {
+      return false;
+    }
+  }
+  count += state.intersection_points;
+  return is_sound(out, true) && !PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(out);
+}
+
+// The hull and the cut of one cluster, each united span by span; false when that does not apply
+// (fewer than two spans, a patch the hull and cut share, or unite_pieces refuses).
+bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
+                   BooleanStats& stats, SurfaceMesh& united_hull, SurfaceMesh& united_cut) {
+  {
+    // lift_shared_patches must see the cluster whole; where it would lift, autorefine.
+    SurfaceMesh whole_hull, whole_cut;
+    if (!to_closed_mesh(hull, whole_hull) || !to_closed_mesh(cut, whole_cut)) return false;
+    if (lift_shared_patches(whole_hull, whole_cut) > 0) return false;
+  }
+  std::vector<SurfaceMesh> hull_pieces, cut_pieces;
+  TrackingState hull_state = base, cut_state = base;
+  bool is_hull_united = false, is_cut_united = false;
+  tbb::parallel_invoke(
+      [&] {
+        is_hull_united = split_by_span(hull, hull_pieces) &&
+                         unite_pieces(hull_pieces, hull_state, stats.solid_self_intersections,
+                                      united_hull);
+      },
+      [&] {
+        is_cut_united = split_by_span(cut, cut_pieces) &&
+                        unite_pieces(cut_pieces, cut_state, stats.cut_self_intersections,
+                                     united_cut);
+      });
+  return is_hull_united && is_cut_united;
 }
 
 // ---- Output corners ----------------------------------------------------------------------
@@ -1646,8 +1738,17 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
             std::min(state.face_budget,
                      2 * (hull_parts[k].triangles.size() + cut_parts[k].triangles.size()) + 16384);
         SurfaceMesh sk, kk;
-        if (!to_closed_mesh(hull_parts[k], sk) || !to_closed_mesh(cut_parts[k], kk)) return;
-        if (auto e = carve(sk, kk, cluster_state, local[k], nullptr, 0, 0)) {
+        BooleanStats united_stats = local[k];
+        const bool is_united = params.is_united_by_span &&
+                               unite_cluster(hull_parts[k], cut_parts[k], cluster_state,
+                                             united_stats, sk, kk);
+        if (is_united) {
+          local[k] = united_stats;
+          local[k].united_clusters = 1;
+        } else if (!to_closed_mesh(hull_parts[k], sk) || !to_closed_mesh(cut_parts[k], kk)) {
+          return;
+        }
+        if (auto e = carve(sk, kk, cluster_state, local[k], nullptr, 0, 0, is_united)) {
           errors[k] = std::move(e);
           return;
         }
@@ -1665,6 +1766,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         stats.snapped_edges += local[k].snapped_edges;
         stats.cut_self_intersections += local[k].cut_self_intersections;
         stats.lifted_vertices += local[k].lifted_vertices;
+        stats.united_clusters += local[k].united_clusters;
       }
       stats.carved_clusters = carved.size();
       // The carved spans must end exactly on the rings they were cut from: the hull's border

@@ -32,6 +32,10 @@ struct BooleanParams {
   // the solid is copied unchanged. When it does not apply, the whole meshes are carved. Off:
   // always carve the whole meshes (slower; the reference the tests compare against).
   bool is_localised = true;
+  // On the localised route, unite the spans of a cluster one by one by corefinement before the
+  // difference, instead of autorefining the cluster as one mesh, wherever each span is free of
+  // self-intersections (several times cheaper). Off: always autorefine (the reference).
+  bool is_united_by_span = true;
   // The whole meshes (or one cluster of crossings) go through CGAL only up to this many
   // triangles (solid + cut, ~20 us each, several times that where they intersect);
   // larger inputs that cannot be carved span by span fail with a message instead of running
@@ -47,7 +51,7 @@ struct BooleanParams {
 struct BooleanStats {
   std::size_t cancelled_face_pairs = 0;  // cut triangles equal to a solid triangle reversed
   std::size_t solid_self_intersections =
-      0;  // intersecting triangle pairs CGAL resolved in the solid
+      0;  // intersections CGAL resolved in the solid (triangle pairs, or points where spans met)
   std::size_t cut_self_intersections = 0;  // ... in the cut
   std::size_t component_count = 0;  // connected surfaces in the output
   std::size_t removed_fragment_count = 0;  // pieces dropped by min_fragment
@@ -57,6 +61,7 @@ struct BooleanStats {
   std::size_t snapped_edges = 0;  // sliver edges (< 0.1 mm) collapsed so rounding stays clean
   std::size_t localised_spans = 0;  // spans carved on their own; 0: carved globally
   std::size_t carved_clusters = 0;  // groups of spans carved independently, in parallel
+  std::size_t united_clusters = 0;  // of which united span by span (is_united_by_span)
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
   std::size_t copied_triangles = 0;  // solid triangles copied unchanged
   std::size_t lifted_vertices = 0;  // cut vertices moved off a patch it shares with the hull

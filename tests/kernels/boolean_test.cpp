@@ -472,3 +472,35 @@ TEST(BooleanRounding, PaperCaveUnder80CmOfNoiseKeepsTheGuarantees) {
   EXPECT_GT(c.local.stats.carved_clusters, 1u);
   EXPECT_GT(c.local.stats.snapped_edges, 0u);
 }
+
+TEST(BooleanLocalised, UnitingSpansOneByOneGivesTheSameBytesAsAutorefining) {
+  // Uniting a cluster's spans by corefinement, one span at a time, replaces the autorefinement
+  // of the cluster as one mesh where every span is free of self-intersections: same cave, same
+  // bytes, for a crossing, a noisy crossing and a junction of merged tubes.
+  const SweepResult a = swept({{-1500, 0, 0}, {0, 0, 0}, {1500, 0, 0}});
+  const SweepResult b = swept({{0, 40, -1500}, {0, 40, 0}, {0, 40, 1500}});
+  auto junction_solid = grotto::kernels::concatenate_meshes({&a.tube, &b.tube});
+  auto junction_cut = grotto::kernels::concatenate_meshes({&a.tunnel, &b.tunnel});
+  ASSERT_TRUE(junction_solid.ok() && junction_cut.ok());
+  const SweepResult crossing = swept(kCrossing);
+  const SweepResult rough = noisy(crossing, 30);
+  const std::vector<std::pair<const Mesh*, const Mesh*>> cases = {
+      {&crossing.tube, &crossing.tunnel},
+      {&rough.tube, &rough.tunnel},
+      {&junction_solid.value(), &junction_cut.value()}};
+  BooleanParams autorefined;
+  autorefined.is_united_by_span = false;
+  for (const auto& [solid, cut] : cases) {
+    auto united = grotto::kernels::subtract_meshes(*solid, *cut, {});
+    auto reference = grotto::kernels::subtract_meshes(*solid, *cut, autorefined);
+    ASSERT_TRUE(united.ok()) << united.error().message;
+    ASSERT_TRUE(reference.ok()) << reference.error().message;
+    EXPECT_GT(united.value().stats.united_clusters, 0u);
+    EXPECT_EQ(reference.value().stats.united_clusters, 0u);
+    EXPECT_GT(united.value().stats.cut_self_intersections, 0u);
+    expect_guarantees(united.value());
+    ASSERT_FALSE(united.value().mesh.indices.empty());
+    EXPECT_EQ(united.value().mesh.positions, reference.value().mesh.positions);
+    EXPECT_EQ(united.value().mesh.indices, reference.value().mesh.indices);
+  }
+}
