@@ -21,6 +21,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <glm/common.hpp>
@@ -564,12 +565,14 @@ bool boxes_touch(const Box3& a, const Box3& b) {
 std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
                               const std::vector<bool>* among, std::vector<bool>& marks) {
   std::vector<Box3> boxes(triangles.size());
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    const CGAL::Bbox_3 b = points[triangles[t][0]].bbox() + points[triangles[t][1]].bbox() +
-                           points[triangles[t][2]].bbox();
-    boxes[t] = Box3{{float_below(b.xmin()), float_below(b.ymin()), float_below(b.zmin())},
-                    {float_above(b.xmax()), float_above(b.ymax()), float_above(b.zmax())}};
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size()), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      const CGAL::Bbox_3 b = points[triangles[t][0]].bbox() + points[triangles[t][1]].bbox() +
+                             points[triangles[t][2]].bbox();
+      boxes[t] = Box3{{float_below(b.xmin()), float_below(b.ymin()), float_below(b.zmin())},
+                      {float_above(b.xmax()), float_above(b.ymax()), float_above(b.zmax())}};
+    }
+  });
   std::vector<std::uint32_t> first;
   if (among) {
     for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -1587,18 +1590,25 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
 // and the cut's uncancelled ones (the end discs; the rest of the cut is the solid's inner wall).
 void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
                 std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats) {
-  Soup all;
-  SoupBuilder builder(c, all);
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    builder.add(c.corners(solid, t, false), 0);
+  // On the weld groups directly: every group is a point (unused ones cost nothing but a copy).
+  std::vector<Point> points(c.group_position.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size()), [&](const auto& r) {
+    for (std::size_t g = r.begin(); g < r.end(); ++g) {
+      const glm::vec3& q = c.group_position[g];
+      points[g] = Point(q.x, q.y, q.z);
+    }
+  });
   std::vector<std::size_t> discs;
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
-    if (c.partner[t] >= 0) continue;
-    builder.add(c.corners(cut, t, true), 0);
-    discs.push_back(t);
-  }
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
+    if (c.partner[t] < 0) discs.push_back(t);
+  std::vector<Tri> triangles(solid.triangle_count() + discs.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, solid.triangle_count()), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) triangles[t] = c.corners(solid, t, false);
+  });
+  for (std::size_t i = 0; i < discs.size(); ++i)
+    triangles[solid.triangle_count() + i] = c.corners(cut, discs[i], true);
   std::vector<bool> marks;
-  stats.solid_self_intersections = mark_intersecting(all.points, all.triangles, nullptr, marks);
+  stats.solid_self_intersections = mark_intersecting(points, triangles, nullptr, marks);
   solid_dirty.assign(marks.begin(),
                      marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
   cut_dirty.assign(cut.triangle_count(), false);
