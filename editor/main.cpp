@@ -31,6 +31,7 @@
 #include "editor/canvas/file_browser.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
+#include "editor/model/grouping.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
 #include "editor/platform/gl.hpp"
@@ -136,6 +137,8 @@ struct App {
   bool is_status_warning = false;
   bool is_open_popup = false, is_save_as_popup = false, is_export_popup = false;
   bool is_quit_popup = false, is_recovery_popup = false, wants_quit = false;
+  bool is_save_group_popup = false;
+  std::string save_group_node;  // the group "Save group as file..." writes
   bool is_screenshot = false;
   // A pending action that replaces the document (New, Open, drop, restore), held while the user
   // answers "Discard unsaved changes?".
@@ -331,6 +334,24 @@ struct App {
     pending_export = path;
     set_status("exporting " + path + "...");
   }
+  // "Save group as file...": the node menu asked; the file browser starts in the graph's folder.
+  void ask_save_group() {
+    if (canvas.save_group_node.empty()) return;
+    save_group_node = std::move(canvas.save_group_node);
+    canvas.save_group_node.clear();
+    if (doc.path().empty()) {
+      set_status("save the graph first: a subgraph's path is written relative to its file", true);
+      return;
+    }
+    const auto dir = std::filesystem::path(doc.path()).parent_path();
+    browse(is_save_group_popup, (dir / (save_group_node + ".json")).string(), ".json", false);
+  }
+  void save_group(const std::string& path) {
+    if (auto st = save_group_as_file(doc, doc.scope(), save_group_node, path); !st)
+      set_status("save group: " + st.error().to_string(), true);
+    else
+      set_status("saved group " + save_group_node + " as " + path + "; it is a Subgraph node now");
+  }
   void save_shortcut() {
     if (doc.path().empty())
       browse(is_save_as_popup, "", ".json", false);
@@ -439,6 +460,7 @@ struct App {
     path_popup("Open graph", is_open_popup, "Open", &App::open);
     path_popup("Save graph as", is_save_as_popup, "Save", &App::save);
     path_popup("Export .glb", is_export_popup, "Export", &App::start_export);
+    path_popup("Save group as file", is_save_group_popup, "Save", &App::save_group);
     if (begin_modal("Recover unsaved work?", is_recovery_popup)) {
       ImGui::Text("The last session of %s ended with unsaved changes.",
                   doc.path().empty() ? "an untitled graph" : doc.path().c_str());
@@ -527,7 +549,11 @@ struct App {
         {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "undo / redo (any panel)"},
         {"Ctrl+S", "save"},
         {"Tab, right-click on empty canvas", "add a node (type to search, Enter, Escape)"},
-        {"right-click on a node", "rename, duplicate, delete, show output, help"},
+        {"right-click on a node", "rename, duplicate, delete, bypass, show output, help"},
+        {"Ctrl+G / Ctrl+Shift+G", "group the selection / ungroup"},
+        {"double-click a group; Escape", "enter it; go back up (or click a breadcrumb)"},
+        {"right-click a group", "enter, ungroup, save group as file"},
+        {"right-click a param (inspector)", "expose it on the graph's interface / unexpose"},
         {"Ctrl+C / Ctrl+X / Ctrl+V", "copy / cut / paste at the cursor"},
         {"Ctrl+D, Delete", "duplicate, delete the selection"},
         {"Ctrl+A, Shift/Ctrl+click, drag on canvas", "select all, toggle, box select"},
@@ -615,6 +641,7 @@ struct App {
     ImGui::Begin("Inspector", nullptr, fixed);
     draw_inspector(doc, canvas);
     ImGui::End();
+    ask_save_group();
 
     // Undo/redo from any panel (the viewport, the inspector, or with the mouse over either);
     // the canvas's own shortcuts only while it has focus or the mouse.
@@ -645,6 +672,23 @@ struct App {
     j += ", \"is_dirty\": " + std::string(doc.is_dirty() ? "true" : "false");
     j += ", \"path\": " + json_string(doc.path());
     j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
+    j += ", \"scope\": [";
+    for (std::size_t i = 0; i < doc.scope().size(); ++i)
+      j += (i ? ", " : "") + json_string(doc.scope()[i]);
+    j += "]";
+    j += ", \"exposed\": [";  // the exposed params of the graph shown
+    const auto& exposed = doc.shown().interface().params;
+    for (std::size_t i = 0; i < exposed.size(); ++i)
+      j += (i ? ", " : "") + json_string(exposed[i].decl.name);
+    j += "]";
+    j += ", \"bypassed\": [";  // the bypassed nodes of the graph shown
+    bool is_first_bypassed = true;
+    for (const auto& [id, n] : doc.shown().nodes())
+      if (n.is_bypassed) {
+        j += (is_first_bypassed ? "" : ", ") + json_string(id);
+        is_first_bypassed = false;
+      }
+    j += "]";
     j += ", \"undo_count\": " + std::to_string(doc.undo_count());
     j += ", \"is_busy\": " + std::string(live.status().is_busy ? "true" : "false");
     j += ", \"shown_revision\": " + std::to_string(viewport.picture_revision());
@@ -682,18 +726,18 @@ struct App {
       j += "}";
     };
     j += "]";
-    std::map<std::string, std::array<float, 4>> nodes;
-    for (const auto& [id, n] : doc.graph().nodes()) {
+    std::map<std::string, std::array<float, 4>> nodes;  // those the canvas shows
+    for (const auto& [id, n] : doc.shown().nodes()) {
       ImVec2 a, b;
-      node_rect(canvas, doc.graph(), id, a, b);
+      node_rect(canvas, doc.shown(), id, a, b);
       nodes[id] = {a.x, a.y, b.x, b.y};
     }
     rects("nodes", nodes);
     rects("params", canvas.param_rects);
     j += ", \"values\": {";  // the active node's params, as grotto nodes writes them
-    if (const auto* n = doc.graph().find_node(canvas.active_node)) {
+    if (const auto* n = doc.shown().find_node(canvas.active_node)) {
       bool is_first_value = true;
-      for (const auto& p : doc.graph().decl(*n).params)
+      for (const auto& p : doc.shown().decl(*n).params)
         if (const auto it = n->params.find(p.name); it != n->params.end()) {
           j += (is_first_value ? "" : ", ") + json_string(p.name) + ": " +
                json_string(graph::param_to_text(p, it->second));
@@ -704,6 +748,7 @@ struct App {
     auto items = item_rects;
     const auto& nav_rect = viewport.state().nav_toggle_rect;
     items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
+    for (const auto& [key, r] : canvas.item_rects) items[key] = r;
     rects("items", items);
     return j + "}\n";
   }

@@ -8,6 +8,7 @@
 
 #include "editor/canvas/grouping.hpp"
 #include "editor/model/commands.hpp"
+#include "graph/compose.hpp"
 
 namespace grotto::editor {
 namespace {
@@ -84,21 +85,30 @@ void draw_link(ImDrawList* dl, ImVec2 a, ImVec2 b, ImU32 color, float zoom) {
 
 // A node the last evaluation did not report on (not a target, e.g. the export node) whose
 // inputs come from a failed node.
-bool is_fed_by_failure(const graph::Graph& g, const CanvasEval& eval, const std::string& id) {
+bool is_fed_by_failure(const graph::Graph& g, const CanvasEval& eval, const std::string& id,
+                       const std::string& prefix) {
   if (!eval.result) return false;
   for (const auto& up : g.upstream_closure({id}))
-    if (const auto* r = eval.result->report(up);
+    if (const auto r = report_for(*eval.result, prefix + up);
         r && (r->status == graph::NodeStatus::kFailed ||
               r->status == graph::NodeStatus::kUpstreamFailed))
       return true;
   return false;
 }
 
+// The node executing now is `id`, or one inside it when it is a group or subgraph.
+bool is_running(const CanvasEval& eval, const std::string& full_id) {
+  const std::string& r = eval.running_node;
+  return r == full_id || (r.size() > full_id.size() && r.compare(0, full_id.size(), full_id) == 0 &&
+                          r[full_id.size()] == '/');
+}
+
 std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std::string& id,
-                       ImU32& color, const graph::NodeReport*& report) {
-  report = eval.result ? eval.result->report(id) : nullptr;
+                       const std::string& prefix, ImU32& color,
+                       std::optional<graph::NodeReport>& report) {
+  report = eval.result ? report_for(*eval.result, prefix + id) : std::nullopt;
   char buf[64];
-  if (eval.running_node == id) {
+  if (is_running(eval, prefix + id)) {
     color = IM_COL32(120, 190, 255, 255);
     std::snprintf(buf, sizeof buf, "running %d%%", static_cast<int>(eval.fraction * 100));
     return buf;
@@ -106,7 +116,7 @@ std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std:
   if (!report) {
     color = kDimText;
     if (eval.is_stale) return "waiting...";
-    if (is_fed_by_failure(g, eval, id)) {
+    if (is_fed_by_failure(g, eval, id, prefix)) {
       color = IM_COL32(220, 150, 90, 255);
       return "upstream failed";
     }
@@ -115,6 +125,7 @@ std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std:
   switch (report->status) {
     case graph::NodeStatus::kComputed:
       color = IM_COL32(140, 220, 140, 255);
+      if (report->is_bypassed) return "bypassed";
       std::snprintf(buf, sizeof buf, "%.1f ms", report->ms);
       if (!report->warnings.empty()) {
         color = kWarningColor;
@@ -140,9 +151,25 @@ std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std:
   }
 }
 
+// A bypassed node: dimmed, with a line through it from each passed-through input to its output.
+void draw_bypass(ImDrawList* dl, const CanvasState& s, const graph::Graph& g, const std::string& id,
+                 ImVec2 a, ImVec2 b) {
+  dl->AddRectFilled(a, b, (kBackground & 0x00ffffff) | 0xa0000000, 5.0f * s.zoom);
+  const auto& d = g.decl(*g.find_node(id));
+  for (const auto& pass : d.pass_through) {
+    const auto* in = d.find_input(pass.input);
+    const ImU32 col = in ? port_color(g, in->type) : kTextColor;
+    dl->AddLine(pin_position(s, g, id, pass.input, false),
+                pin_position(s, g, id, pass.output, true), col, 2.5f * std::max(0.6f, s.zoom));
+  }
+  const float fs = ImGui::GetFontSize() * std::clamp(s.zoom, 0.5f, 2.0f);
+  dl->AddText(ImGui::GetFont(), fs * 0.9f, {b.x - 70 * s.zoom, b.y - kBadgeHeight * s.zoom},
+              kWarningColor, "bypassed");
+}
+
 void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const std::string& id,
                const CanvasEval& eval) {
-  const graph::Graph& g = doc.graph();
+  const graph::Graph& g = doc.shown();
   const auto& node = *g.find_node(id);
   const auto& d = g.decl(node);
   ImVec2 a, b;
@@ -159,10 +186,12 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
   const std::string title = id == node.type ? id : id + "  (" + node.type + ")";
   dl->AddText(font, fs, {a.x + 8 * z, a.y + (kTitleHeight * z - fs) * 0.5f}, kTextColor,
               title.c_str());
-  const ImVec2 eye = display_toggle_center(s, g, id);
-  const bool is_display = s.display_node == id;
-  dl->AddCircle(eye, 5.5f * z, kTextColor, 12, 1.5f);
-  if (is_display) dl->AddCircleFilled(eye, 3.0f * z, kTextColor, 12);
+  if (doc.scope().empty()) {  // inner nodes' outputs are not offered to the viewport yet
+    const ImVec2 eye = display_toggle_center(s, g, id);
+    const bool is_display = s.display_node == id;
+    dl->AddCircle(eye, 5.5f * z, kTextColor, 12, 1.5f);
+    if (is_display) dl->AddCircleFilled(eye, 3.0f * z, kTextColor, 12);
+  }
 
   for (int side = 0; side < 2; ++side) {
     const auto& ports = side ? d.outputs : d.inputs;
@@ -187,8 +216,8 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
     }
   }
   ImU32 badge_color = kDimText;
-  const graph::NodeReport* report = nullptr;
-  const std::string badge = badge_text(g, eval, id, badge_color, report);
+  std::optional<graph::NodeReport> report;
+  const std::string badge = badge_text(g, eval, id, scope_prefix(doc), badge_color, report);
   const ImVec2 bp{a.x + 8 * z, b.y - kBadgeHeight * z};
   if (eval.is_stale && eval.running_node != id)
     badge_color = (badge_color & 0x00ffffff) | 0x90000000;
@@ -208,6 +237,7 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
       ImGui::SetTooltip("%s", text.c_str());
     }
   }
+  if (node.is_bypassed) draw_bypass(dl, s, g, id, a, b);
 }
 
 bool rects_overlap(ImVec2 a0, ImVec2 a1, ImVec2 b0, ImVec2 b1) {
@@ -216,11 +246,11 @@ bool rects_overlap(ImVec2 a0, ImVec2 a1, ImVec2 b0, ImVec2 b1) {
 
 // Connects, replacing what fed a single input before: one undo step.
 void make_link(Document& doc, CanvasState& s, const graph::Link& link) {
-  if (const auto why = type_refusal(doc.graph(), link.from, link.to); !why.empty()) {
+  if (const auto why = type_refusal(doc.shown(), link.from, link.to); !why.empty()) {
     s.hint = s.message = why;
     return;
   }
-  const auto* to = find_port(doc.graph(), link.to.node, link.to.port, false);
+  const auto* to = find_port(doc.shown(), link.to.node, link.to.port, false);
   auto st = doc.apply("Connect " + link.from.to_string() + " -> " + link.to.to_string(),
                       [&](graph::Graph& g) -> graph::Status {
                         if (to && !to->is_multi)
@@ -275,10 +305,11 @@ void add_node_menu(Document& doc, CanvasState& s) {
 
 }  // namespace
 
-std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id) {
+std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id,
+                       const std::string& prefix) {
   ImU32 color = 0;
-  const graph::NodeReport* report = nullptr;
-  return badge_text(graph, eval, id, color, report);
+  std::optional<graph::NodeReport> report;
+  return badge_text(graph, eval, id, prefix, color, report);
 }
 
 ImVec2 canvas_to_screen(const CanvasState& s, ImVec2 c) {
@@ -320,7 +351,7 @@ void zoom_about(CanvasState& s, float factor, ImVec2 pivot) {
 }
 
 void frame_nodes(CanvasState& s, const Document& doc, bool is_selection_only) {
-  const auto& g = doc.graph();
+  const auto& g = doc.shown();
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
   for (const auto& [id, n] : g.nodes()) {
     if (is_selection_only && !doc.selection().empty() && !doc.selection().count(id)) continue;
@@ -363,10 +394,16 @@ ImU32 category_color(const std::string& category) {
 
 void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   ImGuiIO& io = ImGui::GetIO();
+  s.item_rects.clear();
+  draw_breadcrumb(doc, s);
   s.origin = ImGui::GetCursorScreenPos();
   s.size = ImGui::GetContentRegionAvail();
   if (s.size.x < 50) s.size.x = 50;
   if (s.size.y < 50) s.size.y = 50;
+  if (s.is_frame_wanted) {
+    frame_nodes(s, doc, false);
+    s.is_frame_wanted = false;
+  }
   ImGui::InvisibleButton("canvas", s.size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
@@ -381,7 +418,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   for (float y = std::fmod(s.pan.y, step); y < s.size.y; y += step)
     dl->AddLine({s.origin.x, s.origin.y + y}, {end.x, s.origin.y + y}, kGridLine);
 
-  const graph::Graph& g = doc.graph();
+  const graph::Graph& g = doc.shown();
   const ImVec2 mouse = io.MousePos;
 
   // --- input -------------------------------------------------------------------------------
@@ -411,7 +448,10 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     } else if (!under.empty()) {
       const ImVec2 eye = display_toggle_center(s, g, under);
       const float ex = mouse.x - eye.x, ey = mouse.y - eye.y;
-      if (ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
+      if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
+          g.find_node(under)->type == graph::kGroupType) {
+        enter_group(doc, s, under);  // the canvas shows its inside from the next frame
+      } else if (doc.scope().empty() && ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
         s.display_node = s.display_node == under ? "" : under;
       } else if (io.KeyShift || io.KeyCtrl) {
         if (!doc.selection().erase(under)) doc.selection().insert(under);
@@ -420,8 +460,10 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
       } else {
         s.click_node = under;  // selected already: a drag moves them all, a click keeps it alone
       }
-      s.active_node = under;
-      s.drag = CanvasState::Drag::kNodes;
+      if (doc.shown().find_node(under)) {  // not when it was a group just entered
+        s.active_node = under;
+        s.drag = CanvasState::Drag::kNodes;
+      }
     } else {
       if (!io.KeyShift && !io.KeyCtrl) doc.selection().clear();
       s.drag = CanvasState::Drag::kBox;
@@ -444,7 +486,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
       }
       if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
         const float dx = mouse.x - s.drag_start.x, dy = mouse.y - s.drag_start.y;
-        if (!s.click_node.empty() && dx * dx + dy * dy < 9 && doc.graph().find_node(s.click_node))
+        if (!s.click_node.empty() && dx * dx + dy * dy < 9 && doc.shown().find_node(s.click_node))
           doc.selection() = {s.click_node};
         s.click_node.clear();
         doc.end_coalescing();
@@ -514,7 +556,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
         if (ImGui::IsMouseReleased(ImGuiMouseButton_Right) && dx * dx + dy * dy < 16) {
           // A right click without a drag: the node's menu on a node, else add a node here.
           if (const std::string on = node_at(s, g, mouse); !on.empty()) {
-            open_node_menu(s, on);
+            open_node_menu(s, doc.scope(), on);
           } else {
             s.is_add_menu_requested = true;
             s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
@@ -532,7 +574,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   }
 
   // --- drawing -----------------------------------------------------------------------------
-  const graph::Graph& now = doc.graph();  // after this frame's edits
+  const graph::Graph& now = doc.shown();  // after this frame's edits
   for (const auto& l : now.links()) {
     const auto* out = find_port(now, l.from.node, l.from.port, true);
     draw_link(dl, pin_position(s, now, l.from.node, l.from.port, true),
@@ -556,7 +598,7 @@ void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
     case CanvasCommand::kCopy:
     case CanvasCommand::kCut:
       if (selected.empty()) break;
-      ImGui::SetClipboardText(copy_nodes(doc.graph(), selected).c_str());
+      ImGui::SetClipboardText(copy_nodes(doc.shown(), selected).c_str());
       if (command == CanvasCommand::kCut) (void)remove_nodes(doc, selected);
       break;
     case CanvasCommand::kPaste: {
@@ -578,7 +620,7 @@ void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
       if (auto st = duplicate_selection(doc, 40, 40); !st) s.message = st.error().to_string();
       break;
     case CanvasCommand::kSelectAll:
-      for (const auto& [id, n] : doc.graph().nodes()) doc.selection().insert(id);
+      for (const auto& [id, n] : doc.shown().nodes()) doc.selection().insert(id);
       break;
     case CanvasCommand::kDelete:
       if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
@@ -617,6 +659,8 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
   } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||
                        pressed(ImGui::GetKeyIndex(ImGuiKey_Backspace)))) {
     run(CanvasCommand::kDelete);
+  } else if (!ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Escape)) && !doc.scope().empty()) {
+    leave_group(doc, s, doc.scope().size() - 1);
   } else if (!ctrl && pressed('F')) {
     run(CanvasCommand::kFrameSelected);
   } else if (!ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_Home))) {

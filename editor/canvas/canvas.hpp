@@ -60,7 +60,19 @@ struct CanvasState {
   // The node context menu (editor/canvas/node_menu.hpp): its node, the id being typed, why a
   // rename was refused, and the node whose help window is open ("" = none).
   std::string menu_node, rename_text, rename_message, help_node;
+  GroupPath menu_scope;  // where menu_node is
+  // The inspector's param menu (right-click a param: Expose / Unexpose): its param, the exposed
+  // name being typed and why the last Expose was refused.
+  std::string param_menu, expose_name, expose_message;
+  bool is_expose_focus_wanted = false;
   bool is_node_menu_requested = false, is_rename_focus_wanted = false;
+  // "Save group as file..." chosen in the node menu: the group whose file the app asks for.
+  std::string save_group_node;
+  // Frame the nodes shown at the next draw (a group was entered or left).
+  bool is_frame_wanted = false;
+  // Screen rectangles of the breadcrumb's buttons ("crumb/graph", "crumb/graph/tunnel_a") and
+  // the node menu's items ("node_menu/Bypass") drawn last frame: view state, for --test-dir.
+  std::map<std::string, std::array<float, 4>> item_rects;
   ImVec2 add_menu_canvas_pos{0, 0};
   char search[64] = {};
 };
@@ -73,6 +85,7 @@ inline constexpr float kBadgeHeight = 20.0f;
 inline constexpr float kPinRadius = 6.0f;
 
 // Draws the canvas filling the current window's content region and applies the user's edits.
+// It shows the graph at doc.scope() (a group entered by double-clicking it), under a breadcrumb.
 void draw_canvas(Document& doc, CanvasState& state, const CanvasEval& eval);
 
 // Screen position of a pin (valid after a draw_canvas call set origin/pan/zoom).
@@ -95,8 +108,12 @@ std::string type_refusal(const graph::Graph& graph, const graph::Endpoint& from,
 
 // The text of a node's badge: its time, "cached", "running N%", "error (hover)", "upstream
 // failed" (also for a node the evaluation did not cover, such as the export node, when what
-// feeds it failed), "waiting..." while a newer evaluation is pending, or "not evaluated".
-std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id);
+// feeds it failed), "waiting..." while a newer evaluation is pending, or "not evaluated". A
+// Group or Subgraph node follows the same rules with its inner nodes' reports (report_for in
+// editor/canvas/grouping.hpp). `prefix` is the evaluation's id prefix of `graph`'s nodes
+// ("a/" inside group a; scope_prefix).
+std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id,
+                       const std::string& prefix = "");
 
 // Fill colour of a node's title bar for its category.
 ImU32 category_color(const std::string& category);

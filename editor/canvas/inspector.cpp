@@ -9,6 +9,8 @@
 #include "editor/canvas/canvas.hpp"
 #include "editor/canvas/number_field.hpp"
 #include "editor/model/commands.hpp"
+#include "editor/model/grouping.hpp"
+#include "graph/compose.hpp"
 
 namespace grotto::editor {
 namespace {
@@ -237,20 +239,67 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
   ImGui::PopID();
 }
 
+constexpr const char* kParamMenu = "param_menu";
+
+// Right-click on a param's row: Expose it to the enclosing graph's interface (the group's inside
+// a group, else the top-level graph's), under a name typed here, or Unexpose it.
+void param_menu(Document& doc, CanvasState& s, const std::string& node) {
+  if (!ImGui::BeginPopup(kParamMenu)) return;
+  const std::string& param = s.param_menu;
+  const std::string where =
+      doc.scope().empty() ? "the graph's interface" : "group \"" + doc.scope().back() + "\"";
+  const std::string name = exposed_name(doc, doc.scope(), node, param);
+  ImGui::TextDisabled("%s.%s", node.c_str(), param.c_str());
+  if (!name.empty()) {
+    ImGui::Text("exposed as \"%s\" on %s", name.c_str(), where.c_str());
+    const bool is_unexpose = ImGui::MenuItem("Unexpose");
+    s.param_rects["menu/Unexpose"] = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
+                                      ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y};
+    if (is_unexpose) {
+      if (auto st = unexpose_param(doc, doc.scope(), node, param); !st)
+        s.message = st.error().to_string();
+      ImGui::CloseCurrentPopup();
+    }
+  } else {
+    ImGui::Text("Expose on %s as", where.c_str());
+    ImGui::SetNextItemWidth(200);
+    if (ImGui::IsWindowAppearing() || s.is_expose_focus_wanted) ImGui::SetKeyboardFocusHere();
+    s.is_expose_focus_wanted = false;
+    const bool is_enter =
+        ImGui::InputText("##expose_name", &s.expose_name, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    const bool is_pressed = ImGui::Button("Expose");
+    s.param_rects["menu/Expose"] = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
+                                    ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y};
+    if (is_enter || is_pressed) {
+      if (auto exposed = expose_param(doc, doc.scope(), node, param, s.expose_name); exposed) {
+        ImGui::CloseCurrentPopup();
+      } else {
+        s.expose_message = exposed.error().to_string();
+        s.is_expose_focus_wanted = true;  // Enter left the field: give it the keys again
+      }
+    }
+    if (!s.expose_message.empty())
+      ImGui::TextColored({1.0f, 0.45f, 0.4f, 1.0f}, "%s", s.expose_message.c_str());
+    ImGui::TextDisabled("type, range, unit and doc from the param; default: its value now");
+  }
+  ImGui::EndPopup();
+}
+
 }  // namespace
 
 void draw_inspector(Document& doc, CanvasState& s) {
-  const graph::Node* n = doc.graph().find_node(s.active_node);
+  const graph::Node* n = doc.shown().find_node(s.active_node);
   if (!n && doc.selection().size() == 1) {
     s.active_node = *doc.selection().begin();
-    n = doc.graph().find_node(s.active_node);
+    n = doc.shown().find_node(s.active_node);
   }
   if (!n) {
     ImGui::TextDisabled("Select a node to edit its parameters.");
     return;
   }
   const std::string id = n->id;  // `n` dies with the next edit
-  const auto& decl = doc.graph().decl(*n);
+  const auto& decl = doc.shown().decl(*n);
   ImGui::Text("%s", id.c_str());
   ImGui::SameLine();
   ImGui::TextDisabled("%s v%d, %s", decl.type_id.c_str(), decl.version, decl.category.c_str());
@@ -259,7 +308,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
   ImGui::PopTextWrapPos();
   // The node's problem, in a box of fixed height that is there with or without one: a message
   // appearing must not push the rows down under the cursor while the user is typing.
-  const auto problem = doc.graph().validate_node(id);
+  const auto problem = doc.shown().validate_node(id);
   ImGui::BeginChild("##problem", {0, ImGui::GetTextLineHeightWithSpacing() * 2}, false,
                     ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   if (!problem) {
@@ -274,18 +323,41 @@ void draw_inspector(Document& doc, CanvasState& s) {
   }
   ImGui::EndChild();
   ImGui::Separator();
+  if (decl.is_composite)
+    ImGui::TextDisabled(
+        "Exposed params: each sets the params it drives inside (as grotto eval "
+        "--set %s.NAME=VALUE).",
+        id.c_str());
   s.param_rects.clear();
   ImGui::PushID(id.c_str());  // a field being typed into never carries over to another node
+  const bool is_right_click = ImGui::IsMouseReleased(ImGuiMouseButton_Right) &&
+                              ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows) &&
+                              !ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId);
+  const float mouse_y = ImGui::GetIO().MousePos.y;
   for (const auto& p : decl.params) {
-    const auto* node = doc.graph().find_node(id);
+    const auto* node = doc.shown().find_node(id);
     if (!node) break;
     const auto it = node->params.find(p.name);
     if (it == node->params.end()) continue;
     const graph::ParamValue value = it->second;  // copy: the edit below replaces the graph
+    const float row_top = ImGui::GetCursorScreenPos().y;
     param_widget(doc, s, id, p, value);
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     s.param_rects[p.name] = {a.x, a.y, b.x, b.y};
+    if (const std::string name = exposed_name(doc, doc.scope(), id, p.name);
+        !name.empty() && p.type != graph::ParamType::kTable) {
+      ImGui::SameLine();
+      ImGui::TextDisabled("[exposed: %s]", name.c_str());
+    }
+    if (is_right_click && mouse_y >= row_top && mouse_y <= b.y &&
+        !(p.name == "path" && decl.type_id == graph::kSubgraphType)) {
+      s.param_menu = p.name;
+      s.expose_name = free_exposed_name(doc.shown().interface(), p.name);
+      s.expose_message.clear();
+      ImGui::OpenPopup(kParamMenu);
+    }
   }
+  if (doc.shown().find_node(id)) param_menu(doc, s, id);
   ImGui::PopID();
 }
 

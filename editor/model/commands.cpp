@@ -40,7 +40,7 @@ std::string unique_node_id(const graph::Graph& graph, const std::string& base) {
 }
 
 graph::Expected<std::string> add_node(Document& doc, const std::string& type, double x, double y) {
-  const std::string id = unique_node_id(doc.graph(), id_base_for_type(type));
+  const std::string id = unique_node_id(doc.shown(), id_base_for_type(type));
   auto s = doc.apply("Add " + type, [&](graph::Graph& g) -> graph::Status {
     if (auto st = g.add_node(id, type); !st) return st;
     return g.set_ui(id, {x, y});
@@ -75,7 +75,7 @@ std::string coalesce_key_for(const std::string& node, const std::string& param) 
 
 graph::Status set_param(Document& doc, const std::string& node, const std::string& param,
                         graph::ParamValue value, const std::string& coalesce_key) {
-  if (const auto* n = doc.graph().find_node(node)) {
+  if (const auto* n = doc.shown().find_node(node)) {
     const auto it = n->params.find(param);
     if (it != n->params.end() && it->second == value) return graph::ok_status();  // no-op step
   }
@@ -85,9 +85,9 @@ graph::Status set_param(Document& doc, const std::string& node, const std::strin
 }
 
 graph::Status reset_param(Document& doc, const std::string& node, const std::string& param) {
-  const auto* n = doc.graph().find_node(node);
+  const auto* n = doc.shown().find_node(node);
   if (!n) return graph::node_error(node, "is not in the graph");
-  const auto* p = doc.graph().decl(*n).find_param(param);
+  const auto* p = doc.shown().decl(*n).find_param(param);
   if (!p) return graph::param_error(node, param, "is not a parameter of this node");
   return set_param(doc, node, param, p->default_value);
 }
@@ -167,7 +167,7 @@ graph::Expected<std::vector<std::string>> paste_nodes_at(Document& doc, const st
 graph::Status duplicate_selection(Document& doc, double dx, double dy) {
   const std::vector<std::string> ids(doc.selection().begin(), doc.selection().end());
   if (ids.empty()) return graph::ok_status();
-  auto pasted = paste_nodes(doc, copy_nodes(doc.graph(), ids), dx, dy);
+  auto pasted = paste_nodes(doc, copy_nodes(doc.shown(), ids), dx, dy);
   if (!pasted) return pasted.error();
   doc.selection() = Selection(pasted.value().begin(), pasted.value().end());
   return graph::ok_status();

@@ -3,9 +3,32 @@
 #include <filesystem>
 #include <utility>
 
+#include "graph/compose.hpp"
 #include "graph/serialize.hpp"
 
 namespace grotto::editor {
+
+const graph::Graph* graph_at(const graph::Graph& top, const GroupPath& path) {
+  const graph::Graph* g = &top;
+  for (const auto& id : path) {
+    const graph::Node* n = g->find_node(id);
+    if (!n || !n->composite || n->type != graph::kGroupType) return nullptr;
+    g = n->composite->body.get();
+  }
+  return g;
+}
+
+graph::Status edit_at(graph::Graph& top, const GroupPath& path, const EditFn& edit) {
+  if (path.empty()) return edit(top);
+  const graph::Node* n = top.find_node(path.front());
+  if (!n || !n->composite || n->type != graph::kGroupType)
+    return graph::node_error(path.front(), "is not a group (any more); go back up");
+  graph::Graph body = *n->composite->body;
+  if (auto s = edit_at(body, GroupPath(path.begin() + 1, path.end()), edit); !s) return s;
+  auto composite = graph::make_composite(std::make_shared<const graph::Graph>(std::move(body)),
+                                         graph::kGroupType, "");
+  return top.replace_composite(path.front(), std::move(composite));
+}
 
 Document::Document(const graph::Registry& registry)
     : registry_(&registry), graph_(std::make_shared<const graph::Graph>(registry)) {}
@@ -14,16 +37,38 @@ void Document::set_graph(std::shared_ptr<const graph::Graph> g, std::uint64_t st
   graph_ = std::move(g);
   state_id_ = state_id;
   ++revision_;
+  bool is_scope_cut = false;
+  while (!graph_at(*graph_, scope_)) {
+    scope_.pop_back();
+    is_scope_cut = true;
+  }
+  if (is_scope_cut) selection_.clear();  // its ids were those of the group that went
   prune_selection();
 }
 
 void Document::prune_selection() {
+  const graph::Graph& g = shown();
   for (auto it = selection_.begin(); it != selection_.end();)
-    it = graph_->find_node(*it) ? std::next(it) : selection_.erase(it);
+    it = g.find_node(*it) ? std::next(it) : selection_.erase(it);
+}
+
+bool Document::set_scope(GroupPath scope) {
+  if (!graph_at(*graph_, scope)) return false;
+  if (scope != scope_) selection_.clear();
+  scope_ = std::move(scope);
+  return true;
 }
 
 graph::Status Document::apply(const std::string& label, const EditFn& edit,
                               const std::string& coalesce_key) {
+  if (scope_.empty()) return apply_top(label, edit, coalesce_key);
+  const GroupPath scope = scope_;
+  return apply_top(
+      label, [&](graph::Graph& top) { return edit_at(top, scope, edit); }, coalesce_key);
+}
+
+graph::Status Document::apply_top(const std::string& label, const EditFn& edit,
+                                  const std::string& coalesce_key) {
   auto copy = std::make_shared<graph::Graph>(*graph_);
   if (auto s = edit(*copy); !s) return s;
   const bool is_joining = !coalesce_key.empty() && is_coalescing_open_ && !undo_.empty() &&
@@ -72,6 +117,7 @@ void Document::reset() {
   undo_.clear();
   redo_.clear();
   selection_.clear();
+  scope_.clear();
   path_.clear();
   is_coalescing_open_ = false;
   const auto id = next_state_id_++;
@@ -85,6 +131,7 @@ graph::Status Document::open(const std::string& path) {
   undo_.clear();
   redo_.clear();
   selection_.clear();
+  scope_.clear();
   path_ = path;
   is_coalescing_open_ = false;
   const auto id = next_state_id_++;
@@ -101,6 +148,7 @@ graph::Status Document::restore(const std::string& json_text, const std::string&
   undo_.clear();
   redo_.clear();
   selection_.clear();
+  scope_.clear();
   path_ = path;
   is_coalescing_open_ = false;
   set_graph(std::make_shared<const graph::Graph>(std::move(loaded).value()), next_state_id_++);

@@ -19,21 +19,48 @@ using Selection = std::set<std::string>;
 
 using EditFn = std::function<graph::Status(graph::Graph&)>;
 
+// Where the canvas is: the ids of the groups entered from the top level, outermost first
+// (empty = the top level). View state, like the selection; the breadcrumb shows it.
+using GroupPath = std::vector<std::string>;
+
+// The graph shown at `path` (`top` itself for an empty path), or null when the path no longer
+// leads to a Group node (e.g. after an undo removed it).
+const graph::Graph* graph_at(const graph::Graph& top, const GroupPath& path);
+
+// Runs `edit` on the graph at `path` inside `top`, then puts the edited graph back into each
+// enclosing group (their interfaces are re-read, so ports and params follow).
+graph::Status edit_at(graph::Graph& top, const GroupPath& path, const EditFn& edit);
+
 class Document {
  public:
   explicit Document(const graph::Registry& registry);
 
+  // The whole document (what is saved and evaluated).
   const graph::Graph& graph() const { return *graph_; }
+  // The graph the canvas shows: the group at scope(), or the whole graph at the top level.
+  const graph::Graph& shown() const { return *graph_at(*graph_, scope_); }
+  // The groups entered, outermost first. An edit, undo or redo that removes one of them leaves
+  // the scope at the deepest group still there.
+  const GroupPath& scope() const { return scope_; }
+  // Enters (or leaves) groups; the selection is cleared. Returns false and changes nothing when
+  // `scope` does not lead to a Group node.
+  bool set_scope(GroupPath scope);
   // Shared read-only snapshot of the current graph (for the evaluation worker). Cheap.
   std::shared_ptr<const graph::Graph> snapshot() const { return graph_; }
   const graph::Registry& registry() const { return *registry_; }
 
-  // Runs `edit` on a copy of the graph. On success the copy becomes the graph and one undo step
-  // named `label`; on failure nothing changes and the error is returned. When `coalesce_key` is
-  // non-empty and equals the key of the step on top of the undo stack (and end_coalescing() was
-  // not called since), the edit joins that step: a whole slider drag undoes in one go.
+  // Runs `edit` on a copy of the shown graph (the group at scope(), put back into its enclosing
+  // groups, or the whole graph at the top level). On success the copy becomes the graph and one
+  // undo step named `label`; on failure nothing changes and the error is returned. When
+  // `coalesce_key` is non-empty and equals the key of the step on top of the undo stack (and
+  // end_coalescing() was not called since), the edit joins that step: a whole slider drag undoes in
+  // one go.
   graph::Status apply(const std::string& label, const EditFn& edit,
                       const std::string& coalesce_key = "");
+  // apply() on the whole graph, whatever the scope (for edits that name their own GroupPath,
+  // and for the viewport's control points, which belong to top-level nodes).
+  graph::Status apply_top(const std::string& label, const EditFn& edit,
+                          const std::string& coalesce_key = "");
   // A continuous gesture ended (mouse released): the next edit starts a new undo step.
   void end_coalescing() { is_coalescing_open_ = false; }
 
@@ -91,6 +118,7 @@ class Document {
   std::uint64_t state_id_ = 0, saved_state_id_ = 0, next_state_id_ = 1;
   std::string path_;
   std::vector<std::string> asset_roots_;
+  GroupPath scope_;
   Selection selection_;
 };
 

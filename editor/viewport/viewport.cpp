@@ -194,7 +194,10 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   // Control points and tangent handles, in screen space.
   std::vector<Handle> handles;
   // Handles are shown with the guide curve (and while one is dragged), inside the viewport only.
-  const bool is_handles_shown = s.options.is_curve_shown || !s.drag_node.empty();
+  // They belong to top-level Spline nodes: while the canvas shows a group (whose edits and
+  // selection are the group's), they are not offered.
+  const bool is_handles_shown =
+      doc.scope().empty() && (s.options.is_curve_shown || !s.drag_node.empty());
   dl->PushClipRect(origin, {origin.x + size.x, origin.y + size.y}, true);
   for (const auto& t :
        is_handles_shown ? control_tables(doc.graph()) : std::vector<ControlTable>{}) {

@@ -8,9 +8,11 @@
 #include <string>
 
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/grouping.hpp"
 #include "editor/canvas/node_menu.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
+#include "editor/model/grouping.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 #include "tests/editor/imgui_test_context.hpp"
@@ -473,6 +475,81 @@ TEST_F(CanvasHarness, CtrlGGroupsTheSelectionAndCtrlShiftGUngroups) {
   EXPECT_EQ(graph::save_graph(doc.graph()), before);
   key(ImGui::GetKeyIndex(ImGuiKey_Z), true);  // undo the ungroup
   EXPECT_TRUE(doc.graph().find_node("group"));
+}
+
+// Issue 13: double-click a group to enter it; Escape, or the breadcrumb's "graph", goes back.
+TEST_F(CanvasHarness, DoubleClickEntersAGroupAndEscapeOrTheBreadcrumbLeadsBack) {
+  doc.selection() = {"sweep", "noise"};
+  key('G', true);
+  ASSERT_TRUE(doc.graph().find_node("group")) << state.message;
+  frame();
+  const ImVec2 at = body("group");
+  press(at);
+  release(at);
+  press(at);  // the second press of a double-click
+  release(at);
+  ASSERT_EQ(doc.scope(), GroupPath{"group"});
+  frame();
+  EXPECT_TRUE(doc.shown().find_node("sweep"));
+  ASSERT_TRUE(state.item_rects.count("crumb/graph"));
+  EXPECT_TRUE(state.item_rects.count("crumb/graph/group"));
+  EXPECT_GT(state.origin.y, state.item_rects.at("crumb/graph")[3] - 1) << "the canvas is below it";
+  // An edit inside: dragging an inner node moves it inside the group, one undo step.
+  ImVec2 a, b;
+  node_rect(state, doc.shown(), "sweep", a, b);
+  const double x0 = doc.shown().find_node("sweep")->ui.x;
+  drag({a.x + 30, a.y + 40}, {a.x + 90, a.y + 40});
+  EXPECT_GT(doc.shown().find_node("sweep")->ui.x, x0 + 20);
+  EXPECT_TRUE(doc.is_dirty());
+  key(ImGui::GetKeyIndex(ImGuiKey_Escape));
+  EXPECT_TRUE(doc.scope().empty());
+  EXPECT_EQ(doc.selection(), Selection{"group"});
+  frame();
+  const ImVec2 again = body("group");  // the canvas framed the top level again
+  press(again);
+  release(again);
+  press(again);
+  release(again);
+  ASSERT_EQ(doc.scope(), GroupPath{"group"});
+  frame();
+  const auto r = state.item_rects.at("crumb/graph");
+  const ImVec2 crumb{(r[0] + r[2]) / 2, (r[1] + r[3]) / 2};
+  press(crumb);
+  release(crumb);
+  EXPECT_TRUE(doc.scope().empty());
+}
+
+// Issue 13: the node menu's Bypass toggles a node whose type has a pass-through (one undo step);
+// for a type without one it is disabled, and a click changes nothing.
+TEST_F(CanvasHarness, NodeMenuBypassTogglesWhereATypeHasAPassThrough) {
+  auto click_bypass = [&](const std::string& node) {
+    const ImVec2 at = body(node);
+    press(at, 1);
+    release(at, 1);
+    frame();
+    ASSERT_EQ(state.menu_node, node);
+    ASSERT_TRUE(state.item_rects.count("node_menu/Bypass"));
+    const auto r = state.item_rects.at("node_menu/Bypass");
+    const ImVec2 item{(r[0] + r[2]) / 2, (r[1] + r[3]) / 2};
+    press(item);
+    release(item);
+    frame();
+  };
+  click_bypass("noise");
+  EXPECT_TRUE(doc.graph().find_node("noise")->is_bypassed);
+  EXPECT_EQ(doc.undo_label(), "Bypass");
+  const std::size_t undo_count = doc.undo_count();
+  click_bypass("sweep");
+  EXPECT_FALSE(doc.graph().find_node("sweep")->is_bypassed);
+  EXPECT_EQ(doc.undo_count(), undo_count);
+  EXPECT_EQ(bypass_refusal(doc.graph().decl(*doc.graph().find_node("sweep"))),
+            "Sweep cannot be bypassed: it has no input of the same type as an output to pass "
+            "through");
+  press({1200, 700});  // a click elsewhere closes the menu the disabled item left open
+  release({1200, 700});
+  frame();
+  click_bypass("noise");
+  EXPECT_FALSE(doc.graph().find_node("noise")->is_bypassed);
 }
 
 }  // namespace

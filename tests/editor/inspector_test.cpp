@@ -9,6 +9,7 @@
 #include "editor/canvas/number_field.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
+#include "editor/model/grouping.hpp"
 #include "nodes/register_all.hpp"
 #include "tests/editor/imgui_test_context.hpp"
 
@@ -186,6 +187,53 @@ TEST_F(InspectorHarness, DerivedSetStartsFromTheDerivedTangent) {
   EXPECT_NE(std::get<graph::Vec3>(points().rows[2][1]), graph::Vec3{});
   EXPECT_TRUE(doc.graph().validate_node("spline").ok())
       << doc.graph().validate_node("spline").error().to_string();
+}
+
+// Issue 13: right-click a param > Expose, under a name typed in the menu (a taken one is refused
+// with the reason and the menu stays); Unexpose from the same menu. Both undoable.
+TEST_F(InspectorHarness, RightClickExposesAParamUnderATypedNameAndUnexposes) {
+  auto right_click = [&](const std::string& param) {
+    const ImVec2 at = centre(param);
+    move(at);
+    ImGui::GetIO().MouseDown[1] = true;
+    frame();
+    ImGui::GetIO().MouseDown[1] = false;
+    frame();
+    frame();
+  };
+  ASSERT_TRUE(set_param(doc, "noise", "amplitude", 42.0));
+  ASSERT_TRUE(expose_param(doc, {}, "noise", "seed", "rough"));
+  right_click("amplitude");
+  ASSERT_EQ(state.param_menu, "amplitude");
+  EXPECT_EQ(state.expose_name, "amplitude");
+  ASSERT_TRUE(state.param_rects.count("menu/Expose"));
+  // The name field has the keys: select all with Ctrl+A, type over it.
+  ImGui::GetIO().KeyCtrl = true;
+  key(ImGuiKey_A);
+  ImGui::GetIO().KeyCtrl = false;
+  type("rough");
+  key(ImGuiKey_Enter);
+  EXPECT_NE(state.expose_message.find("taken"), std::string::npos) << state.expose_message;
+  EXPECT_EQ(exposed_name(doc, {}, "noise", "amplitude"), "");
+  frame();
+  ImGui::GetIO().KeyCtrl = true;
+  key(ImGuiKey_A);
+  ImGui::GetIO().KeyCtrl = false;
+  type("wall_bumps");
+  key(ImGuiKey_Enter);
+  ASSERT_EQ(exposed_name(doc, {}, "noise", "amplitude"), "wall_bumps") << state.expose_message;
+  const auto* e = doc.graph().interface().find_param("wall_bumps");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(std::get<double>(e->decl.default_value), 42.0);
+  EXPECT_EQ(e->soft_max, 200);  // Noise amplitude's slider range
+  right_click("amplitude");
+  ASSERT_TRUE(state.param_rects.count("menu/Unexpose"));
+  const auto r = state.param_rects.at("menu/Unexpose");
+  press({(r[0] + r[2]) / 2, (r[1] + r[3]) / 2});
+  release({(r[0] + r[2]) / 2, (r[1] + r[3]) / 2});
+  EXPECT_EQ(exposed_name(doc, {}, "noise", "amplitude"), "");
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(exposed_name(doc, {}, "noise", "amplitude"), "wall_bumps");
 }
 
 }  // namespace
