@@ -588,7 +588,10 @@ struct App {
     if (cam.is_fly && !ImGui::GetIO().WantTextInput)
       for (const int k : {'W', 'A', 'S', 'D', 'Q', 'E'})
         is_flying = is_flying || ImGui::IsKeyDown(k);
-    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing();
+    // A text field waiting for the keys takes them a frame or two after it is drawn.
+    const bool is_focus_pending = canvas.is_expose_focus_wanted || canvas.is_rename_focus_wanted;
+    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing() ||
+           is_focus_pending;
   }
 
   void frame(float width, float height) {

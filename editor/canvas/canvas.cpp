@@ -125,7 +125,10 @@ std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std:
   switch (report->status) {
     case graph::NodeStatus::kComputed:
       color = IM_COL32(140, 220, 140, 255);
-      if (report->is_bypassed) return "bypassed";
+      if (report->is_bypassed) {
+        color = kWarningColor;
+        return "bypassed";
+      }
       std::snprintf(buf, sizeof buf, "%.1f ms", report->ms);
       if (!report->warnings.empty()) {
         color = kWarningColor;
@@ -151,7 +154,16 @@ std::string badge_text(const graph::Graph& g, const CanvasEval& eval, const std:
   }
 }
 
-// A bypassed node: dimmed, with a line through it from each passed-through input to its output.
+// Inside a group: an input fed by one of the group's interface inputs (from outside the group).
+bool is_fed_from_outside(const graph::Graph& g, const std::string& node, const std::string& port) {
+  const graph::Endpoint e{node, port};
+  for (const auto& in : g.interface().inputs)
+    if (std::find(in.bound.begin(), in.bound.end(), e) != in.bound.end()) return true;
+  return false;
+}
+
+// A bypassed node: dimmed, with a line through it from each passed-through input to its output
+// (drawn before its badge, which stays readable).
 void draw_bypass(ImDrawList* dl, const CanvasState& s, const graph::Graph& g, const std::string& id,
                  ImVec2 a, ImVec2 b) {
   dl->AddRectFilled(a, b, (kBackground & 0x00ffffff) | 0xa0000000, 5.0f * s.zoom);
@@ -162,9 +174,6 @@ void draw_bypass(ImDrawList* dl, const CanvasState& s, const graph::Graph& g, co
     dl->AddLine(pin_position(s, g, id, pass.input, false),
                 pin_position(s, g, id, pass.output, true), col, 2.5f * std::max(0.6f, s.zoom));
   }
-  const float fs = ImGui::GetFontSize() * std::clamp(s.zoom, 0.5f, 2.0f);
-  dl->AddText(ImGui::GetFont(), fs * 0.9f, {b.x - 70 * s.zoom, b.y - kBadgeHeight * s.zoom},
-              kWarningColor, "bypassed");
 }
 
 void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const std::string& id,
@@ -199,7 +208,7 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
       const ImVec2 c = pin_position(s, g, id, p.name, side == 1);
       const ImU32 col = port_color(g, p.type);
       const bool is_connected =
-          side == 0 ? !g.links_into(id, p.name).empty()
+          side == 0 ? !g.links_into(id, p.name).empty() || is_fed_from_outside(g, id, p.name)
                     : std::any_of(g.links().begin(), g.links().end(), [&](const graph::Link& l) {
                         return l.from.node == id && l.from.port == p.name;
                       });
@@ -215,6 +224,7 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
       dl->AddText(font, fs, tp, kTextColor, label.c_str());
     }
   }
+  if (node.is_bypassed) draw_bypass(dl, s, g, id, a, b);
   ImU32 badge_color = kDimText;
   std::optional<graph::NodeReport> report;
   const std::string badge = badge_text(g, eval, id, scope_prefix(doc), badge_color, report);
@@ -237,7 +247,6 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
       ImGui::SetTooltip("%s", text.c_str());
     }
   }
-  if (node.is_bypassed) draw_bypass(dl, s, g, id, a, b);
 }
 
 bool rects_overlap(ImVec2 a0, ImVec2 a1, ImVec2 b0, ImVec2 b1) {

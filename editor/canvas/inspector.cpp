@@ -263,10 +263,11 @@ void param_menu(Document& doc, CanvasState& s, const std::string& node) {
   } else {
     ImGui::Text("Expose on %s as", where.c_str());
     ImGui::SetNextItemWidth(200);
-    if (ImGui::IsWindowAppearing() || s.is_expose_focus_wanted) ImGui::SetKeyboardFocusHere();
-    s.is_expose_focus_wanted = false;
+    // Asked again every frame until the field has the keys: a popup's first frames may drop it.
+    if (s.is_expose_focus_wanted) ImGui::SetKeyboardFocusHere();
     const bool is_enter =
         ImGui::InputText("##expose_name", &s.expose_name, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (ImGui::IsItemActive() && ImGui::GetIO().WantTextInput) s.is_expose_focus_wanted = false;
     ImGui::SameLine();
     const bool is_pressed = ImGui::Button("Expose");
     s.param_rects["menu/Expose"] = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
@@ -354,6 +355,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
       s.param_menu = p.name;
       s.expose_name = free_exposed_name(doc.shown().interface(), p.name);
       s.expose_message.clear();
+      s.is_expose_focus_wanted = true;
       ImGui::OpenPopup(kParamMenu);
     }
   }

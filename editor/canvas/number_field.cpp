@@ -103,6 +103,9 @@ bool number_field(const char* label, NumberTyping& typing, double* values, int c
 void configure_editor_io(ImGuiIO& io) {
   io.ConfigDragClickToInputText = true;
   io.ConfigInputTextCursorBlink = false;  // no animation while idle
+  // Double-click (enter a group) within the desktops' usual half second: ImGui's 0.3 s is missed
+  // when a loaded machine draws the frames in between slowly (software GL, a big cave).
+  io.MouseDoubleClickTime = 0.5f;
 }
 
 }  // namespace grotto::editor

@@ -42,7 +42,8 @@ double drag_speed(const NumberSpan& span, double value, float width_px);
 bool number_field(const char* label, NumberTyping& typing, double* values, int count,
                   const NumberSpan& span, const char* format);
 
-// The ImGui settings the editor's widgets rely on: a click on a number field types into it.
+// The ImGui settings the editor's widgets rely on: a click on a number field types into it, and a
+// double-click (entering a group) may take half a second.
 void configure_editor_io(ImGuiIO& io);
 
 }  // namespace grotto::editor

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -570,3 +571,114 @@ TEST_F(EditorUi, NavmeshToggleDrawsTheNavmeshAndMarksTheBlockedSpot) {
 }
 
 }  // namespace
+
+// Issue 13, with real input: Shift-click two nodes and Ctrl+G; double-click the group to enter
+// it (breadcrumb "graph > group"); right-click an inner param > Expose under a typed name;
+// bypass Noise from its menu; Escape back up; the group's inspector shows the exposed param and
+// typing a value there changes the cave's param inside. Every step is undoable and dirties.
+TEST_F(EditorUi, EnterAGroupExposeAParamBypassAndComeBackUp) {
+  start();
+  const json nodes = settled_state()["nodes"];
+  auto centre_of = [](const json& r) {
+    return std::pair<double, double>{(r[0].get<double>() + r[2].get<double>()) / 2,
+                                     (r[1].get<double>() + r[3].get<double>()) / 2 + 10};
+  };
+  auto [sx, sy] = centre_of(nodes["sweep"]);
+  click(sx, sy);
+  auto [nx, ny] = centre_of(nodes["noise"]);
+  move_to(nx, ny);
+  xdo("keydown shift click 1 keyup shift");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 2; }, 20))
+      << state().dump();
+  key("ctrl+g");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nodes"].contains("group"); }, 20))
+      << state().dump();
+  EXPECT_TRUE(state()["is_dirty"].get<bool>());
+  ASSERT_TRUE(wait_idle());
+  const int tris = state()["triangles"].get<int>();
+  EXPECT_GT(tris, 1000) << "the grouped cave evaluates as before";
+
+  auto [gx, gy] = centre_of(settled_state()["nodes"]["group"]);
+  move_to(gx, gy);
+  xdo("click --repeat 2 --delay 150 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["scope"] == json::array({"group"}); }, 20))
+      << "a double-click did not enter the group\n"
+      << state().dump();
+  json inside = settled_state();
+  EXPECT_TRUE(inside["nodes"].contains("sweep"));
+  EXPECT_FALSE(inside["nodes"].contains("spline"));
+  EXPECT_TRUE(inside["items"].contains("crumb/graph"));
+  EXPECT_TRUE(inside["items"].contains("crumb/graph/group"));
+
+  // Expose sweep.outer_radius on the group's interface, named by hand.
+  auto [ix, iy] = centre_of(inside["nodes"]["sweep"]);
+  click(ix, iy);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["params"].contains("outer_radius"); }, 20));
+  const json with_sweep = settled_state();
+  const json outer_radius = with_sweep["values"]["outer_radius"];
+  const json r = with_sweep["params"]["outer_radius"];
+  move_to((r[0].get<double>() + r[2].get<double>()) / 2,
+          (r[1].get<double>() + r[3].get<double>()) / 2);
+  xdo("click 3");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["params"].contains("menu/Expose"); }, 20))
+      << "no param menu\n"
+      << state().dump();
+  if (!wait_for_text_field()) shot_pixels([](int, int, int) { return true; }, "fail.png");
+  ASSERT_TRUE(wait_for_text_field()) << state().dump();
+  key("ctrl+a");
+  xdo("type --delay 20 wall_radius");
+  key("Return");
+  ASSERT_TRUE(wait_state(
+      [](const json& s) {
+        return s["exposed"].is_array() && std::find(s["exposed"].begin(), s["exposed"].end(),
+                                                    "wall_radius") != s["exposed"].end();
+      },
+      20))
+      << state().dump();
+
+  // Bypass Noise from its node menu: drawn dimmed with the link running through.
+  auto [bx, by] = centre_of(settled_state()["nodes"]["noise"]);
+  move_to(bx, by);
+  xdo("click 3");
+  ASSERT_TRUE(
+      wait_state([](const json& s) { return s["items"].contains("node_menu/Bypass"); }, 20));
+  click_widget("items", "node_menu/Bypass");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["bypassed"] == json::array({"noise"}); }, 20))
+      << state().dump();
+  ASSERT_TRUE(wait_idle());
+  EXPECT_GT(shot_pixels([](int, int, int) { return true; }, "group-inside.png"), 0);
+  const int undo_inside = state()["undo_count"].get<int>();
+
+  // Escape (with the mouse over the canvas) goes back up; the group is selected.
+  move_to(100, 400);
+  key("Escape");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["scope"].empty(); }, 20)) << state().dump();
+  EXPECT_EQ(state()["undo_count"].get<int>(), undo_inside) << "moving about is no edit";
+  auto [ox, oy] = centre_of(settled_state()["nodes"]["group"]);
+  click(ox, oy);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["params"].contains("wall_radius"); }, 20))
+      << "the group's inspector does not show its exposed param\n"
+      << state().dump();
+  EXPECT_EQ(state()["values"]["wall_radius"], outer_radius) << "its default is the value it had";
+  type_param("wall_radius", "340");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["values"]["wall_radius"] == "340.0"; }, 20))
+      << state().dump();
+  ASSERT_TRUE(wait_idle());
+  EXPECT_NE(state()["triangles"].get<int>(), 0);
+  EXPECT_GT(shot_pixels([](int, int, int) { return true; }, "group-outside.png"), 0);
+  // Back inside through the breadcrumb-less way (double-click) and out by the crumb.
+  move_to(ox, oy);
+  xdo("click --repeat 2 --delay 150 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["scope"].size() == 1; }, 20));
+  click_widget("items", "crumb/graph");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["scope"].empty(); }, 20));
+  // Undo, step by step (the value, the bypass, the exposure, the grouping, and any move a
+  // click made): back to the file as opened.
+  for (int i = 0; i < 10 && state()["is_dirty"].get<bool>(); ++i) {
+    const int undo_count = state()["undo_count"].get<int>();
+    key("ctrl+z");
+    ASSERT_TRUE(wait_state([&](const json& s) { return s["undo_count"] == undo_count - 1; }, 20));
+  }
+  EXPECT_FALSE(state()["is_dirty"].get<bool>()) << state().dump();
+  EXPECT_FALSE(state()["nodes"].contains("group"));
+}
