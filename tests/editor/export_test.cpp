@@ -28,8 +28,7 @@ TEST(EditorExport, SameBytesAsTheCliForTheSameFile) {
 
   const auto dir = tests::scratch_dir("editor_export");
   const auto out = dir / "cli.glb";
-  ASSERT_EQ(tests::run_grotto("eval graphs/paper-default.json -o '" + out.string() + "'").exit_code,
-            0);
+  ASSERT_EQ(tests::run_grotto("eval graphs/paper-default.json -o '" + out.string() + "'").exit_code, 0);
   EXPECT_EQ(tests::read_text(out), editor_bytes);
   EXPECT_NE(editor_bytes.find("graph_hash"), std::string::npos);
   std::filesystem::remove_all(dir);
