@@ -269,6 +269,29 @@ class EditorUi : public ::testing::Test {
     return count;
   }
 
+  // A point inside a node's rectangle from state.json, below its title (away from the eye toggle).
+  static std::pair<double, double> centre_of(const json& r) {
+    return {(r[0].get<double>() + r[2].get<double>()) / 2,
+            (r[1].get<double>() + r[3].get<double>()) / 2 + 10};
+  }
+
+  // Click sweep, Shift-click noise, Ctrl+G: paper-default's sweep and noise in a group "group".
+  void group_sweep_and_noise() {
+    const json nodes = settled_state()["nodes"];
+    auto [sx, sy] = centre_of(nodes["sweep"]);
+    click(sx, sy);
+    auto [nx, ny] = centre_of(nodes["noise"]);
+    move_to(nx, ny);
+    xdo("keydown shift click 1 keyup shift");
+    ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 2; }, 20))
+        << state().dump();
+    key("ctrl+g");
+    ASSERT_TRUE(wait_state([](const json& s) { return s["nodes"].contains("group"); }, 20))
+        << state().dump();
+    EXPECT_TRUE(state()["is_dirty"].get<bool>());
+    ASSERT_TRUE(wait_idle());
+  }
+
   fs::path dir_, graph_;
   std::string display_, xauth_, window_;
   int pid_ = 0;  // the editor
@@ -578,23 +601,7 @@ TEST_F(EditorUi, NavmeshToggleDrawsTheNavmeshAndMarksTheBlockedSpot) {
 // typing a value there changes the cave's param inside. Every step is undoable and dirties.
 TEST_F(EditorUi, EnterAGroupExposeAParamBypassAndComeBackUp) {
   start();
-  const json nodes = settled_state()["nodes"];
-  auto centre_of = [](const json& r) {
-    return std::pair<double, double>{(r[0].get<double>() + r[2].get<double>()) / 2,
-                                     (r[1].get<double>() + r[3].get<double>()) / 2 + 10};
-  };
-  auto [sx, sy] = centre_of(nodes["sweep"]);
-  click(sx, sy);
-  auto [nx, ny] = centre_of(nodes["noise"]);
-  move_to(nx, ny);
-  xdo("keydown shift click 1 keyup shift");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["selection"].size() == 2; }, 20))
-      << state().dump();
-  key("ctrl+g");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["nodes"].contains("group"); }, 20))
-      << state().dump();
-  EXPECT_TRUE(state()["is_dirty"].get<bool>());
-  ASSERT_TRUE(wait_idle());
+  ASSERT_NO_FATAL_FAILURE(group_sweep_and_noise());
   const int tris = state()["triangles"].get<int>();
   EXPECT_GT(tris, 1000) << "the grouped cave evaluates as before";
 
@@ -666,10 +673,13 @@ TEST_F(EditorUi, EnterAGroupExposeAParamBypassAndComeBackUp) {
   ASSERT_TRUE(wait_idle());
   EXPECT_NE(state()["triangles"].get<int>(), 0);
   EXPECT_GT(shot_pixels([](int, int, int) { return true; }, "group-outside.png"), 0);
-  // Back inside through the breadcrumb-less way (double-click) and out by the crumb.
+  // Back inside (double-click, once the editor has settled: two clicks drawn in one slow frame
+  // are one click) and out by the crumb.
   move_to(ox, oy);
+  settled_state();
   xdo("click --repeat 2 --delay 150 1");
-  ASSERT_TRUE(wait_state([](const json& s) { return s["scope"].size() == 1; }, 20));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["scope"].size() == 1; }, 20))
+      << state().dump();
   click_widget("items", "crumb/graph");
   ASSERT_TRUE(wait_state([](const json& s) { return s["scope"].empty(); }, 20));
   // Undo, step by step (the value, the bypass, the exposure, the grouping, and any move a
@@ -681,4 +691,40 @@ TEST_F(EditorUi, EnterAGroupExposeAParamBypassAndComeBackUp) {
   }
   EXPECT_FALSE(state()["is_dirty"].get<bool>()) << state().dump();
   EXPECT_FALSE(state()["nodes"].contains("group"));
+}
+
+// Issue 13: right-click a group > Save group as file..., a name typed into the file browser:
+// the file is written, the group is a Subgraph node running it (saved so), the cave unchanged.
+TEST_F(EditorUi, SaveGroupAsFileWritesItAndTheCaveStaysTheSame) {
+  fs::create_directories(dir_ / "lib");
+  start();
+  ASSERT_NO_FATAL_FAILURE(group_sweep_and_noise());
+  const int tris = state()["triangles"].get<int>();
+  auto [gx, gy] = centre_of(settled_state()["nodes"]["group"]);
+  move_to(gx, gy);
+  xdo("click 3");
+  ASSERT_TRUE(wait_state(
+      [](const json& s) { return s["items"].contains("node_menu/Save group as file"); }, 20));
+  click_widget("items", "node_menu/Save group as file");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["modal"] == "Save group as file"; }, 30))
+      << state().dump();
+  ASSERT_TRUE(wait_for_text_field());
+  key("ctrl+a");
+  xdo("type --delay 10 '" + (dir_ / "lib" / "tunnel.json").string() + "'");
+  key("Return");
+  ASSERT_TRUE(wait_state(
+      [](const json& s) {
+        return s["status"].get<std::string>().find("Subgraph") != std::string::npos;
+      },
+      30))
+      << state().dump();
+  ASSERT_TRUE(fs::exists(dir_ / "lib" / "tunnel.json"));
+  EXPECT_NE(read_file(dir_ / "lib" / "tunnel.json").find("\"sweep\""), std::string::npos);
+  ASSERT_TRUE(wait_idle());
+  EXPECT_EQ(state()["triangles"].get<int>(), tris);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 20));
+  const json saved = json::parse(read_file(graph_));
+  EXPECT_EQ(saved["nodes"]["group"]["type"], "Subgraph");
+  EXPECT_EQ(saved["nodes"]["group"]["params"]["path"], "lib/tunnel.json");
 }
