@@ -21,6 +21,7 @@ add_library(grotto_editor_canvas STATIC
   canvas/inspector.cpp
   canvas/node_menu.cpp
   canvas/number_field.cpp
+  canvas/shortcut_overlay.cpp
 )
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI
                                            PRIVATE grotto_warnings)
@@ -49,7 +50,7 @@ target_link_libraries(grotto_editor_viewport PUBLIC grotto_editor_model grotto_e
                                              PkgConfig::IMGUI glm::glm
                                              PRIVATE grotto_warnings nlohmann_json::nlohmann_json)
 
-add_executable(grotto-editor main.cpp)
+add_executable(grotto-editor main.cpp test_hook.cpp)
 target_link_libraries(grotto-editor PRIVATE grotto_editor_canvas grotto_editor_viewport
                                             grotto_nodes glfw OpenGL::GL grotto_warnings)
 target_compile_definitions(grotto-editor PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")

@@ -29,6 +29,7 @@
 
 #include "editor/canvas/canvas.hpp"
 #include "editor/canvas/file_browser.hpp"
+#include "editor/canvas/shortcut_overlay.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
 #include "editor/model/grouping.hpp"
@@ -36,6 +37,7 @@
 #include "editor/model/recovery.hpp"
 #include "editor/platform/gl.hpp"
 #include "editor/platform/window_events.hpp"
+#include "editor/test_hook.hpp"
 #include "editor/viewport/scene.hpp"
 #include "editor/viewport/viewport.hpp"
 #include "graph/serialize.hpp"
@@ -110,16 +112,6 @@ bool write_screenshot(const std::string& path, int w, int h) {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   return !ec;
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
 }
 
 // The editor's whole UI state besides the document.
@@ -542,45 +534,6 @@ struct App {
     }
   }
 
-  // F1: every shortcut, over the window (F1 again or its close button hides it).
-  void shortcut_overlay() {
-    if (!is_shortcuts_shown) return;
-    static constexpr const char* kShortcuts[][2] = {
-        {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "undo / redo (any panel)"},
-        {"Ctrl+S", "save"},
-        {"Tab, right-click on empty canvas", "add a node (type to search, Enter, Escape)"},
-        {"right-click on a node", "rename, duplicate, delete, bypass, show output, help"},
-        {"Ctrl+G / Ctrl+Shift+G", "group the selection / ungroup"},
-        {"double-click a group; Escape", "enter it; go back up (or click a breadcrumb)"},
-        {"right-click a group", "enter, ungroup, save group as file"},
-        {"right-click a param (inspector)", "expose it on the graph's interface / unexpose"},
-        {"Ctrl+C / Ctrl+X / Ctrl+V", "copy / cut / paste at the cursor"},
-        {"Ctrl+D, Delete", "duplicate, delete the selection"},
-        {"Ctrl+A, Shift/Ctrl+click, drag on canvas", "select all, toggle, box select"},
-        {"F / Home", "frame selected / all"},
-        {"wheel, middle- or right-drag", "zoom, pan (canvas); zoom, orbit (viewport)"},
-        {"drag a yellow point; X / Y / Z", "move a control point; constrain to an axis"},
-        {"W A S D Q E (fly mode), Shift", "fly; faster"},
-        {"click a number / drag it", "type a value / scrub its soft range"},
-        {"F1", "this list"},
-    };
-    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, 80), ImGuiCond_Appearing,
-                            ImVec2(0.5f, 0));
-    if (ImGui::Begin("Shortcuts (F1)", &is_shortcuts_shown,
-                     ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
-      if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg)) {
-        for (const auto& row : kShortcuts) {
-          ImGui::TableNextColumn();
-          ImGui::TextUnformatted(row[0]);
-          ImGui::TableNextColumn();
-          ImGui::TextDisabled("%s", row[1]);
-        }
-        ImGui::EndTable();
-      }
-    }
-    ImGui::End();
-  }
-
   // Something moves on screen without input: the loop keeps drawing frames.
   bool is_animating() {
     const Camera& cam = viewport.state().camera;
@@ -655,7 +608,7 @@ struct App {
       save_shortcut();
     if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) wants_shot = true;
     if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) is_shortcuts_shown = !is_shortcuts_shown;
-    shortcut_overlay();
+    draw_shortcut_overlay(is_shortcuts_shown);
     if (!ImGui::IsAnyItemActive() && !ImGui::IsMouseDown(ImGuiMouseButton_Left))
       doc.end_coalescing();
     popups();
@@ -665,95 +618,9 @@ struct App {
     submit();
   }
 
-  // What the --test-dir hook writes: what a test can check without reading pixels. The frame
-  // number tells a test that the editor went idle (the layout of new popups has settled).
   std::string state_json() const {
-    const Scene& sc = viewport.scene();
-    std::string j = "{";
-    j += "\"frame\": " + std::to_string(ImGui::GetFrameCount());
-    j += ", \"revision\": " + std::to_string(doc.revision());
-    j += ", \"is_dirty\": " + std::string(doc.is_dirty() ? "true" : "false");
-    j += ", \"path\": " + json_string(doc.path());
-    j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
-    j += ", \"scope\": [";
-    for (std::size_t i = 0; i < doc.scope().size(); ++i)
-      j += (i ? ", " : "") + json_string(doc.scope()[i]);
-    j += "]";
-    j += ", \"exposed\": [";  // the exposed params of the graph shown
-    const auto& exposed = doc.shown().interface().params;
-    for (std::size_t i = 0; i < exposed.size(); ++i)
-      j += (i ? ", " : "") + json_string(exposed[i].decl.name);
-    j += "]";
-    j += ", \"bypassed\": [";  // the bypassed nodes of the graph shown
-    bool is_first_bypassed = true;
-    for (const auto& [id, n] : doc.shown().nodes())
-      if (n.is_bypassed) {
-        j += (is_first_bypassed ? "" : ", ") + json_string(id);
-        is_first_bypassed = false;
-      }
-    j += "]";
-    j += ", \"undo_count\": " + std::to_string(doc.undo_count());
-    j += ", \"is_busy\": " + std::string(live.status().is_busy ? "true" : "false");
-    j += ", \"shown_revision\": " + std::to_string(viewport.picture_revision());
-    j += ", \"triangles\": " + std::to_string(sc.triangle_count);
-    j += ", \"instances\": " + std::to_string(sc.instance_count);
-    j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
-    j += ", \"nav\": {\"is_shown\": " +
-         std::string(viewport.state().is_nav_shown ? "true" : "false") +
-         ", \"has_result\": " + (viewport.nav().has_result ? "true" : "false") +
-         ", \"is_passable\": " + (viewport.nav().is_passable ? "true" : "false") +
-         ", \"is_blocked\": " + (viewport.nav().is_blocked ? "true" : "false") +
-         ", \"edges\": " + std::to_string(viewport.nav().edges.size() / 2) +
-         ", \"summary\": " + json_string(viewport.nav().summary) + "}";
-    j += ", \"modal\": " + json_string(open_modal);
-    j += ", \"is_typing\": " + std::string(ImGui::GetIO().WantTextInput ? "true" : "false");
-    j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
-    j += ", \"active_node\": " + json_string(canvas.active_node);
-    j += ", \"display_node\": " + json_string(canvas.display_node);
-    j += ", \"zoom\": " + std::to_string(canvas.zoom);
-    j += ", \"selection\": [";
-    bool is_first = true;
-    for (const auto& id : doc.selection()) {
-      j += (is_first ? "" : ", ") + json_string(id);
-      is_first = false;
-    }
-    auto rects = [&](const char* key, const std::map<std::string, std::array<float, 4>>& m) {
-      j += std::string(", \"") + key + "\": {";
-      bool is_first_rect = true;
-      for (const auto& [name, r] : m) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "[%.0f, %.0f, %.0f, %.0f]", r[0], r[1], r[2], r[3]);
-        j += (is_first_rect ? "" : ", ") + json_string(name) + ": " + buf;
-        is_first_rect = false;
-      }
-      j += "}";
-    };
-    j += "]";
-    std::map<std::string, std::array<float, 4>> nodes;  // those the canvas shows
-    for (const auto& [id, n] : doc.shown().nodes()) {
-      ImVec2 a, b;
-      node_rect(canvas, doc.shown(), id, a, b);
-      nodes[id] = {a.x, a.y, b.x, b.y};
-    }
-    rects("nodes", nodes);
-    rects("params", canvas.param_rects);
-    j += ", \"values\": {";  // the active node's params, as grotto nodes writes them
-    if (const auto* n = doc.shown().find_node(canvas.active_node)) {
-      bool is_first_value = true;
-      for (const auto& p : doc.shown().decl(*n).params)
-        if (const auto it = n->params.find(p.name); it != n->params.end()) {
-          j += (is_first_value ? "" : ", ") + json_string(p.name) + ": " +
-               json_string(graph::param_to_text(p, it->second));
-          is_first_value = false;
-        }
-    }
-    j += "}";
-    auto items = item_rects;
-    const auto& nav_rect = viewport.state().nav_toggle_rect;
-    items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
-    for (const auto& [key, r] : canvas.item_rects) items[key] = r;
-    rects("items", items);
-    return j + "}\n";
+    return test_hook_state(
+        {doc, canvas, viewport, live.status().is_busy, open_modal, status, item_rects});
   }
 };
 
