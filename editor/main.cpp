@@ -161,6 +161,8 @@ struct App {
   std::vector<std::string> targets() const {
     std::vector<std::string> t;
     for (const auto& e : displayed_outputs(doc.graph(), canvas.display_node)) t.push_back(e.node);
+    // An inner node of a group ("group/noise"): the evaluation runs it by that id.
+    if (canvas.display_node.find('/') != std::string::npos) t.push_back(canvas.display_node);
     for (const auto& c : control_tables(doc.graph())) t.push_back(c.node);
     if (!pending_export.empty())
       for (const auto& [id, n] : doc.graph().nodes())

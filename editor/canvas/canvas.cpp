@@ -195,12 +195,10 @@ void draw_node(ImDrawList* dl, const CanvasState& s, const Document& doc, const 
   const std::string title = id == node.type ? id : id + "  (" + node.type + ")";
   dl->AddText(font, fs, {a.x + 8 * z, a.y + (kTitleHeight * z - fs) * 0.5f}, kTextColor,
               title.c_str());
-  if (doc.scope().empty()) {  // inner nodes' outputs are not offered to the viewport yet
-    const ImVec2 eye = display_toggle_center(s, g, id);
-    const bool is_display = s.display_node == id;
-    dl->AddCircle(eye, 5.5f * z, kTextColor, 12, 1.5f);
-    if (is_display) dl->AddCircleFilled(eye, 3.0f * z, kTextColor, 12);
-  }
+  const ImVec2 eye = display_toggle_center(s, g, id);
+  const bool is_display = s.display_node == scope_prefix(doc) + id;
+  dl->AddCircle(eye, 5.5f * z, kTextColor, 12, 1.5f);
+  if (is_display) dl->AddCircleFilled(eye, 3.0f * z, kTextColor, 12);
 
   for (int side = 0; side < 2; ++side) {
     const auto& ports = side ? d.outputs : d.inputs;
@@ -460,8 +458,9 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
       if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
           g.find_node(under)->type == graph::kGroupType) {
         enter_group(doc, s, under);  // the canvas shows its inside from the next frame
-      } else if (doc.scope().empty() && ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
-        s.display_node = s.display_node == under ? "" : under;
+      } else if (ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
+        const std::string shown = scope_prefix(doc) + under;  // as the evaluation names it
+        s.display_node = s.display_node == shown ? "" : shown;
       } else if (io.KeyShift || io.KeyCtrl) {
         if (!doc.selection().erase(under)) doc.selection().insert(under);
       } else if (!doc.selection().count(under)) {

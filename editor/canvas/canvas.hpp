@@ -34,7 +34,9 @@ struct CanvasState {
   ImVec2 origin{0, 0};  // set by draw_canvas every frame
   ImVec2 size{0, 0};  // of the canvas area, set by draw_canvas
 
-  std::string display_node;  // whose output the viewport shows ("" = pick automatically)
+  // Whose output the viewport shows ("" = pick automatically), as the evaluation names it: an
+  // inner node of group "a" is "a/noise".
+  std::string display_node;
   std::string active_node;  // the node the inspector shows (last clicked)
   std::string hint;  // why the last connect was refused, shown near the cursor
   std::string message;  // last error (status bar)

@@ -34,7 +34,6 @@ void enter_group(Document& doc, CanvasState& s, const std::string& id) {
   inside.push_back(id);
   if (!doc.set_scope(std::move(inside))) return;
   s.active_node.clear();
-  s.display_node.clear();
   s.drag = CanvasState::Drag::kNone;
   s.is_frame_wanted = true;
 }

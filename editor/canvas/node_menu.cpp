@@ -111,7 +111,8 @@ void draw_node_menu(Document& doc, CanvasState& s) {
                            ImGuiInputTextFlags_EnterReturnsTrue)) {
         if (auto st = rename_node(doc, id, s.rename_text); st) {
           if (s.active_node == id) s.active_node = s.rename_text;
-          if (s.display_node == id) s.display_node = s.rename_text;
+          if (s.display_node == scope_prefix(doc) + id)
+            s.display_node = scope_prefix(doc) + s.rename_text;
           ImGui::CloseCurrentPopup();
         } else {
           s.rename_message = st.error().to_string();
@@ -129,8 +130,9 @@ void draw_node_menu(Document& doc, CanvasState& s) {
         if (auto st = remove_nodes(doc, {id}); !st) s.message = st.error().to_string();
       }
       if (doc.shown().find_node(id)) composition_items(doc, s, id);
-      if (doc.scope().empty() && ImGui::MenuItem("Show output", nullptr, s.display_node == id))
-        s.display_node = s.display_node == id ? "" : id;
+      const std::string shown = scope_prefix(doc) + id;  // as the evaluation names it
+      if (ImGui::MenuItem("Show output", nullptr, s.display_node == shown))
+        s.display_node = s.display_node == shown ? "" : shown;
       if (ImGui::MenuItem("Help")) s.help_node = id;
     }
     ImGui::EndPopup();

@@ -501,6 +501,12 @@ TEST_F(CanvasHarness, DoubleClickEntersAGroupAndEscapeOrTheBreadcrumbLeadsBack) 
   drag({a.x + 30, a.y + 40}, {a.x + 90, a.y + 40});
   EXPECT_GT(doc.shown().find_node("sweep")->ui.x, x0 + 20);
   EXPECT_TRUE(doc.is_dirty());
+  // The eye of an inner node shows its output: named as the evaluation names it.
+  node_rect(state, doc.shown(), "sweep", a, b);
+  const ImVec2 eye{b.x - 12 * state.zoom, a.y + kTitleHeight * 0.5f * state.zoom};
+  press(eye);
+  release(eye);
+  EXPECT_EQ(state.display_node, "group/sweep");
   key(ImGui::GetKeyIndex(ImGuiKey_Escape));
   EXPECT_TRUE(doc.scope().empty());
   EXPECT_EQ(doc.selection(), Selection{"group"});

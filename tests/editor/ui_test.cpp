@@ -656,6 +656,20 @@ TEST_F(EditorUi, EnterAGroupExposeAParamBypassAndComeBackUp) {
   EXPECT_GT(shot_pixels([](int, int, int) { return true; }, "group-inside.png"), 0);
   const int undo_inside = state()["undo_count"].get<int>();
 
+  // The eye of the inner sweep: the viewport shows its tube and tunnel, not the carved cave.
+  const int cave_tris = state()["triangles"].get<int>();
+  const json sweep_rect = settled_state()["nodes"]["sweep"];
+  click(sweep_rect[2].get<double>() - 12 * state()["zoom"].get<double>(),
+        sweep_rect[1].get<double>() + 12 * state()["zoom"].get<double>());
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "group/sweep"; }, 20))
+      << state().dump();
+  // No edit: the revision stays, so wait for the picture itself.
+  EXPECT_TRUE(wait_state([&](const json& s) { return s["triangles"] != cave_tris; }, 60))
+      << state().dump();
+  click(sweep_rect[2].get<double>() - 12 * state()["zoom"].get<double>(),
+        sweep_rect[1].get<double>() + 12 * state()["zoom"].get<double>());
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 20));
+
   // Escape (with the mouse over the canvas) goes back up; the group is selected.
   move_to(100, 400);
   key("Escape");
@@ -685,9 +699,12 @@ TEST_F(EditorUi, EnterAGroupExposeAParamBypassAndComeBackUp) {
   // Undo, step by step (the value, the bypass, the exposure, the grouping, and any move a
   // click made): back to the file as opened.
   for (int i = 0; i < 10 && state()["is_dirty"].get<bool>(); ++i) {
-    const int undo_count = state()["undo_count"].get<int>();
+    ASSERT_TRUE(wait_idle());  // a key tap while a heavy picture is drawn may be lost
+    const int undo_count = settled_state()["undo_count"].get<int>();
     key("ctrl+z");
-    ASSERT_TRUE(wait_state([&](const json& s) { return s["undo_count"] == undo_count - 1; }, 20));
+    ASSERT_TRUE(wait_state([&](const json& s) { return s["undo_count"] == undo_count - 1; }, 20))
+        << "undo " << i << "\n"
+        << state().dump();
   }
   EXPECT_FALSE(state()["is_dirty"].get<bool>()) << state().dump();
   EXPECT_FALSE(state()["nodes"].contains("group"));
