@@ -29,12 +29,15 @@
 
 #include "editor/canvas/canvas.hpp"
 #include "editor/canvas/file_browser.hpp"
+#include "editor/canvas/shortcut_overlay.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
+#include "editor/model/grouping.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
 #include "editor/platform/gl.hpp"
 #include "editor/platform/window_events.hpp"
+#include "editor/test_hook.hpp"
 #include "editor/viewport/scene.hpp"
 #include "editor/viewport/viewport.hpp"
 #include "graph/serialize.hpp"
@@ -111,16 +114,6 @@ bool write_screenshot(const std::string& path, int w, int h) {
   return !ec;
 }
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
-
 // The editor's whole UI state besides the document.
 struct App {
   Document doc{nodes::builtin_registry()};
@@ -136,6 +129,8 @@ struct App {
   bool is_status_warning = false;
   bool is_open_popup = false, is_save_as_popup = false, is_export_popup = false;
   bool is_quit_popup = false, is_recovery_popup = false, wants_quit = false;
+  bool is_save_group_popup = false;
+  std::string save_group_node;  // the group "Save group as file..." writes
   bool is_screenshot = false;
   // A pending action that replaces the document (New, Open, drop, restore), held while the user
   // answers "Discard unsaved changes?".
@@ -166,6 +161,8 @@ struct App {
   std::vector<std::string> targets() const {
     std::vector<std::string> t;
     for (const auto& e : displayed_outputs(doc.graph(), canvas.display_node)) t.push_back(e.node);
+    // An inner node of a group ("group/noise"): the evaluation runs it by that id.
+    if (canvas.display_node.find('/') != std::string::npos) t.push_back(canvas.display_node);
     for (const auto& c : control_tables(doc.graph())) t.push_back(c.node);
     if (!pending_export.empty())
       for (const auto& [id, n] : doc.graph().nodes())
@@ -331,6 +328,24 @@ struct App {
     pending_export = path;
     set_status("exporting " + path + "...");
   }
+  // "Save group as file...": the node menu asked; the file browser starts in the graph's folder.
+  void ask_save_group() {
+    if (canvas.save_group_node.empty()) return;
+    save_group_node = std::move(canvas.save_group_node);
+    canvas.save_group_node.clear();
+    if (doc.path().empty()) {
+      set_status("save the graph first: a subgraph's path is written relative to its file", true);
+      return;
+    }
+    const auto dir = std::filesystem::path(doc.path()).parent_path();
+    browse(is_save_group_popup, (dir / (save_group_node + ".json")).string(), ".json", false);
+  }
+  void save_group(const std::string& path) {
+    if (auto st = save_group_as_file(doc, doc.scope(), save_group_node, path); !st)
+      set_status("save group: " + st.error().to_string(), true);
+    else
+      set_status("saved group " + save_group_node + " as " + path + "; it is a Subgraph node now");
+  }
   void save_shortcut() {
     if (doc.path().empty())
       browse(is_save_as_popup, "", ".json", false);
@@ -439,6 +454,7 @@ struct App {
     path_popup("Open graph", is_open_popup, "Open", &App::open);
     path_popup("Save graph as", is_save_as_popup, "Save", &App::save);
     path_popup("Export .glb", is_export_popup, "Export", &App::start_export);
+    path_popup("Save group as file", is_save_group_popup, "Save", &App::save_group);
     if (begin_modal("Recover unsaved work?", is_recovery_popup)) {
       ImGui::Text("The last session of %s ended with unsaved changes.",
                   doc.path().empty() ? "an untitled graph" : doc.path().c_str());
@@ -520,41 +536,6 @@ struct App {
     }
   }
 
-  // F1: every shortcut, over the window (F1 again or its close button hides it).
-  void shortcut_overlay() {
-    if (!is_shortcuts_shown) return;
-    static constexpr const char* kShortcuts[][2] = {
-        {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "undo / redo (any panel)"},
-        {"Ctrl+S", "save"},
-        {"Tab, right-click on empty canvas", "add a node (type to search, Enter, Escape)"},
-        {"right-click on a node", "rename, duplicate, delete, show output, help"},
-        {"Ctrl+C / Ctrl+X / Ctrl+V", "copy / cut / paste at the cursor"},
-        {"Ctrl+D, Delete", "duplicate, delete the selection"},
-        {"Ctrl+A, Shift/Ctrl+click, drag on canvas", "select all, toggle, box select"},
-        {"F / Home", "frame selected / all"},
-        {"wheel, middle- or right-drag", "zoom, pan (canvas); zoom, orbit (viewport)"},
-        {"drag a yellow point; X / Y / Z", "move a control point; constrain to an axis"},
-        {"W A S D Q E (fly mode), Shift", "fly; faster"},
-        {"click a number / drag it", "type a value / scrub its soft range"},
-        {"F1", "this list"},
-    };
-    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, 80), ImGuiCond_Appearing,
-                            ImVec2(0.5f, 0));
-    if (ImGui::Begin("Shortcuts (F1)", &is_shortcuts_shown,
-                     ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
-      if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg)) {
-        for (const auto& row : kShortcuts) {
-          ImGui::TableNextColumn();
-          ImGui::TextUnformatted(row[0]);
-          ImGui::TableNextColumn();
-          ImGui::TextDisabled("%s", row[1]);
-        }
-        ImGui::EndTable();
-      }
-    }
-    ImGui::End();
-  }
-
   // Something moves on screen without input: the loop keeps drawing frames.
   bool is_animating() {
     const Camera& cam = viewport.state().camera;
@@ -562,7 +543,10 @@ struct App {
     if (cam.is_fly && !ImGui::GetIO().WantTextInput)
       for (const int k : {'W', 'A', 'S', 'D', 'Q', 'E'})
         is_flying = is_flying || ImGui::IsKeyDown(k);
-    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing();
+    // A text field waiting for the keys takes them a frame or two after it is drawn.
+    const bool is_focus_pending = canvas.is_expose_focus_wanted || canvas.is_rename_focus_wanted;
+    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing() ||
+           is_focus_pending;
   }
 
   void frame(float width, float height) {
@@ -615,6 +599,7 @@ struct App {
     ImGui::Begin("Inspector", nullptr, fixed);
     draw_inspector(doc, canvas);
     ImGui::End();
+    ask_save_group();
 
     // Undo/redo from any panel (the viewport, the inspector, or with the mouse over either);
     // the canvas's own shortcuts only while it has focus or the mouse.
@@ -625,7 +610,7 @@ struct App {
       save_shortcut();
     if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) wants_shot = true;
     if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) is_shortcuts_shown = !is_shortcuts_shown;
-    shortcut_overlay();
+    draw_shortcut_overlay(is_shortcuts_shown);
     if (!ImGui::IsAnyItemActive() && !ImGui::IsMouseDown(ImGuiMouseButton_Left))
       doc.end_coalescing();
     popups();
@@ -635,77 +620,9 @@ struct App {
     submit();
   }
 
-  // What the --test-dir hook writes: what a test can check without reading pixels. The frame
-  // number tells a test that the editor went idle (the layout of new popups has settled).
   std::string state_json() const {
-    const Scene& sc = viewport.scene();
-    std::string j = "{";
-    j += "\"frame\": " + std::to_string(ImGui::GetFrameCount());
-    j += ", \"revision\": " + std::to_string(doc.revision());
-    j += ", \"is_dirty\": " + std::string(doc.is_dirty() ? "true" : "false");
-    j += ", \"path\": " + json_string(doc.path());
-    j += ", \"node_count\": " + std::to_string(doc.graph().nodes().size());
-    j += ", \"undo_count\": " + std::to_string(doc.undo_count());
-    j += ", \"is_busy\": " + std::string(live.status().is_busy ? "true" : "false");
-    j += ", \"shown_revision\": " + std::to_string(viewport.picture_revision());
-    j += ", \"triangles\": " + std::to_string(sc.triangle_count);
-    j += ", \"instances\": " + std::to_string(sc.instance_count);
-    j += ", \"is_stale\": " + std::string(viewport.is_stale() ? "true" : "false");
-    j += ", \"nav\": {\"is_shown\": " +
-         std::string(viewport.state().is_nav_shown ? "true" : "false") +
-         ", \"has_result\": " + (viewport.nav().has_result ? "true" : "false") +
-         ", \"is_passable\": " + (viewport.nav().is_passable ? "true" : "false") +
-         ", \"is_blocked\": " + (viewport.nav().is_blocked ? "true" : "false") +
-         ", \"edges\": " + std::to_string(viewport.nav().edges.size() / 2) +
-         ", \"summary\": " + json_string(viewport.nav().summary) + "}";
-    j += ", \"modal\": " + json_string(open_modal);
-    j += ", \"is_typing\": " + std::string(ImGui::GetIO().WantTextInput ? "true" : "false");
-    j += ", \"status\": " + json_string(canvas.message.empty() ? status : canvas.message);
-    j += ", \"active_node\": " + json_string(canvas.active_node);
-    j += ", \"display_node\": " + json_string(canvas.display_node);
-    j += ", \"zoom\": " + std::to_string(canvas.zoom);
-    j += ", \"selection\": [";
-    bool is_first = true;
-    for (const auto& id : doc.selection()) {
-      j += (is_first ? "" : ", ") + json_string(id);
-      is_first = false;
-    }
-    auto rects = [&](const char* key, const std::map<std::string, std::array<float, 4>>& m) {
-      j += std::string(", \"") + key + "\": {";
-      bool is_first_rect = true;
-      for (const auto& [name, r] : m) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "[%.0f, %.0f, %.0f, %.0f]", r[0], r[1], r[2], r[3]);
-        j += (is_first_rect ? "" : ", ") + json_string(name) + ": " + buf;
-        is_first_rect = false;
-      }
-      j += "}";
-    };
-    j += "]";
-    std::map<std::string, std::array<float, 4>> nodes;
-    for (const auto& [id, n] : doc.graph().nodes()) {
-      ImVec2 a, b;
-      node_rect(canvas, doc.graph(), id, a, b);
-      nodes[id] = {a.x, a.y, b.x, b.y};
-    }
-    rects("nodes", nodes);
-    rects("params", canvas.param_rects);
-    j += ", \"values\": {";  // the active node's params, as grotto nodes writes them
-    if (const auto* n = doc.graph().find_node(canvas.active_node)) {
-      bool is_first_value = true;
-      for (const auto& p : doc.graph().decl(*n).params)
-        if (const auto it = n->params.find(p.name); it != n->params.end()) {
-          j += (is_first_value ? "" : ", ") + json_string(p.name) + ": " +
-               json_string(graph::param_to_text(p, it->second));
-          is_first_value = false;
-        }
-    }
-    j += "}";
-    auto items = item_rects;
-    const auto& nav_rect = viewport.state().nav_toggle_rect;
-    items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
-    rects("items", items);
-    return j + "}\n";
+    return test_hook_state(
+        {doc, canvas, viewport, live.status().is_busy, open_modal, status, item_rects});
   }
 };
 
