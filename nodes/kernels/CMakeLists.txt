@@ -12,7 +12,9 @@ add_library(grotto_kernels STATIC
   assets.cpp
   embree.cpp
   frames.cpp
-  gltf.cpp
+  gltf/container.cpp
+  gltf/reader.cpp
+  gltf/writer.cpp
   navigation.cpp
   noise.cpp
   overlap.cpp

@@ -1,4 +1,5 @@
-// glTF 2.0 binary (.glb) encoding and decoding, with tinygltf (this is the only file that sees it).
+// glTF 2.0 binary (.glb) encoding and decoding. tinygltf is seen only by gltf/writer.cpp and
+// gltf/reader.cpp; the GLB container framing is gltf/container.cpp.
 #pragma once
 
 #include <cstdint>
