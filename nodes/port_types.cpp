@@ -1,11 +1,9 @@
 #include "nodes/port_types.hpp"
 
+#include "nodes/kernels/gltf.hpp"
 #include "nodes/value_codec.hpp"
 
 #include <cmath>
-#include <cstring>
-#include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
 namespace grotto::nodes {
 namespace {
@@ -15,93 +13,15 @@ std::size_t vector_bytes(const std::vector<T>& v) {
   return v.size() * sizeof(T);
 }
 
-// The enclosed volume of a glb triangle primitive in litres (divergence theorem), or 0 when its
-// accessors are not tightly packed float positions with u16/u32 indices inside the BIN chunk.
-double primitive_volume_l(const nlohmann::json& doc, const nlohmann::json& prim,
-                          const std::vector<std::uint8_t>& glb, std::size_t bin_offset, std::size_t bin_size) {
-  const auto& accessors = doc.value("accessors", nlohmann::json::array());
-  const auto& views = doc.value("bufferViews", nlohmann::json::array());
-  auto span_of = [&](const nlohmann::json& index, int component, int bytes, std::size_t& count,
-                     std::size_t& offset) {
-    if (!index.is_number_unsigned() || index.get<std::size_t>() >= accessors.size()) return false;
-    const auto& acc = accessors[index.get<std::size_t>()];
-    if (acc.value("componentType", 0) != component || !acc.contains("bufferView")) return false;
-    const auto view_index = acc.value("bufferView", std::size_t{0});
-    if (view_index >= views.size() || views[view_index].contains("byteStride")) return false;
-    count = acc.value("count", std::size_t{0});
-    offset = views[view_index].value("byteOffset", std::size_t{0}) + acc.value("byteOffset", std::size_t{0});
-    return offset <= bin_size && count <= (bin_size - offset) / static_cast<std::size_t>(bytes);
-  };
-  std::size_t n = 0, p_off = 0, m = 0, i_off = 0;
-  if (!span_of(prim["attributes"].value("POSITION", nlohmann::json()), 5126, 12, n, p_off)) return 0;
-  const nlohmann::json index = prim.value("indices", nlohmann::json());
-  const bool is_short = span_of(index, 5123, 2, m, i_off);
-  if (!is_short && !span_of(index, 5125, 4, m, i_off)) return 0;
-  const std::uint8_t* bin = glb.data() + bin_offset;
-  auto vertex = [&](std::size_t k) {
-    float v[3];
-    std::memcpy(v, bin + p_off + 12 * k, sizeof v);
-    return glm::dvec3(v[0], v[1], v[2]);
-  };
-  double six_volume = 0;
-  for (std::size_t t = 0; t + 2 < m; t += 3) {
-    std::uint32_t c[3];
-    for (int j = 0; j < 3; ++j) {
-      if (is_short) {
-        std::uint16_t s16;
-        std::memcpy(&s16, bin + i_off + 2 * (t + j), 2);
-        c[j] = s16;
-      } else {
-        std::memcpy(&c[j], bin + i_off + 4 * (t + j), 4);
-      }
-      if (c[j] >= n) return 0;
-    }
-    six_volume += glm::dot(vertex(c[0]), glm::cross(vertex(c[1]), vertex(c[2])));
-  }
-  return six_volume / 6.0 / 1000.0;  // cm^3 -> litres
-}
-
-// What an encoded .glb holds, read from its JSON chunk (and the cave's positions for its
-// volume), so a cached file needs nothing upstream to be described: unique geometry (each mesh
-// once, however many nodes use it), its glTF node count, the placed instances (children of the
-// "instances_<k>" nodes, or EXT_mesh_gpu_instancing counts) and the first mesh's (the cave's)
-// enclosed volume in litres.
+// The counts ExportGltf's output shows (--stats, batch reports): zeros for a damaged file.
 std::vector<std::pair<std::string, std::int64_t>> glb_counts(const std::vector<std::uint8_t>& glb) {
-  std::int64_t vertices = 0, triangles = 0, nodes = 0, instances = 0;
-  double volume_l = 0;
-  std::uint32_t json_size = 0, bin_size = 0;
-  if (glb.size() >= 20) std::memcpy(&json_size, glb.data() + 12, sizeof json_size);
-  if (json_size > 0 && json_size <= glb.size() - 20) {
-    const std::size_t bin_header = 20 + static_cast<std::size_t>(json_size);
-    if (glb.size() >= bin_header + 8) std::memcpy(&bin_size, glb.data() + bin_header, sizeof bin_size);
-    if (bin_size > glb.size() - std::min(glb.size(), bin_header + 8)) bin_size = 0;
-    const auto doc = nlohmann::json::parse(glb.begin() + 20, glb.begin() + 20 + json_size, nullptr, false);
-    if (doc.is_object()) {
-      const auto& accessors = doc.value("accessors", nlohmann::json::array());
-      auto count = [&](const nlohmann::json& index) -> std::int64_t {
-        if (!index.is_number_unsigned() || index.get<std::size_t>() >= accessors.size()) return 0;
-        return accessors[index.get<std::size_t>()].value("count", std::int64_t{0});
-      };
-      const auto& meshes = doc.value("meshes", nlohmann::json::array());
-      for (std::size_t mi = 0; mi < meshes.size(); ++mi)
-        for (const auto& prim : meshes[mi].value("primitives", nlohmann::json::array())) {
-          if (prim.value("mode", 4) != 4) continue;  // triangles only (not debug lines)
-          vertices += count(prim["attributes"].value("POSITION", nlohmann::json()));
-          triangles += count(prim.value("indices", nlohmann::json())) / 3;
-          if (mi == 0 && bin_size > 0) volume_l += primitive_volume_l(doc, prim, glb, bin_header + 8, bin_size);
-        }
-      const auto& all_nodes = doc.value("nodes", nlohmann::json::array());
-      nodes = static_cast<std::int64_t>(all_nodes.size());
-      for (const auto& node : all_nodes) {
-        if (node.value("name", std::string()).rfind("instances_", 0) == 0)
-          instances += static_cast<std::int64_t>(node.value("children", nlohmann::json::array()).size());
-        if (node.contains("extensions") && node["extensions"].contains("EXT_mesh_gpu_instancing"))
-          instances += count(node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"].value("TRANSLATION", nlohmann::json()));
-      }
-    }
-  }
-  return {{"vertices", vertices}, {"triangles", triangles}, {"nodes", nodes},
-          {"instances", instances}, {"volume_l", static_cast<std::int64_t>(std::llround(volume_l))}};
+  auto result = kernels::summarize_glb(glb);
+  const kernels::GlbSummary s = result.ok() ? result.value() : kernels::GlbSummary{};
+  return {{"vertices", s.vertex_count},
+          {"triangles", s.triangle_count},
+          {"nodes", s.node_count},
+          {"instances", s.instance_count},
+          {"volume_l", static_cast<std::int64_t>(std::llround(s.volume_l))}};
 }
 
 }  // namespace

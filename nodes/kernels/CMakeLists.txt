@@ -14,6 +14,7 @@ add_library(grotto_kernels STATIC
   frames.cpp
   gltf/container.cpp
   gltf/reader.cpp
+  gltf/summary.cpp
   gltf/writer.cpp
   navigation.cpp
   noise.cpp

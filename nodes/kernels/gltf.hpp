@@ -69,6 +69,24 @@ KernelResult<GlbDocument> encode_glb(const GltfScene& scene);  // same, for an o
 // Errors: kInvalidInput ("glb") with tinygltf's message.
 KernelResult<GltfScene> decode_glb(const std::vector<std::uint8_t>& bytes);
 
+// What an encoded .glb holds, read from its JSON chunk (and the cave's positions for its
+// volume) without decoding the geometry, so a cached file needs nothing upstream to be described.
+struct GlbSummary {
+  std::int64_t vertex_count = 0;    // of every triangle primitive of every glTF mesh, each once
+  std::int64_t triangle_count = 0;  // likewise (indexed primitives only)
+  std::int64_t node_count = 0;      // glTF nodes
+  // Placed assets: children of the "instances_<k>" nodes, plus EXT_mesh_gpu_instancing counts.
+  std::int64_t instance_count = 0;
+  // The cave's enclosed volume in litres (divergence theorem): the triangle meshes placed by the
+  // scene's first root node and the nodes under it, their node transforms applied (so a cave
+  // written as chunks counts whole). 0 where an accessor is not tightly packed in the BIN chunk.
+  double volume_l = 0.0;
+};
+
+// Summarises a .glb as encode_glb writes it; other valid files are summarised as far as they
+// follow the same layout. Errors: kInvalidInput ("glb") for a damaged container or JSON chunk.
+KernelResult<GlbSummary> summarize_glb(const std::vector<std::uint8_t>& bytes);
+
 // Every mesh of the scene in one mesh, in order: normals kept only when every mesh has them,
 // UVs likewise. Errors: kInvalidInput ("glb") for an empty scene or more than 2^32 vertices.
 KernelResult<Mesh> merge_meshes(const GltfScene& scene);
