@@ -1,5 +1,6 @@
 // The only translation unit that sees Recast and Detour (STYLE.md §1).
 #include "nodes/kernels/navigation.hpp"
+#include "nodes/kernels/math.hpp"
 
 #include <DetourNavMesh.h>
 #include <DetourNavMeshBuilder.h>
@@ -64,10 +65,6 @@ KernelError failed(const std::string& what, const Context& ctx) {
   std::string message = "the navigation mesh could not be built (" + what + ")";
   if (!ctx.last_error.empty()) message += ": " + ctx.last_error;
   return KernelError{KernelErrc::kFailed, "", message};
-}
-
-bool is_finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
 std::optional<KernelError> check_mesh(const Mesh& m, const std::string& field) {

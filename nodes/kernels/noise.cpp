@@ -1,4 +1,5 @@
 #include "nodes/kernels/noise.hpp"
+#include "nodes/kernels/math.hpp"
 
 #include "graph/format.hpp"
 
@@ -88,10 +89,6 @@ double fbm(const PerlinNoise& noise, glm::dvec3 p, int octaves) {
     p *= 2.0;
   }
   return sum / total;
-}
-
-bool is_finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
 std::optional<KernelError> check_mesh(const Mesh& mesh) {

@@ -1,6 +1,7 @@
 // The renderer's rays, on Embree scenes of the cave and its instanced assets (built through
 // nodes/kernels/embree.hpp); scenes and rays never leave this file.
 #include "nodes/kernels/render.hpp"
+#include "nodes/kernels/math.hpp"
 
 #include "nodes/kernels/embree.hpp"
 #include <tbb/blocked_range.h>
@@ -33,10 +34,6 @@ constexpr glm::vec3 kBackground{0.012f, 0.016f, 0.026f};
 constexpr glm::vec3 kLightColour{1.0f, 0.93f, 0.82f};  // a slightly warm flashlight
 constexpr float kDiffuse = 1.0f, kAmbient = 0.25f, kSpecular = 0.15f, kShininess = 30.0f, kExposure = 2.0f;
 constexpr float kHazeRanges = 3.0f;  // haze halves the colour every ~2 light ranges
-
-bool is_finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 struct Bounds {
   glm::vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};

@@ -1,5 +1,6 @@
 // Scatter's ray casts, on the cave's Embree scene (nodes/kernels/embree.hpp builds it).
 #include "nodes/kernels/scatter.hpp"
+#include "nodes/kernels/math.hpp"
 
 #include "graph/format.hpp"
 
@@ -77,7 +78,7 @@ std::optional<KernelError> check_mesh(const Mesh& mesh, const std::string& field
     }
   }
   for (const glm::vec3& p : mesh.positions) {
-    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+    if (!is_finite(p)) {
       return invalid_input(field, "The " + what +
                                       " has a vertex that is not a finite number; check the "
                                       "params that shape it.");

@@ -1,4 +1,5 @@
 #include "nodes/kernels/sweep.hpp"
+#include "nodes/kernels/math.hpp"
 
 #include "graph/format.hpp"
 
@@ -53,10 +54,6 @@ struct Layout {
     tunnel_indices = tunnel_end_disc_indices + 3 * r;
   }
 };
-
-bool is_finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 }  // namespace
 

@@ -9,14 +9,13 @@
 
 #include <glm/geometric.hpp>
 
+#include "nodes/kernels/math.hpp"
 #include "nodes/kernels/weld.hpp"
 
 namespace grotto::tests {
 namespace {
 
-bool is_finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using kernels::is_finite;
 
 std::string describe(const glm::vec3& v) {
   std::ostringstream out;

@@ -32,6 +32,7 @@
 
 #include "nodes/kernels/boolean.hpp"
 #include "nodes/kernels/gltf.hpp"
+#include "nodes/kernels/math.hpp"
 #include "tests/fuzz/child_process.hpp"
 #include "tests/fuzz/mutate.hpp"
 
@@ -159,7 +160,7 @@ int check_glb(const std::string& path, const std::string& mesh_name, bool is_boo
     return 3;
   }
   for (const glm::vec3& p : mesh.value().positions) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    if (!kernels::is_finite(p)) {
       std::printf("the cave has a non-finite position\n");
       return 3;
     }

@@ -358,12 +358,8 @@ std::optional<KernelError> check_instances(const Instances& in, std::size_t k) {
                  std::to_string(in.assets.size()) + " assets; it is corrupt upstream.");
     }
     const glm::mat4& m = in.transforms[i];
-    for (int c = 0; c < 4; ++c) {
-      for (int r = 0; r < 4; ++r) {
-        if (!std::isfinite(m[c][r])) {
-          return bad("has a transform that is not finite at instance " + std::to_string(i) + ".");
-        }
-      }
+    if (!is_finite(m)) {
+      return bad("has a transform that is not finite at instance " + std::to_string(i) + ".");
     }
     if (!(std::abs(glm::determinant(glm::mat3(m))) > 0.0f)) {
       return bad("has a zero-scale transform at instance " + std::to_string(i) + ".");
