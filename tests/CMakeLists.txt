@@ -23,6 +23,7 @@ grotto_test(grotto_kernel_tests
   kernels/boolean_test.cpp
   kernels/boolean_robustness_test.cpp
   kernels/frames_test.cpp
+  kernels/gltf_chunks_test.cpp
   kernels/gltf_summary_test.cpp
   kernels/gltf_test.cpp
   kernels/navigation_test.cpp

@@ -38,7 +38,7 @@ struct GltfMeshRef {
   std::string role;
 };
 struct GltfExport {
-  std::vector<GltfMeshRef> meshes;   // one glTF node per entry, in order, at the origin
+  std::vector<GltfMeshRef> meshes;   // one root glTF node per entry, in order (see chunk_size)
   // Placed assets: one glTF mesh per distinct asset (the same shared_ptr is written once), and
   // per Instances value one parent node "instances_<k>" with one child node per instance
   // ("<asset name>.<i>", its transform as a matrix). Not null; must outlive the call.
@@ -52,20 +52,41 @@ struct GltfExport {
   std::string generator = "Grotto";    // asset.generator
   // A JSON object written as asset.extras (grotto eval puts provenance there), or "" for none.
   std::string asset_extras;
+  // Spatial chunks of the scene meshes (not assets, not lines), cm, >= 0. A chunked mesh is one
+  // root node (its name) whose children "<name>.chunk_<i>_<j>_<k>" each place a mesh (also
+  // named <name>) by a translation: the cells are cubes of this size along the world axes,
+  // each triangle in the cell of its centroid, vertices copied where triangles of several cells
+  // share them, chunks in ascending (i, j, k) order. A chunk's translation is its cell's corner
+  // nearest the world origin and its positions are stored relative to it, so float32 steps by
+  // about size * 2^-23 cm or less anywhere; for a power-of-two size (the automatic one) the
+  // file holds the input's float32 positions exactly. The root node carries extras
+  // {"grotto": {"chunk_size_cm": size}} (and "role" if set). 0: automatic, chunks
+  // of kAutoChunkSizeCm for a mesh with a vertex kAutoChunkFromCm or farther from the origin on
+  // some axis, else one node at the origin (the layout above, unchanged).
+  double chunk_size = 0.0;
 };
+
+// The automatic chunking rule (GltfExport::chunk_size = 0). At 2^19 cm (5.2 km) from the origin
+// float32 positions step by 1/16 cm (0.625 mm), above half a millimetre; nearer, by at most
+// 1/32 cm. Cells of 2^15 cm (328 m) keep local positions within about 2^15 cm of their origin,
+// where float32 steps by 1/256 cm (0.04 mm).
+constexpr double kAutoChunkFromCm = 524288.0;
+constexpr double kAutoChunkSizeCm = 32768.0;
 
 // Encodes a valid glTF 2.0 .glb (Khronos spec): one buffer, tightly packed accessors with
 // min/max on POSITION, 4-byte aligned buffer views, UNSIGNED_INT or UNSIGNED_SHORT indices,
 // a default material. Byte-for-byte deterministic for the same scene.
 // Errors: kInvalidInput ("meshes") for an empty scene, mismatched attribute sizes, indices out
-// of range or non-finite positions.
+// of range or non-finite positions; kInvalidInput ("chunk_size") for a negative chunk size or
+// one too small for the meshes' extent.
 // tinygltf serialises the model's JSON; the geometry is written once, straight into the BIN chunk.
 KernelResult<GlbDocument> encode_glb(const GltfExport& scene);
 KernelResult<GlbDocument> encode_glb(const GltfScene& scene);  // same, for an owned scene
 
 // Reads every mesh primitive of a .glb (triangles only) into plain meshes, with the node
-// transforms of the default scene applied to positions and normals, and lists the nodes that
-// place them. An EXT_mesh_gpu_instancing node gives one placed mesh and one node per instance.
+// transforms of the default scene applied to positions and normals (in double, then rounded to
+// float32 once: a chunked file reads back as the world-space cave it was written from), and
+// lists the nodes that place them. An EXT_mesh_gpu_instancing node gives one placed mesh and one node per instance.
 // Errors: kInvalidInput ("glb") with tinygltf's message.
 KernelResult<GltfScene> decode_glb(const std::vector<std::uint8_t>& bytes);
 

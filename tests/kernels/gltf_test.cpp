@@ -341,10 +341,11 @@ TEST(Gltf, SeventyThousandVertexMeshRoundTripsWith32BitIndices) {
 TEST(Gltf, PositionMinMaxAreTheExactFloatExtremes) {
   // Values with no short decimal form (0.1f, 1/3) catch min/max written with too few digits;
   // the extremes sit on different vertices per axis, and an unreferenced vertex still counts.
+  // All lie nearer than kAutoChunkFromCm, so the mesh is written whole.
   Mesh mesh;
   mesh.positions = {{0.1f, -2.5f, 1.0f / 3.0f},
                     {-7.25f, 3.0e-5f, 2.0f},
-                    {4.0f, 1.0e6f, -1.0f / 3.0f},
+                    {4.0f, 5.0e5f, -1.0f / 3.0f},
                     {-0.3f, 0.2f, 9.75f}};
   mesh.indices = {0, 1, 2};
   const json gltf = json_of(encode_ok(scene_of(mesh)));
@@ -353,7 +354,7 @@ TEST(Gltf, PositionMinMaxAreTheExactFloatExtremes) {
   const std::vector<double> lo = accessor["min"];
   const std::vector<double> hi = accessor["max"];
   EXPECT_EQ(lo, (std::vector<double>{-7.25f, -2.5f, -1.0f / 3.0f}));
-  EXPECT_EQ(hi, (std::vector<double>{4.0f, 1.0e6f, 9.75f}));
+  EXPECT_EQ(hi, (std::vector<double>{4.0f, 5.0e5f, 9.75f}));
   EXPECT_EQ(accessor["count"], 4);
 }
 

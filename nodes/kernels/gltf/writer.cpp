@@ -20,7 +20,9 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "graph/format.hpp"
 #include "nodes/kernels/gltf.hpp"
+#include "nodes/kernels/gltf/chunks.hpp"
 #include "nodes/kernels/gltf/common.hpp"
 #include "nodes/kernels/gltf/container.hpp"
 #include "nodes/kernels/math.hpp"
@@ -273,6 +275,16 @@ void write_mesh_data(const GltfMeshRef& entry, const MeshLayout& layout, std::ui
   write_indices(mesh, layout, buffer + layout.indices_offset);
 }
 
+// extras {"grotto": {"role": role, "chunk_size_cm": chunk_size}}, each key only when set (a
+// role not empty, a chunk size > 0); no extras when neither is.
+tinygltf::Value grotto_extras(const std::string& role, double chunk_size) {
+  tinygltf::Value::Object grotto;
+  if (chunk_size > 0.0) grotto["chunk_size_cm"] = tinygltf::Value(chunk_size);
+  if (!role.empty()) grotto["role"] = tinygltf::Value(role);
+  if (grotto.empty()) return {};
+  return tinygltf::Value(tinygltf::Value::Object{{"grotto", tinygltf::Value(std::move(grotto))}});
+}
+
 // Adds the mesh's buffer views, accessors and mesh to the model (no data), and a root node at
 // the origin when `has_node`.
 void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout& layout,
@@ -305,11 +317,7 @@ void add_mesh(tinygltf::Model& model, const GltfMeshRef& entry, const MeshLayout
                                                            : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                    TINYGLTF_TYPE_SCALAR, mesh.indices.size());
 
-  tinygltf::Value extras;
-  if (!entry.role.empty()) {
-    tinygltf::Value::Object role{{"role", tinygltf::Value(entry.role)}};
-    extras = tinygltf::Value(tinygltf::Value::Object{{"grotto", tinygltf::Value(std::move(role))}});
-  }
+  tinygltf::Value extras = grotto_extras(entry.role, 0.0);
   tinygltf::Mesh gltf_mesh;
   gltf_mesh.name = entry.name;
   gltf_mesh.extras = extras;
@@ -445,7 +453,16 @@ std::optional<KernelError> check_lines(const Lines& lines) {
 // What the file holds, checked and laid out before any of it is written.
 struct WritePlan {
   nlohmann::json asset_extras;  // null: no asset.extras
-  std::vector<GltfMeshRef> all;  // every glTF mesh: the scene's meshes, then each distinct asset
+  // Every glTF mesh: the scene meshes' (each whole, or its chunks), then each distinct asset.
+  std::vector<GltfMeshRef> all;
+  // Per scene mesh: where its glTF meshes start in `all`, and its chunks (empty: written whole).
+  struct SceneMesh {
+    std::size_t first = 0;
+    double chunk_size = 0.0;  // cm; 0 when written whole
+    std::vector<gltf::MeshChunk> chunks;  // `all` points into these meshes
+  };
+  std::vector<SceneMesh> scene_meshes;
+  std::size_t scene_mesh_count = 0;  // glTF meshes of the scene meshes, first in `all`
   // Per Instances value, per asset: its index in `all`.
   std::vector<std::vector<std::size_t>> mesh_of_asset;
   // Per glTF mesh, the transforms of its instances in input order (GPU instancing only).
@@ -476,9 +493,40 @@ std::optional<KernelError> check_scene(const GltfExport& scene, nlohmann::json& 
                          "The generator name is not valid UTF-8 text; use plain "
                          "characters.");
   }
+  if (!(scene.chunk_size >= 0.0) || !std::isfinite(scene.chunk_size)) {
+    return invalid_input("chunk_size", "The chunk size " + graph::format_number(scene.chunk_size) +
+                                           " cm is not a size; give a positive size in cm, or 0 "
+                                           "for automatic.");
+  }
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     if (auto error = check_entry(scene.meshes[i], i)) return error;
   }
+  return std::nullopt;
+}
+
+// Adds the scene meshes to plan.all, each whole or as its chunks (GltfExport::chunk_size).
+std::optional<KernelError> collect_scene_meshes(const GltfExport& scene, WritePlan& plan) {
+  plan.scene_meshes.resize(scene.meshes.size());
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    const GltfMeshRef& entry = scene.meshes[i];
+    WritePlan::SceneMesh& out = plan.scene_meshes[i];
+    out.first = plan.all.size();
+    const double size = gltf::resolve_chunk_size(*entry.mesh, scene.chunk_size);
+    if (size > 0.0) {
+      auto chunks = gltf::split_into_chunks(*entry.mesh, size);
+      if (!chunks.ok()) return chunks.error();
+      out.chunks = std::move(chunks).value();
+    }
+    if (out.chunks.empty()) {  // not chunked, or a mesh without triangles
+      plan.all.push_back(entry);
+      continue;
+    }
+    out.chunk_size = size;
+    for (const gltf::MeshChunk& chunk : out.chunks) {
+      plan.all.push_back({entry.name, &chunk.mesh, entry.role});
+    }
+  }
+  plan.scene_mesh_count = plan.all.size();
   return std::nullopt;
 }
 
@@ -490,7 +538,7 @@ std::optional<KernelError> collect_assets(const GltfExport& scene, WritePlan& pl
     if (auto error = check_instances(in, k)) return error;
     plan.instance_count += in.transforms.size();
     for (std::size_t a = 0; a < in.assets.size(); ++a) {
-      std::size_t m = scene.meshes.size();
+      std::size_t m = plan.scene_mesh_count;
       while (m < plan.all.size() && plan.all[m].mesh != in.assets[a].get()) ++m;
       if (m == plan.all.size()) {
         plan.all.push_back({asset_name(in, a), in.assets[a].get(), ""});
@@ -549,7 +597,7 @@ std::optional<KernelError> lay_out_buffer(const GltfExport& scene, WritePlan& pl
 KernelResult<WritePlan> plan_write(const GltfExport& scene) {
   WritePlan plan;
   if (auto error = check_scene(scene, plan.asset_extras)) return std::move(*error);
-  plan.all = scene.meshes;
+  if (auto error = collect_scene_meshes(scene, plan)) return std::move(*error);
   if (auto error = collect_assets(scene, plan)) return std::move(*error);
   if (auto error = lay_out_buffer(scene, plan)) return std::move(*error);
   return plan;
@@ -614,6 +662,33 @@ void add_gpu_instancing_nodes(tinygltf::Model& model, const WritePlan& plan) {
   }
 }
 
+// A scene mesh: its glTF mesh and a root node at the origin, or, chunked, a root node with one
+// child per chunk that places the chunk's mesh at the chunk's origin.
+void add_scene_mesh(tinygltf::Model& model, const GltfMeshRef& entry,
+                    const WritePlan::SceneMesh& meshes, const WritePlan& plan) {
+  if (meshes.chunks.empty()) {
+    add_mesh(model, entry, plan.buffer.meshes[meshes.first], /*has_node=*/true);
+    return;
+  }
+  tinygltf::Node parent;
+  parent.name = entry.name;
+  parent.extras = grotto_extras(entry.role, meshes.chunk_size);
+  for (std::size_t c = 0; c < meshes.chunks.size(); ++c) {
+    const gltf::MeshChunk& chunk = meshes.chunks[c];
+    add_mesh(model, plan.all[meshes.first + c], plan.buffer.meshes[meshes.first + c],
+             /*has_node=*/false);
+    tinygltf::Node node;
+    node.name = entry.name + ".chunk_" + std::to_string(chunk.cell[0]) + "_" +
+                std::to_string(chunk.cell[1]) + "_" + std::to_string(chunk.cell[2]);
+    node.mesh = static_cast<int>(model.meshes.size() - 1);
+    node.translation = {chunk.origin.x, chunk.origin.y, chunk.origin.z};
+    model.nodes.push_back(std::move(node));
+    parent.children.push_back(static_cast<int>(model.nodes.size() - 1));
+  }
+  model.nodes.push_back(std::move(parent));
+  model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
+}
+
 // The model's JSON: the material, every mesh, the scene meshes' nodes, then instances and lines.
 std::string build_json(const GltfExport& scene, const WritePlan& plan) {
   tinygltf::Model model;
@@ -623,8 +698,11 @@ std::string build_json(const GltfExport& scene, const WritePlan& plan) {
   model.scenes.emplace_back();
   model.defaultScene = 0;
   add_material(model);
-  for (std::size_t i = 0; i < plan.all.size(); ++i) {
-    add_mesh(model, plan.all[i], plan.buffer.meshes[i], i < scene.meshes.size());
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    add_scene_mesh(model, scene.meshes[i], plan.scene_meshes[i], plan);
+  }
+  for (std::size_t i = plan.scene_mesh_count; i < plan.all.size(); ++i) {
+    add_mesh(model, plan.all[i], plan.buffer.meshes[i], /*has_node=*/false);
   }
   if (scene.use_gpu_instancing) {
     add_gpu_instancing_nodes(model, plan);
