@@ -50,6 +50,11 @@ TEST(Cli, EvalWritesAGlbThatMatchesItsStats) {
   const auto instance_nodes = std::count_if(scene.value().nodes.begin(), scene.value().nodes.end(),
                                             [](const auto& n) { return n.mesh_name != "cave"; });
   EXPECT_GT(instance_nodes, 20);
+  // The default cave lies near the origin: written whole, one node, no spatial chunks.
+  EXPECT_EQ(std::count_if(scene.value().nodes.begin(), scene.value().nodes.end(),
+                          [](const auto& n) { return n.mesh_name == "cave"; }),
+            1);
+  EXPECT_EQ(scene.value().nodes.front().name, "cave");
   EXPECT_EQ(stats["instances"].get<std::int64_t>(), instance_nodes);
   EXPECT_EQ(stats["vertices"].get<std::int64_t>(), vertices);
   EXPECT_EQ(stats["triangles"].get<std::int64_t>(), triangles);
