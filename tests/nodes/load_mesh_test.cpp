@@ -31,6 +31,21 @@ void write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes
              static_cast<std::streamsize>(bytes.size()));
 }
 
+// What a LoadMesh node gives for `bytes` written to a temporary file `name`; empty (and a test
+// failure) when it fails.
+kernels::Mesh load_back(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+  const std::string path = temp_path(name);
+  write_bytes(path, bytes);
+  auto g = tests::load_or_die(load_json(path));
+  graph::Cache cache;
+  auto r = graph::evaluate(g, cache);
+  std::filesystem::remove(path);
+  EXPECT_TRUE(r.ok()) << r.report("load")->error.to_string();
+  const auto* m = r.ok() ? tests::output_of<kernels::Mesh>(r, g, "load", "mesh") : nullptr;
+  EXPECT_NE(m, nullptr);
+  return m ? *m : kernels::Mesh{};
+}
+
 }  // namespace
 
 TEST(LoadMeshNode, DeclarationHasAPathParamAndAMeshOutput) {
@@ -50,15 +65,8 @@ TEST(LoadMeshNode, ReadsBackWhatExportWrote) {
   const kernels::Mesh spike = kernels::make_stalactite({}).value();
   kernels::GltfExport scene;
   scene.meshes = {{"rock", &rock, ""}, {"spike", &spike, ""}};
-  const std::string path = temp_path("two.glb");
-  write_bytes(path, kernels::encode_glb(scene).value().bytes);
-  auto g = tests::load_or_die(load_json(path));
-  graph::Cache cache;
-  auto r = graph::evaluate(g, cache);
-  std::filesystem::remove(path);
-  ASSERT_TRUE(r.ok()) << r.report("load")->error.to_string();
-  const auto* m = tests::output_of<kernels::Mesh>(r, g, "load", "mesh");
-  ASSERT_NE(m, nullptr);
+  const kernels::Mesh loaded = load_back(kernels::encode_glb(scene).value().bytes, "two.glb");
+  const kernels::Mesh* m = &loaded;
   ASSERT_EQ(m->vertex_count(), rock.vertex_count() + spike.vertex_count());
   EXPECT_EQ(m->triangle_count(), rock.triangle_count() + spike.triangle_count());
   EXPECT_EQ(m->positions[rock.vertex_count()], spike.positions[0]);
@@ -75,15 +83,8 @@ TEST(LoadMeshNode, ReadsAFarCaveWrittenInChunksBackInWorldSpace) {
   const std::vector<std::uint8_t> bytes = kernels::encode_glb(scene).value().bytes;
   const std::string text(bytes.begin(), bytes.end());
   ASSERT_NE(text.find("\"cave.chunk_"), std::string::npos) << "the file must be chunked";
-  const std::string path = temp_path("far.glb");
-  write_bytes(path, bytes);
-  auto g = tests::load_or_die(load_json(path));
-  graph::Cache cache;
-  auto r = graph::evaluate(g, cache);
-  std::filesystem::remove(path);
-  ASSERT_TRUE(r.ok()) << r.report("load")->error.to_string();
-  const auto* m = tests::output_of<kernels::Mesh>(r, g, "load", "mesh");
-  ASSERT_NE(m, nullptr);
+  const kernels::Mesh loaded = load_back(bytes, "far.glb");
+  const kernels::Mesh* m = &loaded;
   EXPECT_EQ(m->triangle_count(), far.triangle_count());
   const auto sorted = [](std::vector<glm::vec3> v) {
     std::sort(v.begin(), v.end(), [](const glm::vec3& a, const glm::vec3& b) {
