@@ -118,10 +118,15 @@ void stage_noise(benchmark::State& state, const char* name) {
                                                     benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void stage_export(benchmark::State& state, const char* name) {
+// Encodes the cave moved by `offset`: far out (~10 km on x and z), the automatic rule writes it
+// in spatial chunks, and the difference is the cost of cutting it up (docs/scaling.md).
+void export_at(benchmark::State& state, const char* name, glm::vec3 offset) {
   const Stages s = stages(name);
   kernels::GltfScene scene;
   scene.meshes.push_back({"cave", *s.displaced});
+  if (offset != glm::vec3(0.0f)) {
+    for (glm::vec3& p : scene.meshes[0].mesh.positions) p += offset;
+  }
   std::size_t bytes = 0;
   for (auto _ : state) {
     auto r = kernels::encode_glb(scene);
@@ -129,6 +134,13 @@ void stage_export(benchmark::State& state, const char* name) {
     benchmark::DoNotOptimize(r);
   }
   state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+
+void stage_export(benchmark::State& state, const char* name) {
+  export_at(state, name, glm::vec3(0.0f));
+}
+void stage_export_far(benchmark::State& state, const char* name) {
+  export_at(state, name, glm::vec3(1.0e6f, 0.0f, -1.0e6f));
 }
 
 }  // namespace
@@ -147,6 +159,8 @@ BENCHMARK_CAPTURE(stage_noise, long_cave_128, "long-cave-128.json")
     ->Arg(1)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage_export, paper_default, "paper-default.json")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage_export, long_cave_128, "long-cave-128.json")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(stage_export_far, long_cave_128, "long-cave-128.json")
+    ->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
   // As the CLI and the editor do: freed buffers stay in the process for the next evaluation.

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
+#include <map>
 #include <string>
 
 #include "graph/format.hpp"
@@ -43,32 +43,37 @@ KernelResult<std::vector<MeshChunk>> split_into_chunks(const Mesh& mesh, double 
                                            graph::format_number(size) +
                                            " cm; move it nearer the origin or use larger chunks.");
   }
+  // The triangles of each cell, in input order; a map keeps the cells in ascending order. A
+  // cave has few cells and long runs of triangles in one, so the last cell is tried first.
+  std::map<Cell, std::vector<std::uint32_t>> triangles_of;
+  std::vector<std::uint32_t>* last = nullptr;
+  Cell last_cell{};
   const std::size_t triangle_count = mesh.indices.size() / 3;
-  std::vector<Cell> cell_of(triangle_count);
   for (std::size_t t = 0; t < triangle_count; ++t) {
     glm::dvec3 centroid(0.0);
-    for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t c = 0; c < 3; ++c) {
       centroid += glm::dvec3(mesh.positions[mesh.indices[3 * t + c]]);
-    centroid /= 3.0;
-    for (int a = 0; a < 3; ++a) {
-      cell_of[t][static_cast<std::size_t>(a)] =
-          static_cast<std::int64_t>(std::floor(centroid[a] / size));
     }
+    centroid /= 3.0;
+    Cell cell;
+    for (std::size_t a = 0; a < 3; ++a) {
+      cell[a] =
+          static_cast<std::int64_t>(std::floor(centroid[static_cast<glm::length_t>(a)] / size));
+    }
+    if (!last || cell != last_cell) {
+      last = &triangles_of[cell];
+      last_cell = cell;
+    }
+    last->push_back(static_cast<std::uint32_t>(t));
   }
-  std::vector<std::uint32_t> order(triangle_count);
-  std::iota(order.begin(), order.end(), std::uint32_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return cell_of[a] < cell_of[b]; });
 
   const bool has_normals = !mesh.normals.empty();
   const bool has_uvs = !mesh.uvs.empty();
   std::vector<std::uint32_t> local_index(mesh.positions.size(), kUnused);
   std::vector<std::uint32_t> used;  // vertices given a local index in the current chunk
   std::vector<MeshChunk> chunks;
-  for (std::size_t begin = 0; begin < order.size();) {
-    const Cell cell = cell_of[order[begin]];
-    std::size_t end = begin;
-    while (end < order.size() && cell_of[order[end]] == cell) ++end;
+  chunks.reserve(triangles_of.size());
+  for (const auto& [cell, triangles] : triangles_of) {
     MeshChunk chunk;
     chunk.cell = cell;
     for (std::size_t a = 0; a < 3; ++a) {
@@ -77,10 +82,10 @@ KernelResult<std::vector<MeshChunk>> split_into_chunks(const Mesh& mesh, double 
       chunk.origin[static_cast<glm::length_t>(a)] = static_cast<double>(corner) * size;
     }
     Mesh& out = chunk.mesh;
-    out.indices.reserve(3 * (end - begin));
-    for (std::size_t k = begin; k < end; ++k) {
+    out.indices.reserve(3 * triangles.size());
+    for (const std::uint32_t t : triangles) {
       for (std::size_t c = 0; c < 3; ++c) {
-        const std::uint32_t v = mesh.indices[3 * std::size_t{order[k]} + c];
+        const std::uint32_t v = mesh.indices[3 * std::size_t{t} + c];
         if (local_index[v] == kUnused) {
           local_index[v] = static_cast<std::uint32_t>(out.positions.size());
           used.push_back(v);
@@ -94,7 +99,6 @@ KernelResult<std::vector<MeshChunk>> split_into_chunks(const Mesh& mesh, double 
     for (const std::uint32_t v : used) local_index[v] = kUnused;
     used.clear();
     chunks.push_back(std::move(chunk));
-    begin = end;
   }
   return chunks;
 }
