@@ -24,7 +24,8 @@ struct GltfNodeEntry {
 };
 
 struct GltfScene {
-  std::vector<GltfMeshEntry> meshes;  // one glTF node per entry, in order, at the origin
+  std::vector<GltfMeshEntry> meshes;  // encode: one root node per entry, in order (chunked when
+                                      // far, as GltfExport); decode: one per placed primitive
   std::vector<GltfNodeEntry> nodes;   // decode_glb only: every node placing a mesh, in scene order
   std::string generator = "Grotto";   // asset.generator
 };

@@ -450,7 +450,8 @@ std::optional<KernelError> check_lines(const Lines& lines) {
   return std::nullopt;
 }
 
-// What the file holds, checked and laid out before any of it is written.
+// What the file holds, checked and laid out before any of it is written. Moved, never copied:
+// `all` points into the chunks that scene_meshes owns.
 struct WritePlan {
   nlohmann::json asset_extras;  // null: no asset.extras
   // Every glTF mesh: the scene meshes' (each whole, or its chunks), then each distinct asset.
