@@ -1,5 +1,6 @@
 #include "graph/evaluator.hpp"
 
+#include <tbb/collaborative_call_once.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -127,7 +128,7 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
   EvalResult result;
   result.nodes.resize(order.size());
   std::vector<std::shared_ptr<const CachedOutputs>> produced(order.size());
-  std::vector<std::once_flag> once(order.size());
+  std::vector<tbb::collaborative_once_flag> once(order.size());
   std::mutex callback_mutex;
   for (std::size_t i = 0; i < order.size(); ++i) {
     result.nodes[i].id = order[i];
@@ -137,8 +138,10 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
   }
 
   // Demand-driven: a node whose output is cached never asks for its inputs, so a cached export
-  // means nothing upstream is loaded or run. Each node runs once (call_once), its distinct
-  // inputs concurrently.
+  // means nothing upstream is loaded or run. Each node runs once, its distinct inputs
+  // concurrently. A thread that needs a node another thread is running joins in its parallel
+  // work (collaborative_call_once) instead of blocking: with std::call_once, Scatter's wait for
+  // the Boolean kept the second core out of the Boolean's parallel loops.
   std::function<void(std::size_t)> ensure;
   auto run_node = [&](std::size_t i) {
     const Node& node = *graph.find_node(order[i]);
@@ -318,7 +321,7 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     finish();
   };
 
-  ensure = [&](std::size_t i) { std::call_once(once[i], [&] { run_node(i); }); };
+  ensure = [&](std::size_t i) { tbb::collaborative_call_once(once[i], [&] { run_node(i); }); };
   // Sinks of the evaluated set (nodes nothing in it consumes) and every target drive the
   // evaluation: a target that feeds another target must produce its output even when the one
   // it feeds is a cache hit (the editor shows Noise's mesh, which also feeds Scatter).

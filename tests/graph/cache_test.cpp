@@ -2,6 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
 #include "graph/evaluator.hpp"
 #include "tests/graph/test_nodes.hpp"
 
@@ -203,6 +211,47 @@ TEST_F(EvaluatorTest, DiamondRunsTheSharedNodeOnce) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(value_of(r, g, "d"), 23.0);
   EXPECT_EQ(counter.runs["Add"], 5);  // s1, s2, s3, t, d
+}
+
+TEST(EvaluatorThreads, ANodeWaitedForByTwoOthersGetsEveryCoreForItsLoops) {
+  // spread feeds s1 and s2, which feed join: join's two inputs start at once, both need spread,
+  // and the one that waits must help with spread's parallel loop rather than block (with
+  // std::call_once it blocked, and the Boolean ran on one core while Scatter waited for it).
+  if (tbb::info::default_concurrency() < 2) GTEST_SKIP() << "needs two cores; CI has two";
+  tests::ExecCounter counter;
+  graph::Registry registry = tests::make_test_registry(counter);
+  std::mutex lock;
+  std::set<std::thread::id> threads;
+  graph::NodeDecl spread;
+  spread.type_id = "Spread";
+  spread.category = "Test";
+  spread.doc = "passes a through after a parallel loop of short sleeps";
+  spread.inputs = {{"a", "Number", true, false, "the value"}};
+  spread.outputs = {{"out", "Number", true, false, "the value"}};
+  spread.execute = [&](graph::ExecContext& ctx) {
+    tbb::parallel_for(0, 64, [&](int) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      std::lock_guard<std::mutex> guard(lock);
+      threads.insert(std::this_thread::get_id());
+    });
+    ctx.set_output("out", ctx.input("a").data);
+  };
+  registry.add_node(spread);
+  graph::Graph g{registry};
+  ASSERT_TRUE(g.add_node("c", "Const"));
+  ASSERT_TRUE(g.add_node("spread", "Spread"));
+  for (const char* id : {"s1", "s2", "join"}) ASSERT_TRUE(g.add_node(id, "Add"));
+  ASSERT_TRUE(g.set_param("s2", "bias", 1.0));  // else s1 and s2 are one cache entry
+  ASSERT_TRUE(g.connect(wire("c.out", "spread.a")));
+  ASSERT_TRUE(g.connect(wire("spread.out", "s1.a")));
+  ASSERT_TRUE(g.connect(wire("spread.out", "s2.a")));
+  ASSERT_TRUE(g.connect(wire("s1.out", "join.a")));
+  ASSERT_TRUE(g.connect(wire("s2.out", "join.b")));
+  graph::Cache cache;
+  auto r = graph::evaluate(g, cache);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(value_of(r, g, "join"), 3.0);  // 1 + (1 + 1)
+  EXPECT_GE(threads.size(), 2u);
 }
 
 TEST_F(EvaluatorTest, SerialAndParallelGiveTheSameResults) {
