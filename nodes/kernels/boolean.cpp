@@ -43,6 +43,7 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include "nodes/kernels/math.hpp"
 #include "nodes/kernels/overlap.hpp"
 #include "nodes/kernels/union_find.hpp"
 #include "nodes/kernels/weld.hpp"
@@ -102,7 +103,7 @@ Converted to_surface_mesh(const Mesh& m) {
     }
   }
   for (const glm::vec3& p : m.positions) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    if (!is_finite(p)) {
       out.problem = "it has a non-finite vertex position";
       return out;
     }
@@ -335,7 +336,7 @@ std::optional<KernelError> check_arrays(const Mesh& m, const char* port) {
   for (std::uint32_t i : m.indices)
     if (i >= m.positions.size()) return input_error(port, "it has an index past its vertex count");
   for (const glm::vec3& p : m.positions) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    if (!is_finite(p))
       return input_error(port, "it has a non-finite vertex position");
   }
   return std::nullopt;
@@ -749,6 +750,19 @@ bool build_hull(const Combined& c, const Mesh& solid, const Mesh& cut, SurfaceMe
 // The stores are volatile on purpose: without them the double -> float -> double round trip in
 // round_to_float's loop did not take effect in the -O3 build (GCC 12, -frounding-math; observed
 // by comparing with the float mesh the output is made of), so new vertices stayed in double.
+// The spacing of float32 values at the face's largest coordinate, cm: what rounding can move a
+// corner by. 0.0078 cm at 65,536 cm from the origin, 0.0625 cm at 524,288 cm.
+double float_step_near(const SurfaceMesh& m, FaceIndex f) {
+  double largest = 0;
+  for (VertexIndex v : m.vertices_around_face(m.halfedge(f))) {
+    const Point& p = m.point(v);
+    largest = std::max({largest, std::abs(p.x()), std::abs(p.y()), std::abs(p.z())});
+  }
+  const float x = static_cast<float>(largest);
+  return static_cast<double>(std::nextafter(x, std::numeric_limits<float>::infinity())) -
+         static_cast<double>(x);
+}
+
 std::array<float, 3> rounded(const Point& p) {
   volatile float x = static_cast<float>(p.x());
   volatile float y = static_cast<float>(p.y());
@@ -786,7 +800,8 @@ bool round_to_float(SurfaceMesh& m) {
 // triangle (the two are coplanar, so the flip changes no geometry) and the flip gives two
 // triangles facing the same way. True when it flipped.
 bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin) {
-  constexpr double kMaxSliverHeightSquared = 0.005 * 0.005;  // cm^2
+  const double height = std::max(0.005, float_step_near(m, f));  // cm
+  const double kMaxSliverHeightSquared = height * height;
   SurfaceMesh::Halfedge_index longest = m.halfedge(f);
   double best = -1;
   for (auto h : m.halfedges_around_face(m.halfedge(f))) {
@@ -824,11 +839,11 @@ bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin) {
 // Rounds to float32 (round_to_float), and where that makes triangles intersect or go flat —
 // slivers thinner than a float step flip over — collapses the shortest edge of each offending
 // triangle in the double-precision mesh and rounds again, up to 4 times. Only edges shorter than
-// 0.1 mm are collapsed, and none at a vertex of a temporary cap (the rings the carved spans are
+// 0.1 mm, or two float steps where those are coarser (far from the origin), are collapsed, and
+// none at a vertex of a temporary cap (the rings the carved spans are
 // sewn back on). What cannot be snapped this way is left for the caller's checks to report.
 // Returns false when rounding breaks the manifold; counts the collapsed edges in `snapped`.
 bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
-  constexpr double kMaxSnapSquared = 0.01 * 0.01;  // cm^2
   for (int pass = 0; pass < 4; ++pass) {
     m.collect_garbage();
     SurfaceMesh trial = m;
@@ -869,7 +884,8 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
       const FaceIndex f(i);
       if (m.is_removed(f)) continue;
       SurfaceMesh::Halfedge_index shortest;
-      double best = kMaxSnapSquared;
+      const double snap = std::max(0.01, 2 * float_step_near(m, f));  // cm
+      double best = snap * snap;
       for (auto h : m.halfedges_around_face(m.halfedge(f))) {
         const double d = CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)));
         if (d <= best) {
@@ -1690,6 +1706,38 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
   find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats);
   stats.timings.broad_phase_ms = lap.next();
   state.poll();
+  // Far from the origin float32 steps grow (0.0625 cm past 2^19 cm) and the carved walls no
+  // longer round cleanly (a 4 km looping cave failed that way after 32 s): said before CGAL runs.
+  if (params.max_crossing_distance > 0) {
+    float farthest = 0;
+    glm::vec3 where(0.0f);
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
+      if (!solid_dirty[t]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const glm::vec3& p = solid.positions[solid.indices[3 * t + k]];
+        const float d = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+        if (d > farthest) {
+          farthest = d;
+          where = p;
+        }
+      }
+    }
+    if (farthest > params.max_crossing_distance) {
+      failure = KernelError{
+          KernelErrc::kFailed, "solid",
+          "Passages meet at (" + graph::format_number(where.x) + ", " +
+              graph::format_number(where.y) + ", " + graph::format_number(where.z) +
+              ") cm, farther from the origin than " +
+              graph::format_number(params.max_crossing_distance) +
+              " cm on an axis: float32 positions there are " +
+              graph::format_number(
+                  std::nextafter(farthest, std::numeric_limits<float>::infinity()) - farthest) +
+              " cm apart, too coarse to carve the crossing cleanly. Move the cave closer "
+              "to the origin (its Spline points), or split it into caves that each stay within "
+              "that distance."};
+      return std::nullopt;
+    }
+  }
   progress(0.15);
   for (std::uint32_t margin : {1u, 2u, 4u, 8u}) {
     auto spans = find_spans(solid, cut, c, solid_dirty, cut_dirty, margin);

@@ -36,6 +36,10 @@ struct BooleanParams {
   // difference, instead of autorefining the cluster as one mesh, wherever each span is free of
   // self-intersections (several times cheaper). Off: always autorefine (the reference).
   bool is_united_by_span = true;
+  // Refuse, before any CGAL work, crossings farther than this from the origin on an axis (cm;
+  // 0: no limit). Past 2^19 cm float32 steps reach 0.0625 cm and carved walls stop rounding
+  // cleanly to the float32 Mesh (a 4 km cave then failed after all the work).
+  double max_crossing_distance = 524288;
   // The whole meshes (or one cluster of crossings) go through CGAL only up to this many
   // triangles (solid + cut, ~20 us each, several times that where they intersect);
   // larger inputs that cannot be carved span by span fail with a message instead of running

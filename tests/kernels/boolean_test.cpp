@@ -504,3 +504,23 @@ TEST(BooleanLocalised, UnitingSpansOneByOneGivesTheSameBytesAsAutorefining) {
     EXPECT_EQ(united.value().mesh.indices, reference.value().mesh.indices);
   }
 }
+
+TEST(BooleanLocalised, CrossingFarFromTheOriginIsRefusedBeforeCarving) {
+  // 6 km out float32 steps are 0.0625 cm: the crossing would not round cleanly after all the
+  // work, so it is refused as soon as the broad phase has found it, naming where.
+  SweepResult s = swept(kCrossing);
+  for (Mesh* m : {&s.tube, &s.tunnel})
+    for (glm::vec3& p : m->positions) p.x += 600000.0f;
+  BooleanParams params;
+  params.max_global_triangle_count = 2000;  // no fallback to carving it whole (27,840 triangles)
+  auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, params);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().field, "solid");
+  EXPECT_NE(r.error().message.find("farther from the origin than 524288 cm"), std::string::npos)
+      << r.error().message;
+  // The same crossing at the origin carves (the limit is about the distance, nothing else).
+  const SweepResult near = swept(kCrossing);
+  params.max_global_triangle_count = BooleanParams{}.max_global_triangle_count;
+  auto carved = grotto::kernels::subtract_meshes(near.tube, near.tunnel, params);
+  EXPECT_TRUE(carved.ok()) << carved.error().message;
+}
