@@ -27,6 +27,7 @@ grotto_test(grotto_kernel_tests
   kernels/gltf_summary_test.cpp
   kernels/gltf_test.cpp
   kernels/navigation_test.cpp
+  kernels/mesh_checks_test.cpp
   kernels/noise_test.cpp
   kernels/overlap_test.cpp
   kernels/render_test.cpp

@@ -12,6 +12,7 @@ add_library(grotto_kernels STATIC
   assets.cpp
   embree.cpp
   frames.cpp
+  mesh_checks.cpp
   gltf/chunks.cpp
   gltf/container.cpp
   gltf/reader.cpp

@@ -44,6 +44,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include "nodes/kernels/math.hpp"
+#include "nodes/kernels/mesh_checks.hpp"
 #include "nodes/kernels/overlap.hpp"
 #include "nodes/kernels/union_find.hpp"
 #include "nodes/kernels/weld.hpp"
@@ -82,6 +83,29 @@ std::int64_t make_origin(std::size_t triangle, bool is_from_cut) {
 
 struct Cancelled {};
 
+// The problem in the words of this kernel's messages, or "" for none.
+const char* defect_text(MeshDefect d) {
+  switch (d) {
+    case MeshDefect::kNone:
+      return "";
+    case MeshDefect::kNoTriangles:
+      return "it has no triangles";
+    case MeshDefect::kPartialTriangle:
+      return "its index count is not a multiple of 3";
+    case MeshDefect::kIndexPastVertices:
+      return "it has an index past its vertex count";
+    case MeshDefect::kNonFinitePosition:
+      return "it has a non-finite vertex position";
+    case MeshDefect::kNormalCount:
+      return "it has a normal count that is neither 0 nor its vertex count";
+    case MeshDefect::kUvCount:
+      return "it has a UV count that is neither 0 nor its vertex count";
+    case MeshDefect::kTooManyVertices:
+      return "it has more vertices than 32-bit indices can reach";
+  }
+  return "";
+}
+
 // ---- Mesh -> Surface_mesh ----------------------------------------------------------------
 
 struct Converted {
@@ -92,21 +116,11 @@ struct Converted {
 // Welds bit-identical positions and builds a Surface_mesh whose face i is triangle i.
 Converted to_surface_mesh(const Mesh& m) {
   Converted out;
-  if (m.indices.size() % 3 != 0) {
-    out.problem = "its index count is not a multiple of 3";
+  MeshRequirements needs;
+  needs.needs_triangles = false;
+  if (const MeshDefect d = find_mesh_defect(m, needs); d != MeshDefect::kNone) {
+    out.problem = defect_text(d);
     return out;
-  }
-  for (std::uint32_t i : m.indices) {
-    if (i >= m.positions.size()) {
-      out.problem = "it has an index past its vertex count";
-      return out;
-    }
-  }
-  for (const glm::vec3& p : m.positions) {
-    if (!is_finite(p)) {
-      out.problem = "it has a non-finite vertex position";
-      return out;
-    }
   }
   const Weld weld = weld_identical_positions(m.positions);
   std::vector<Point> points(weld.group_count);
@@ -331,14 +345,10 @@ KernelError input_error(const char* port, const std::string& problem) {
 
 // The basic checks that come before welding: triangles, indices in range, finite positions.
 std::optional<KernelError> check_arrays(const Mesh& m, const char* port) {
-  if (m.indices.empty()) return input_error(port, "it has no triangles");
-  if (m.indices.size() % 3 != 0) return input_error(port, "its index count is not a multiple of 3");
-  for (std::uint32_t i : m.indices)
-    if (i >= m.positions.size()) return input_error(port, "it has an index past its vertex count");
-  for (const glm::vec3& p : m.positions) {
-    if (!is_finite(p))
-      return input_error(port, "it has a non-finite vertex position");
-  }
+  MeshRequirements needs;
+  needs.checks_uvs = true;
+  const MeshDefect d = find_mesh_defect(m, needs);
+  if (d != MeshDefect::kNone) return input_error(port, defect_text(d));
   return std::nullopt;
 }
 

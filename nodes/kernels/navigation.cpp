@@ -1,6 +1,7 @@
 // The only translation unit that sees Recast and Detour (STYLE.md §1).
 #include "nodes/kernels/navigation.hpp"
 #include "nodes/kernels/math.hpp"
+#include "nodes/kernels/mesh_checks.hpp"
 
 #include <DetourNavMesh.h>
 #include <DetourNavMeshBuilder.h>
@@ -68,15 +69,25 @@ KernelError failed(const std::string& what, const Context& ctx) {
 }
 
 std::optional<KernelError> check_mesh(const Mesh& m, const std::string& field) {
-  if (m.indices.empty() || m.indices.size() % 3 != 0)
-    return invalid_input(field, "the mesh has no triangles; connect a cave mesh with triangles");
-  if (m.positions.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-    return too_large(field, "the mesh has more vertices than Recast can index");
-  for (std::uint32_t i : m.indices)
-    if (i >= m.positions.size()) return invalid_input(field, "a triangle index is out of range");
-  for (const glm::vec3& p : m.positions)
-    if (!is_finite(p)) return invalid_input(field, "a vertex position is not finite");
-  return std::nullopt;
+  MeshRequirements needs;
+  needs.max_vertex_count = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  switch (find_mesh_defect(m, needs)) {
+    case MeshDefect::kNone:
+      return std::nullopt;
+    case MeshDefect::kTooManyVertices:
+      return too_large(field, "the mesh has more vertices than Recast can index");
+    case MeshDefect::kIndexPastVertices:
+      return invalid_input(field, "a triangle index is out of range");
+    case MeshDefect::kNonFinitePosition:
+      return invalid_input(field, "a vertex position is not finite");
+    case MeshDefect::kNormalCount:
+    case MeshDefect::kUvCount:
+      return invalid_input(field, "the mesh has a different number of normals and positions");
+    case MeshDefect::kNoTriangles:
+    case MeshDefect::kPartialTriangle:
+      break;
+  }
+  return invalid_input(field, "the mesh has no triangles; connect a cave mesh with triangles");
 }
 
 // Placed obstacle meshes in world space, one per instance.

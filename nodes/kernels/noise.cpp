@@ -1,5 +1,6 @@
 #include "nodes/kernels/noise.hpp"
 #include "nodes/kernels/math.hpp"
+#include "nodes/kernels/mesh_checks.hpp"
 
 #include "graph/format.hpp"
 
@@ -92,23 +93,28 @@ double fbm(const PerlinNoise& noise, glm::dvec3 p, int octaves) {
 }
 
 std::optional<KernelError> check_mesh(const Mesh& mesh) {
-  const std::size_t n = mesh.positions.size();
-  if (mesh.normals.size() != n) {
-    return invalid_input("mesh", "The mesh has " + std::to_string(mesh.normals.size()) +
-                                     " normals for " + std::to_string(n) +
-                                     " vertices; compute normals before displacing it.");
-  }
-  if (mesh.indices.size() % 3 != 0 || std::any_of(mesh.indices.begin(), mesh.indices.end(),
-                                                  [n](std::uint32_t i) { return i >= n; })) {
-    return invalid_input("mesh",
-                         "The mesh's triangle indices are incomplete or point past its "
-                         "vertices; regenerate the mesh.");
-  }
-  if (!std::all_of(mesh.positions.begin(), mesh.positions.end(),
-                   [](const glm::vec3& v) { return is_finite(v); })) {
-    return invalid_input("mesh",
-                         "The mesh has a vertex with a non-finite position; fix the "
-                         "step that produced it.");
+  MeshRequirements needs;
+  needs.needs_triangles = false;  // an empty mesh displaces to an empty mesh
+  needs.needs_normals = true;
+  switch (find_mesh_defect(mesh, needs)) {
+    case MeshDefect::kNone:
+    case MeshDefect::kNoTriangles:
+    case MeshDefect::kTooManyVertices:
+    case MeshDefect::kUvCount:
+      break;
+    case MeshDefect::kNormalCount:
+      return invalid_input("mesh", "The mesh has " + std::to_string(mesh.normals.size()) +
+                                       " normals for " + std::to_string(mesh.positions.size()) +
+                                       " vertices; compute normals before displacing it.");
+    case MeshDefect::kPartialTriangle:
+    case MeshDefect::kIndexPastVertices:
+      return invalid_input("mesh",
+                           "The mesh's triangle indices are incomplete or point past its "
+                           "vertices; regenerate the mesh.");
+    case MeshDefect::kNonFinitePosition:
+      return invalid_input("mesh",
+                           "The mesh has a vertex with a non-finite position; fix the "
+                           "step that produced it.");
   }
   return std::nullopt;
 }

@@ -2,6 +2,7 @@
 // nodes/kernels/embree.hpp); scenes and rays never leave this file.
 #include "nodes/kernels/render.hpp"
 #include "nodes/kernels/math.hpp"
+#include "nodes/kernels/mesh_checks.hpp"
 
 #include "nodes/kernels/embree.hpp"
 #include <tbb/blocked_range.h>
@@ -40,16 +41,22 @@ struct Bounds {
 };
 
 std::optional<KernelError> check_mesh(const Mesh& mesh, const std::string& field) {
-  if (mesh.triangle_count() == 0 || mesh.indices.size() % 3 != 0)
-    return invalid_input(field, "the mesh has no triangles; connect a cave mesh");
-  const auto n = mesh.positions.size();
-  for (const auto i : mesh.indices)
-    if (i >= n) return invalid_input(field, "the mesh has a triangle index beyond its vertices");
-  for (const auto& p : mesh.positions)
-    if (!is_finite(p)) return invalid_input(field, "the mesh has a non-finite vertex position");
-  if (!mesh.normals.empty() && mesh.normals.size() != n)
-    return invalid_input(field, "the mesh has a different number of normals and positions");
-  return std::nullopt;
+  switch (find_mesh_defect(mesh)) {
+    case MeshDefect::kNone:
+      return std::nullopt;
+    case MeshDefect::kIndexPastVertices:
+      return invalid_input(field, "the mesh has a triangle index beyond its vertices");
+    case MeshDefect::kNonFinitePosition:
+      return invalid_input(field, "the mesh has a non-finite vertex position");
+    case MeshDefect::kNormalCount:
+    case MeshDefect::kUvCount:
+      return invalid_input(field, "the mesh has a different number of normals and positions");
+    case MeshDefect::kNoTriangles:
+    case MeshDefect::kPartialTriangle:
+    case MeshDefect::kTooManyVertices:
+      break;
+  }
+  return invalid_input(field, "the mesh has no triangles; connect a cave mesh");
 }
 
 Bounds bounds_of(const Mesh& mesh) {

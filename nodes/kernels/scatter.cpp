@@ -1,6 +1,7 @@
 // Scatter's ray casts, on the cave's Embree scene (nodes/kernels/embree.hpp builds it).
 #include "nodes/kernels/scatter.hpp"
 #include "nodes/kernels/math.hpp"
+#include "nodes/kernels/mesh_checks.hpp"
 
 #include "graph/format.hpp"
 
@@ -67,24 +68,29 @@ std::optional<KernelError> check_category(const ScatterCategoryParams& c, const 
 
 std::optional<KernelError> check_mesh(const Mesh& mesh, const std::string& field,
                                       const std::string& what) {
-  if (mesh.indices.size() < 3 || mesh.indices.size() % 3 != 0 || mesh.positions.empty()) {
-    return invalid_input(field, "The " + what + " has no triangles; connect a mesh with faces.");
-  }
-  for (const std::uint32_t i : mesh.indices) {
-    if (i >= mesh.positions.size()) {
+  switch (find_mesh_defect(mesh)) {
+    case MeshDefect::kNone:
+      return std::nullopt;
+    case MeshDefect::kIndexPastVertices:
       return invalid_input(field, "The " + what + " has a triangle index past its " +
                                       std::to_string(mesh.positions.size()) +
                                       " vertices; the mesh is corrupt upstream.");
-    }
-  }
-  for (const glm::vec3& p : mesh.positions) {
-    if (!is_finite(p)) {
+    case MeshDefect::kNonFinitePosition:
       return invalid_input(field, "The " + what +
                                       " has a vertex that is not a finite number; check the "
                                       "params that shape it.");
-    }
+    case MeshDefect::kNormalCount:
+    case MeshDefect::kUvCount:
+      return invalid_input(field, "The " + what + " has " +
+                                      std::to_string(mesh.normals.size()) + " normals for " +
+                                      std::to_string(mesh.positions.size()) +
+                                      " vertices; the mesh is corrupt upstream.");
+    case MeshDefect::kNoTriangles:
+    case MeshDefect::kPartialTriangle:
+    case MeshDefect::kTooManyVertices:
+      break;
   }
-  return std::nullopt;
+  return invalid_input(field, "The " + what + " has no triangles; connect a mesh with faces.");
 }
 
 // The cave's BVH on the process's Embree device, released on every path.
