@@ -21,6 +21,7 @@ endfunction()
 grotto_test(grotto_kernel_tests
   kernels/assets_test.cpp
   kernels/boolean_test.cpp
+  kernels/boolean_checks_test.cpp
   kernels/boolean_robustness_test.cpp
   kernels/frames_test.cpp
   kernels/gltf_chunks_test.cpp
@@ -99,12 +100,13 @@ add_test(NAME GeometryFuzz.FixedSeedSlice
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-slice-report.json)
 set_tests_properties(GeometryFuzz.FixedSeedSlice PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 # Every case that ever failed, replayed as stored. These are the hardest cases found, and a few
-# take 8-9.6 s of CPU on the 2-core VM, near the fuzz bar's 10 s: replayed with a 15 s bound so
-# that CI does not flip on a slower machine (the bar itself is measured by the 10,000-case run,
-# docs/fuzz.md). A crash, an invalid cave or a real hang still fails it.
+# take 8-9.6 s of CPU on the 2-core VM, near the fuzz bar's 10 s, and up to 15 s when the
+# machine is shared: replayed with a 20 s bound so that CI does not flip on a slower or busier
+# machine (the bar itself is measured by the 10,000-case run, docs/fuzz.md). A crash, an
+# invalid cave or a real hang still fails it.
 add_test(NAME GeometryFuzz.Regressions
          COMMAND grotto-fuzz --regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions --jobs 2
-                 --time-bound 15
+                 --time-bound 20
                  --failures ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures/regressions
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzz-regressions-report.json)
 set_tests_properties(GeometryFuzz.Regressions PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)

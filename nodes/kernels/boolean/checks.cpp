@@ -1,0 +1,376 @@
+// Boolean, stage 1: inputs welded together, checks on plain triangle arrays, intersection marks
+// (nodes/kernels/boolean/checks.hpp). EPICK predicates only; no Surface_mesh.
+#include "nodes/kernels/boolean/checks.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include "nodes/kernels/overlap.hpp"
+
+namespace grotto::kernels::boolean_stages {
+namespace {
+
+float float_below(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float float_above(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// Closed boxes that overlap or touch (the exact test behind the broad phase's candidates).
+bool boxes_touch(const Box3& a, const Box3& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
+// Predicts the intersection work before doing it: the boxes of a fixed sample of triangles (every
+// k-th) are collided with all boxes, giving the mean number of other boxes a triangle's box
+// touches. The solid, boxes [0, solid_count), and the cut, the rest, are sampled apart and the
+// larger mean is returned: a cut shredded by noise is a small part of the triangles, and would
+// vanish in one mean over both. Linear in the triangle count for any geometry (the samples are
+// at most kOverlapSample triangles each, and Embree's collision is output-sensitive).
+constexpr std::size_t kOverlapSample = 256;
+double mean_box_overlaps(const std::vector<Box3>& boxes, std::size_t solid_count) {
+  const std::size_t ends[2] = {solid_count, boxes.size()};
+  std::vector<std::uint32_t> sample;
+  std::vector<std::int8_t> part_of(boxes.size(), -1);  // -1: not sampled
+  std::size_t sampled[2] = {0, 0};
+  for (int part = 0; part < 2; ++part) {
+    const std::size_t begin = part == 0 ? 0 : solid_count;
+    const std::size_t stride = std::max<std::size_t>(1, (ends[part] - begin) / kOverlapSample);
+    for (std::size_t t = begin; t < ends[part]; t += stride) {
+      sample.push_back(static_cast<std::uint32_t>(t));
+      part_of[t] = static_cast<std::int8_t>(part);
+      ++sampled[part];
+    }
+  }
+  if (sample.empty()) return 0;
+  std::atomic<std::uint64_t> touching[2] = {0, 0};
+  auto count = [&](std::uint32_t s, std::uint32_t t) {
+    if (!boxes_touch(boxes[s], boxes[t])) return;
+    for (const std::uint32_t x : {s, t})
+      if (part_of[x] >= 0) touching[part_of[x]].fetch_add(1, std::memory_order_relaxed);
+  };
+  auto done = for_each_overlapping_pair(boxes, &sample, count);
+  if (!done.ok()) throw std::runtime_error(done.error().message);
+  double most = 0;
+  for (int part = 0; part < 2; ++part) {
+    if (sampled[part] > 0)
+      most = std::max(most, static_cast<double>(touching[part].load()) /
+                                static_cast<double>(sampled[part]));
+  }
+  return most;
+}
+
+}  // namespace
+
+// The problem in the words of this kernel's messages, or "" for none.
+const char* defect_text(MeshDefect d) {
+  switch (d) {
+    case MeshDefect::kNone:
+      return "";
+    case MeshDefect::kNoTriangles:
+      return "it has no triangles";
+    case MeshDefect::kPartialTriangle:
+      return "its index count is not a multiple of 3";
+    case MeshDefect::kIndexPastVertices:
+      return "it has an index past its vertex count";
+    case MeshDefect::kNonFinitePosition:
+      return "it has a non-finite vertex position";
+    case MeshDefect::kNormalCount:
+      return "it has a normal count that is neither 0 nor its vertex count";
+    case MeshDefect::kUvCount:
+      return "it has a UV count that is neither 0 nor its vertex count";
+    case MeshDefect::kTooManyVertices:
+      return "it has more vertices than 32-bit indices can reach";
+  }
+  return "";
+}
+
+
+KernelError input_error(const char* port, const std::string& problem) {
+  return invalid_input(port, std::string("The ") + port + " mesh cannot be carved: " + problem +
+                                 ". Connect a closed solid (e.g. Sweep's tube or tunnel, after "
+                                 "Noise).");
+}
+
+// The basic checks that come before welding: triangles, indices in range, finite positions.
+std::optional<KernelError> check_arrays(const Mesh& m, const char* port) {
+  MeshRequirements needs;
+  needs.checks_uvs = true;
+  const MeshDefect d = find_mesh_defect(m, needs);
+  if (d != MeshDefect::kNone) return input_error(port, defect_text(d));
+  return std::nullopt;
+}
+
+
+
+Combined combine(const Mesh& solid, const Mesh& cut) {
+  Combined c;
+  c.positions = solid.positions;
+  c.positions.insert(c.positions.end(), cut.positions.begin(), cut.positions.end());
+  c.weld = weld_identical_positions(c.positions);
+  c.cut_base = static_cast<std::uint32_t>(solid.positions.size());
+  c.group_position.resize(c.weld.group_count);
+  for (std::size_t v = 0; v < c.positions.size(); ++v)
+    c.group_position[c.weld.group[v]] = c.positions[v];
+  // Solid triangles listed by their smallest corner (CSR); a cut triangle looks in its own
+  // smallest corner's list for the same three corners in the opposite order.
+  auto smallest = [](const Tri& t) { return std::min({t[0], t[1], t[2]}); };
+  const std::uint32_t groups = c.weld.group_count;
+  std::vector<std::uint32_t> offsets(groups + 1, 0), listed(solid.triangle_count());
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    ++offsets[smallest(c.corners(solid, t, false)) + 1];
+  for (std::uint32_t g = 0; g < groups; ++g) offsets[g + 1] += offsets[g];
+  {
+    std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+      listed[cursor[smallest(c.corners(solid, t, false))]++] = static_cast<std::uint32_t>(t);
+  }
+  c.solid_gone.assign(solid.triangle_count(), false);
+  c.partner.assign(cut.triangle_count(), -1);
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
+    const Tri k = c.corners(cut, t, true);
+    const Tri reversed = {k[0], k[2], k[1]};
+    const std::uint32_t m = smallest(k);
+    for (std::uint32_t i = offsets[m]; i < offsets[m + 1]; ++i) {
+      const std::uint32_t candidate = listed[i];
+      if (c.solid_gone[candidate]) continue;
+      const Tri s = c.corners(solid, candidate, false);
+      const bool is_opposite = (s == reversed) ||
+                               (s == Tri{reversed[1], reversed[2], reversed[0]}) ||
+                               (s == Tri{reversed[2], reversed[0], reversed[1]});
+      if (!is_opposite) continue;
+      c.solid_gone[candidate] = true;
+      c.partner[t] = candidate;
+      ++c.cancelled;
+      break;
+    }
+  }
+  return c;
+}
+
+
+// A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
+// oriented 2-manifold: every directed edge once and its reverse once, one umbrella of
+// triangles per vertex. Linear time. Fills `table` (twins valid only on success).
+std::string manifold_problem(const std::vector<Tri>& triangles, std::uint32_t vertex_count,
+                             EdgeTable& table) {
+  const std::string not_manifold =
+      "it is not a consistently oriented 2-manifold (an edge is shared by more than two "
+      "triangles, or two triangles disagree on their winding)";
+  const std::size_t n = 3 * triangles.size();
+  table.offsets.assign(vertex_count + 1, 0);
+  for (const Tri& t : triangles)
+    for (std::uint32_t v : t) ++table.offsets[v + 1];
+  for (std::uint32_t v = 0; v < vertex_count; ++v) table.offsets[v + 1] += table.offsets[v];
+  table.corners.resize(n);
+  {
+    std::vector<std::uint32_t> cursor(table.offsets.begin(), table.offsets.end() - 1);
+    for (std::size_t c = 0; c < n; ++c)
+      table.corners[cursor[triangles[c / 3][c % 3]]++] = static_cast<std::uint32_t>(c);
+  }
+  auto head = [&](std::uint32_t c) { return triangles[c / 3][(c % 3 + 1) % 3]; };
+  table.twin.assign(n, 0);
+  for (std::uint32_t u = 0; u < vertex_count; ++u) {
+    for (std::uint32_t i = table.offsets[u]; i < table.offsets[u + 1]; ++i) {
+      const std::uint32_t c = table.corners[i];
+      const std::uint32_t v = head(c);
+      for (std::uint32_t j = i + 1; j < table.offsets[u + 1]; ++j)
+        if (head(table.corners[j]) == v) return not_manifold;
+      bool has_twin = false;
+      for (std::uint32_t j = table.offsets[v]; j < table.offsets[v + 1]; ++j) {
+        if (head(table.corners[j]) == u) {
+          table.twin[c] = table.corners[j];
+          has_twin = true;
+          break;
+        }
+      }
+      if (!has_twin) return "it is open (it has border edges)";
+    }
+  }
+  // Around a vertex: from corner c (edge a -> b), the twin b -> a is the corner at b in the
+  // next triangle, whose following corner is at a again.
+  std::vector<bool> is_visited(n, false);
+  std::vector<std::uint8_t> umbrellas(vertex_count, 0);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (is_visited[c]) continue;
+    if (++umbrellas[triangles[c / 3][c % 3]] > 1) {
+      return "it is not a 2-manifold (two sheets of triangles meet at one vertex)";
+    }
+    for (std::size_t x = c; !is_visited[x];) {
+      is_visited[x] = true;
+      const std::uint32_t t = table.twin[x];
+      x = 3 * (t / 3) + (t % 3 + 1) % 3;
+    }
+  }
+  return "";
+}
+
+// Whether triangles a and b (on one point array; shared corners are shared indices) intersect
+// anywhere but in the corners they share. Exact predicates.
+bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri& b) {
+  int shared = 0;
+  int ia = -1, ib = -1;  // a shared corner's position in a and in b
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a[i] == b[j]) {
+        ++shared;
+        ia = i;
+        ib = j;
+      }
+  if (shared == 0) {
+    return CGAL::do_intersect(K::Triangle_3(p[a[0]], p[a[1]], p[a[2]]),
+                              K::Triangle_3(p[b[0]], p[b[1]], p[b[2]]));
+  }
+  if (shared == 3) return true;  // the same triangle twice
+  if (shared == 2) {
+    // Sharing edge (u, v): they overlap only when coplanar with both others on one side.
+    std::uint32_t ra = 0, rb = 0;
+    for (std::uint32_t x : a)
+      if (x != b[0] && x != b[1] && x != b[2]) ra = x;
+    for (std::uint32_t x : b)
+      if (x != a[0] && x != a[1] && x != a[2]) rb = x;
+    std::uint32_t u = 0, v = 0;
+    bool has_u = false;
+    for (std::uint32_t x : a) {
+      if (x == ra) continue;
+      (has_u ? v : u) = x;
+      has_u = true;
+    }
+    return CGAL::orientation(p[u], p[v], p[ra], p[rb]) == CGAL::COPLANAR &&
+           CGAL::coplanar_orientation(p[u], p[v], p[ra], p[rb]) == CGAL::POSITIVE;
+  }
+  // Sharing one corner: when one triangle's other two corners lie strictly on one side of the
+  // other's plane, they meet only there (the common case for neighbours on a smooth surface).
+  // Otherwise they meet elsewhere exactly when an opposite edge meets the other triangle.
+  const Point& a1 = p[a[(ia + 1) % 3]];
+  const Point& a2 = p[a[(ia + 2) % 3]];
+  const Point& b1 = p[b[(ib + 1) % 3]];
+  const Point& b2 = p[b[(ib + 2) % 3]];
+  const Point& v = p[a[ia]];
+  const CGAL::Orientation s1 = CGAL::orientation(v, a1, a2, b1);
+  if (s1 != CGAL::COPLANAR && s1 == CGAL::orientation(v, a1, a2, b2)) return false;
+  const CGAL::Orientation s2 = CGAL::orientation(v, b1, b2, a1);
+  if (s2 != CGAL::COPLANAR && s2 == CGAL::orientation(v, b1, b2, a2)) return false;
+  const K::Segment_3 opposite_a(p[a[(ia + 1) % 3]], p[a[(ia + 2) % 3]]);
+  const K::Segment_3 opposite_b(p[b[(ib + 1) % 3]], p[b[(ib + 2) % 3]]);
+  return CGAL::do_intersect(opposite_a, K::Triangle_3(p[b[0]], p[b[1]], p[b[2]])) ||
+         CGAL::do_intersect(opposite_b, K::Triangle_3(p[a[0]], p[a[1]], p[a[2]]));
+}
+
+
+
+// Marks every triangle that intersects another (do_triangles_intersect) and returns how many
+// were marked. When `among` is given, only pairs with at least one triangle in it are tested.
+// The broad phase is Embree's BVH collision on all cores; the marks do not depend on the
+// schedule.
+std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
+                              const std::vector<bool>* among, std::vector<bool>& marks) {
+  std::vector<Box3> boxes(triangles.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size()), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      const CGAL::Bbox_3 b = points[triangles[t][0]].bbox() + points[triangles[t][1]].bbox() +
+                             points[triangles[t][2]].bbox();
+      boxes[t] = Box3{{float_below(b.xmin()), float_below(b.ymin()), float_below(b.zmin())},
+                      {float_above(b.xmax()), float_above(b.ymax()), float_above(b.zmax())}};
+    }
+  });
+  std::vector<std::uint32_t> first;
+  if (among) {
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      if ((*among)[t]) first.push_back(static_cast<std::uint32_t>(t));
+  }
+  std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
+  auto test = [&](std::uint32_t s, std::uint32_t t) {
+    if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed)) return;
+    if (!boxes_touch(boxes[s], boxes[t]) ||
+        !do_triangles_intersect(points, triangles[s], triangles[t]))
+      return;
+    hit[s].store(1, std::memory_order_relaxed);
+    hit[t].store(1, std::memory_order_relaxed);
+  };
+  auto done = for_each_overlapping_pair(boxes, among ? &first : nullptr, test);
+  if (!done.ok()) throw std::runtime_error(done.error().message);
+  marks.assign(triangles.size(), false);
+  std::size_t count = 0;
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    marks[t] = hit[t].load() != 0;
+    count += marks[t] ? 1 : 0;
+  }
+  return count;
+}
+
+
+// One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
+// degenerate triangles.
+std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cut,
+                                    const char* port) {
+  std::vector<Tri> triangles(m.triangle_count());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    triangles[t] = c.corners(m, t, is_cut);
+    if (triangles[t][0] == triangles[t][1] || triangles[t][1] == triangles[t][2] ||
+        triangles[t][0] == triangles[t][2]) {
+      return input_error(port,
+                         "triangle " + std::to_string(t) + " has two corners at one position");
+    }
+  }
+  EdgeTable table;
+  const std::string problem = manifold_problem(triangles, c.weld.group_count, table);
+  if (!problem.empty()) return input_error(port, problem);
+  double volume = 0;
+  const glm::dvec3 origin(c.group_position[triangles[0][0]]);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const glm::vec3& a = c.group_position[triangles[t][0]];
+    const glm::vec3& b = c.group_position[triangles[t][1]];
+    const glm::vec3& d = c.group_position[triangles[t][2]];
+    if (CGAL::collinear(Point(a.x, a.y, a.z), Point(b.x, b.y, b.z), Point(d.x, d.y, d.z))) {
+      return input_error(
+          port, "triangle " + std::to_string(t) + " is degenerate (its corners are collinear)");
+    }
+    volume += glm::dot(glm::dvec3(a) - origin,
+                       glm::cross(glm::dvec3(b) - origin, glm::dvec3(d) - origin)) /
+              6.0;
+  }
+  if (!(volume > 0)) {
+    return KernelError{KernelErrc::kInvalidInput, port,
+                       std::string("The ") + port +
+                           " mesh is inside out (its volume is not positive): its walls have "
+                           "been pushed through each other, e.g. by a Noise amplitude far above "
+                           "the wall thickness (outer_radius - inner_radius). Lower the Noise "
+                           "amplitude, or connect a closed solid."};
+  }
+  return std::nullopt;
+}
+
+
+// mean_box_overlaps over the solid's uncancelled triangles and the cut's.
+double estimate_overlaps(const Mesh& solid, const Mesh& cut, const Combined& combined) {
+  std::vector<Box3> boxes;
+  boxes.reserve(solid.triangle_count() + cut.triangle_count());
+  auto add = [&](const Tri& t) {
+    const glm::vec3& a = combined.group_position[t[0]];
+    const glm::vec3& b = combined.group_position[t[1]];
+    const glm::vec3& d = combined.group_position[t[2]];
+    boxes.push_back(Box3{glm::min(a, glm::min(b, d)), glm::max(a, glm::max(b, d))});
+  };
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    if (!combined.solid_gone[t]) add(combined.corners(solid, t, false));
+  const std::size_t solid_count = boxes.size();
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t) add(combined.corners(cut, t, true));
+  return mean_box_overlaps(boxes, solid_count);
+}
+
+}  // namespace grotto::kernels::boolean_stages

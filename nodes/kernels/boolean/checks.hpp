@@ -1,0 +1,112 @@
+// Boolean, stage 1 (docs/boolean.md, steps 1-3): both inputs on one set of welded positions, the
+// checks on plain triangle arrays that run on every triangle (no Surface_mesh: CGAL's soup
+// conversion costs more than the localised carving itself), and the exact intersection marks.
+// Only EPICK's predicates are used here; Surface_mesh and PMP stay in boolean.cpp.
+// Internal to the Boolean kernel (nodes/kernels/boolean.hpp is its interface); declared here so
+// that its stages can be read and tested on their own.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <glm/vec3.hpp>
+
+#include "nodes/kernels/mesh_checks.hpp"
+#include "nodes/kernels/result.hpp"
+#include "nodes/kernels/types.hpp"
+#include "nodes/kernels/weld.hpp"
+
+namespace grotto::kernels::boolean_stages {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Tri = std::array<std::uint32_t, 3>;
+
+// ---- Input arrays -------------------------------------------------------------------------
+
+// The defect in the words of this kernel's messages ("it has no triangles"), or "" for none.
+const char* defect_text(MeshDefect d);
+
+// kInvalidInput naming `port`: "The <port> mesh cannot be carved: <problem>. Connect ...".
+KernelError input_error(const char* port, const std::string& problem);
+
+// The basic checks that come before welding: triangles, indices in range, finite positions,
+// normal and UV counts.
+std::optional<KernelError> check_arrays(const Mesh& m, const char* port);
+
+// ---- Both inputs on one set of welded positions ------------------------------------------
+
+// solid - cut = (solid + cut) - cut. Where a cut triangle is the solid's triangle reversed (the
+// tunnel wall and the tube's inner wall, bit for bit after Noise), the pair cancels in the sum:
+// it adds nothing to the winding number. What is left is the outer hull (outer wall, annular
+// caps, the cut's end discs), which meets the cut only at real crossings and at the discs, so
+// CGAL no longer corefines thousands of coplanar pairs.
+struct Combined {
+  std::vector<glm::vec3> positions;  // the solid's vertices, then the cut's
+  Weld weld;  // over `positions`
+  std::uint32_t cut_base = 0;  // index of the cut's first vertex in `positions`
+  std::vector<glm::vec3> group_position;  // per weld group
+  std::vector<std::int64_t> partner;  // per cut triangle: the solid triangle it cancels, or -1
+  std::vector<bool> solid_gone;  // per solid triangle: cancelled by a cut triangle
+  std::size_t cancelled = 0;
+
+  Tri corners(const Mesh& m, std::size_t t, bool is_cut) const {
+    const std::uint32_t base = is_cut ? cut_base : 0;
+    return Tri{weld.group[base + m.indices[3 * t]], weld.group[base + m.indices[3 * t + 1]],
+               weld.group[base + m.indices[3 * t + 2]]};
+  }
+};
+
+// Welds both meshes' positions together and finds the cut triangles that cancel a solid one.
+Combined combine(const Mesh& solid, const Mesh& cut);
+
+// ---- Checks on plain triangle arrays -----------------------------------------------------
+
+// Directed edges of triangles on vertex ids 0..vertex_count-1, grouped by their start vertex
+// (CSR), with each edge's twin (the reverse edge) once the mesh is known to be closed and
+// edge-manifold. Corner c = 3 t + k stands for the edge from corner k to corner k + 1 of t.
+struct EdgeTable {
+  std::vector<std::uint32_t> offsets;  // per vertex: first entry in `corners`
+  std::vector<std::uint32_t> corners;  // corner ids, grouped by start vertex
+  std::vector<std::uint32_t> twin;  // per corner: the corner of the reverse edge
+};
+
+// A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
+// oriented 2-manifold: every directed edge once and its reverse once, one umbrella of
+// triangles per vertex. Linear time. Fills `table` (twins valid only on success).
+std::string manifold_problem(const std::vector<Tri>& triangles, std::uint32_t vertex_count,
+                             EdgeTable& table);
+
+// Whether triangles a and b (on one point array; shared corners are shared indices) intersect
+// anywhere but in the corners they share. Exact predicates.
+bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri& b);
+
+// Marks every triangle that intersects another (do_triangles_intersect) and returns how many
+// were marked. When `among` is given, only pairs with at least one triangle in it are tested.
+// The broad phase is nodes/kernels/overlap.hpp's, on all cores; the marks do not depend on the
+// schedule. Throws std::runtime_error when the broad phase cannot run.
+std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
+                              const std::vector<bool>* among, std::vector<bool>& marks);
+
+// One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
+// degenerate triangles; otherwise kInvalidInput naming `port`.
+std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cut,
+                                    const char* port);
+
+// ---- Predicted work ------------------------------------------------------------------------
+
+// Above this mean number of touching boxes per triangle the carve is refused before CGAL runs:
+// a swept cave's triangle touches 10 to 60 others.
+constexpr double kMaxMeanOverlaps = 80;
+
+// The mean number of other boxes a sampled triangle's box touches, over the solid's
+// uncancelled triangles and the cut's (each sampled apart, the larger mean returned). Linear
+// in the triangle count for any geometry.
+double estimate_overlaps(const Mesh& solid, const Mesh& cut, const Combined& combined);
+
+}  // namespace grotto::kernels::boolean_stages
