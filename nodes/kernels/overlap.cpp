@@ -107,6 +107,7 @@ struct Entry {
 constexpr int kAxisBits = 21;
 constexpr std::int64_t kAxisCells = std::int64_t{1} << kAxisBits;
 constexpr std::uint64_t kMaxCellsPerBox = 4096;
+constexpr std::uint64_t kMaxChecksPerBox = 256;  // mean pair checks per box before the BVH
 constexpr float kCellScale = 2.0f;  // cell edge over the median box extent
 
 struct Grid {
@@ -197,6 +198,24 @@ std::optional<KernelResult<bool>> grid_pairs(
     tbb::parallel_sort(among_cells.begin(), among_cells.end());
     among_cells.erase(std::unique(among_cells.begin(), among_cells.end()), among_cells.end());
   }
+  // Crowding, estimated from every 16th box before any full pass: the pairs in a cell grow
+  // with the square of its boxes, so a sample's pair count times 16^2 estimates the whole.
+  // Places where walls are packed tight (tiny triangles folded onto each other) would make the
+  // pair loop quadratic; they go to the BVH, which is output-sensitive, without the full sort.
+  if (!among && n > 65536) {
+    std::vector<std::uint64_t> cells;
+    for (std::size_t i = 0; i < n; i += 16) {
+      if (grid->count(boxes[i]) > kMaxCellsPerBox) return std::nullopt;
+      grid->for_each_cell(boxes[i], [&](std::uint64_t c) { cells.push_back(c); });
+    }
+    tbb::parallel_sort(cells.begin(), cells.end());
+    std::uint64_t sampled = 0;
+    for (std::size_t i = 0, j = 0; i < cells.size(); i = j) {
+      while (j < cells.size() && cells[j] == cells[i]) ++j;
+      sampled += (j - i) * (j - i - 1) / 2;
+    }
+    if (256 * sampled > kMaxChecksPerBox * std::uint64_t{n}) return std::nullopt;
+  }
   // With `among`, a box enters only the cells an `among` box touches.
   auto is_wanted = [&](std::uint64_t c) {
     return !among || std::binary_search(among_cells.begin(), among_cells.end(), c);
@@ -235,24 +254,52 @@ std::optional<KernelResult<bool>> grid_pairs(
   for (std::uint32_t e = 0; e < entries.size(); ++e)
     if (e == 0 || entries[e].cell != entries[e - 1].cell) runs.push_back(e);
   runs.push_back(static_cast<std::uint32_t>(entries.size()));
+  // The pair loop's cost: all pairs in a cell, or with `among` each chosen box against its cell.
+  // Crowded cells (tiny triangles under a coarse grid, the large fans of temporary caps) would
+  // make it quadratic; the BVH is output-sensitive, so they go there instead.
+  std::uint64_t checks = 0;
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+    const std::uint64_t length = runs[k + 1] - runs[k];
+    if (!among) {
+      checks += length * (length - 1) / 2;
+      continue;
+    }
+    std::uint64_t chosen = 0;
+    for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) chosen += is_among[entries[x].box];
+    checks += chosen * length;
+  }
+  if (checks > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20)) return std::nullopt;
+  auto report = [&](std::uint64_t cell, std::uint32_t s, std::uint32_t t) {
+    const Box3& a = boxes[s];
+    const Box3& b = boxes[t];
+    if (!boxes_touch(a, b)) return;
+    // Reported only in the cell of the overlap's low corner, which both boxes enter.
+    const std::uint64_t corner =
+        grid->key(grid->index(std::max(a.lo.x, b.lo.x), 0),
+                  grid->index(std::max(a.lo.y, b.lo.y), 1), grid->index(std::max(a.lo.z, b.lo.z), 2));
+    if (corner == cell) pair(s, t);
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
       const std::uint64_t cell = entries[runs[k]].cell;
+      if (among) {
+        // Each chosen box against every other in the cell; two chosen ones once (x < y).
+        for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
+          const std::uint32_t s = entries[x].box;
+          if (!is_among[s]) continue;
+          for (std::uint32_t y = runs[k]; y < runs[k + 1]; ++y) {
+            const std::uint32_t t = entries[y].box;
+            if (y == x || (is_among[t] && y < x)) continue;
+            report(cell, s, t);
+          }
+        }
+        continue;
+      }
       for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
         const std::uint32_t s = entries[x].box;
-        const Box3& a = boxes[s];
-        for (std::uint32_t y = x + 1; y < runs[k + 1] && entries[y].lo_x <= a.hi.x; ++y) {
-          const std::uint32_t t = entries[y].box;
-          if (among && !is_among[s] && !is_among[t]) continue;
-          const Box3& b = boxes[t];
-          if (!boxes_touch(a, b)) continue;
-          // Reported only in the cell of the overlap's low corner, which both boxes enter.
-          const std::uint64_t corner =
-              grid->key(grid->index(std::max(a.lo.x, b.lo.x), 0),
-                        grid->index(std::max(a.lo.y, b.lo.y), 1),
-                        grid->index(std::max(a.lo.z, b.lo.z), 2));
-          if (corner == cell) pair(s, t);
-        }
+        const float hi_x = boxes[s].hi.x;
+        for (std::uint32_t y = x + 1; y < runs[k + 1] && entries[y].lo_x <= hi_x; ++y)
+          report(cell, s, entries[y].box);
       }
     }
   });
