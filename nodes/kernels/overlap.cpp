@@ -144,11 +144,6 @@ struct Grid {
   }
 };
 
-bool boxes_touch(const Box3& a, const Box3& b) {
-  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
-}
-
 // The grid for these boxes, or nothing when they do not suit one (non-finite, a spread past
 // the keys, or so many cells per box that the BVH is cheaper).
 std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {

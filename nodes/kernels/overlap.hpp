@@ -16,6 +16,12 @@ struct Box3 {
   glm::vec3 lo, hi;  // closed box, lo <= hi per axis
 };
 
+// Closed boxes that overlap or touch: the exact test behind the broad phase's candidates.
+inline bool boxes_touch(const Box3& a, const Box3& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
 // Calls `pair(s, t)` for pairs of distinct boxes that may overlap: every pair whose boxes overlap
 // (touching counts) is passed at least once, possibly more often and in either order, along
 // with some pairs that do not overlap; the caller tests each pair exactly. With `among`

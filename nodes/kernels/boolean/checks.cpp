@@ -29,12 +29,6 @@ float float_above(double x) {
   return f;
 }
 
-// Closed boxes that overlap or touch (the exact test behind the broad phase's candidates).
-bool boxes_touch(const Box3& a, const Box3& b) {
-  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
-}
-
 // Predicts the intersection work before doing it: the boxes of a fixed sample of triangles (every
 // k-th) are collided with all boxes, giving the mean number of other boxes a triangle's box
 // touches. The solid, boxes [0, solid_count), and the cut, the rest, are sampled apart and the
