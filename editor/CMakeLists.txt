@@ -30,6 +30,7 @@ target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig:
 # forwarded to the ImGui backend). With the viewport, the only GL and GLFW code.
 add_library(grotto_editor_platform STATIC
   platform/gl.cpp
+  platform/draw_callbacks.cpp
   platform/window_events.cpp
 )
 target_include_directories(grotto_editor_platform PUBLIC ${PROJECT_SOURCE_DIR})

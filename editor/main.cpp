@@ -35,11 +35,13 @@
 #include "editor/model/grouping.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
+#include "editor/platform/draw_callbacks.hpp"
 #include "editor/platform/gl.hpp"
 #include "editor/platform/window_events.hpp"
 #include "editor/test_hook.hpp"
 #include "editor/viewport/scene.hpp"
 #include "editor/viewport/viewport.hpp"
+#include "graph/memory.hpp"
 #include "graph/serialize.hpp"
 #include "nodes/register_all.hpp"
 
@@ -207,7 +209,9 @@ struct App {
   }
   void replaced() {
     autosaver.forget();  // never delete the old document's recovery file here
+    const ImDrawCallback fill = canvas.opaque_fill;  // how the window paints, not the document's
     canvas = CanvasState{};
+    canvas.opaque_fill = fill;
     viewport.state().is_framed = false;
   }
 
@@ -545,8 +549,7 @@ struct App {
         is_flying = is_flying || ImGui::IsKeyDown(k);
     // A text field waiting for the keys takes them a frame or two after it is drawn.
     const bool is_focus_pending = canvas.is_expose_focus_wanted || canvas.is_rename_focus_wanted;
-    return live.status().is_busy || !pending_export.empty() || is_flying || viewport.is_drawing() ||
-           is_focus_pending;
+    return !pending_export.empty() || is_flying || viewport.is_drawing() || is_focus_pending;
   }
 
   void frame(float width, float height) {
@@ -569,8 +572,12 @@ struct App {
                                    ImGuiWindowFlags_NoBringToFrontOnFocus;
     ImGui::SetNextWindowPos({0, top});
     ImGui::SetNextWindowSize({left_w, height - top});
+    // The panels draw no window backgrounds: the window is cleared to their colour, and the
+    // canvas and the viewport fill their areas with GL clears and blits (see
+    // editor/platform/draw_callbacks.hpp). On software GL each background is a blended quad.
     ImGui::Begin("Graph", nullptr,
-                 fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+                 fixed | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar |
+                     ImGuiWindowFlags_NoScrollWithMouse);
     CanvasEval eval;
     const auto st = live.status();
     if (latest) eval.result = &latest->result;
@@ -585,7 +592,8 @@ struct App {
     ImGui::SetNextWindowPos({left_w, top});
     ImGui::SetNextWindowSize({right_w, view_h});
     ImGui::Begin("Viewport", nullptr,
-                 fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+                 fixed | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar |
+                     ImGuiWindowFlags_NoScrollWithMouse);
     const PickedPoint picked_before = canvas.picked_point;
     viewport.draw(doc, canvas.active_node, st.is_busy, canvas.picked_point);
     if (!canvas.picked_point.is(picked_before.node, picked_before.row)) {
@@ -596,7 +604,7 @@ struct App {
 
     ImGui::SetNextWindowPos({left_w, top + view_h});
     ImGui::SetNextWindowSize({right_w, height - top - view_h});
-    ImGui::Begin("Inspector", nullptr, fixed);
+    ImGui::Begin("Inspector", nullptr, fixed | ImGuiWindowFlags_NoBackground);
     draw_inspector(doc, canvas);
     ImGui::End();
     ask_save_group();
@@ -629,6 +637,10 @@ struct App {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As the CLI: each evaluation's buffers are reused and backed by huge pages, not page-faulted
+  // in again (docs/scaling.md); on self-crossing this is a fifth of every edit's evaluation.
+  graph::restart_with_huge_pages(argv);
+  graph::keep_freed_memory_for_reuse();
   Options opt;
   if (!parse_args(argc, argv, opt)) return 2;
   if (!glfwInit()) {
@@ -663,12 +675,11 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   {
     App app;
-    // The worker wakes the sleeping UI loop when a node starts, progresses or a result is ready;
-    // at most every 10 ms, however often a node reports progress.
-    app.live.set_on_change([] {
-      static std::atomic<std::int64_t> last_ms{0};
-      const auto t = static_cast<std::int64_t>(now_s() * 1000);
-      if (t - last_ms.exchange(t) >= 10) WindowEvents::wake_up();
+    app.canvas.opaque_fill = gl::opaque_fill_callback;
+    // The worker wakes the sleeping UI loop as soon as a result is ready. Progress needs no wake:
+    // while an evaluation runs the loop draws a frame every kBusyFrameS anyway.
+    app.live.set_on_change([](bool is_finished) {
+      if (is_finished) WindowEvents::wake_up();
     });
     if (!opt.cache_dir.empty()) {
       auto disk = graph::DiskCache::open(opt.cache_dir, nodes::builtin_registry());
@@ -696,11 +707,15 @@ int main(int argc, char** argv) {
     std::vector<double> frame_ms, latency_ms, busy_frame_ms;
     double edit_time = 0;
     int edit_count = 0;
-    double last_frame = now_s();
+    std::vector<double>* frame_list = nullptr;  // where this frame's time goes, if measured
     // Event-driven: a frame is drawn after input, while something animates, and for a few
     // frames after either (ImGui settles hover and focus a frame late). Otherwise the loop sleeps
     // in glfwWaitEventsTimeout, waking for input, the evaluation worker, or the autosave timer.
-    constexpr double kIdleWakeS = 1.0, kFrameS = 1.0 / 60;
+    // While an evaluation runs and nothing else moves, a frame every 100 ms shows its progress:
+    // on software GL each frame costs both cores ~10 ms, which the evaluation needs more.
+    // --measure paces its frames the same way, but draws idle frames back to back (and every
+    // frame with --orbit, which stands for a user dragging the camera).
+    constexpr double kIdleWakeS = 1.0, kFrameS = 1.0 / 60, kBusyFrameS = 0.1;
     constexpr int kSettleFrames = 3;
     int settle_frames = kSettleFrames;
     double frame_start = 0;
@@ -708,21 +723,29 @@ int main(int argc, char** argv) {
     std::string written_state;
 
     while (true) {
-      if (app.is_screenshot) {
+      if (app.is_screenshot && !opt.is_measure) {
         glfwPollEvents();
       } else {
-        const bool is_animating = settle_frames > 0 || app.is_animating() || events.has_deferred();
+        const bool is_busy = app.live.status().is_busy;
+        const bool is_animating = settle_frames > 0 || app.is_animating() ||
+                                  events.has_deferred() ||
+                                  (opt.is_measure && (!is_busy || opt.is_orbit));
         if (is_animating) {
           // At most 60 frames a second: the evaluation shares the cores.
           const double wait = frame_start + kFrameS - now_s();
-          if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+          if (wait > 0 && !opt.is_measure)
+            std::this_thread::sleep_for(std::chrono::duration<double>(wait));
         }
-        const bool has_input = events.pump(is_animating ? 0 : kIdleWakeS);
+        const double busy_wait = frame_start + kBusyFrameS - now_s();
+        const bool has_input =
+            events.pump(is_animating ? 0 : is_busy ? std::max(busy_wait, 0.0) : kIdleWakeS);
         const bool has_result = app.live.latest() != drawn_result;
+        const bool is_progress_due = is_busy && now_s() >= frame_start + kBusyFrameS;
         if (has_input || has_result) settle_frames = kSettleFrames;
-        if (!has_input && !has_result && !is_animating && !glfwWindowShouldClose(window)) {
-          (void)app.autosaver.tick(app.doc, now_s());
-          continue;  // woken by the timer only: nothing to draw
+        if (!has_input && !has_result && !is_animating && !is_progress_due &&
+            !glfwWindowShouldClose(window)) {
+          if (!app.is_screenshot) (void)app.autosaver.tick(app.doc, now_s());
+          continue;  // woken by the timer or the worker's progress only: nothing to draw
         }
         if (settle_frames > 0) --settle_frames;
         for (const auto& path : events.take_dropped()) app.open(path);
@@ -751,7 +774,8 @@ int main(int argc, char** argv) {
       }
       ImGui::Render();
       gl::Viewport(0, 0, w, h);
-      gl::ClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+      const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+      gl::ClearColor(bg.x, bg.y, bg.z, 1.0f);
       gl::Clear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       if (!opt.test_dir.empty()) {
@@ -775,13 +799,13 @@ int main(int argc, char** argv) {
         if (opt.is_measure && (ready_frames > 0 || edit_time > 0)) {
           gl::Finish();
           const double t = now_s();
+          // A frame's time is from its start (after any wait for input or pacing) to the end
+          // of its swap.
           if (edit_time > 0 && is_current) {
             latency_ms.push_back((t - edit_time) * 1000);
             edit_time = 0;
-          } else if (edit_time > 0) {
-            busy_frame_ms.push_back((t - last_frame) * 1000);  // UI frames while evaluating
           } else {
-            frame_ms.push_back((t - last_frame) * 1000);
+            frame_list = edit_time > 0 ? &busy_frame_ms : &frame_ms;  // busy: while evaluating
           }
           if (frame_ms.size() >= 30 && edit_time == 0 && edit_count < 10) {
             // Alternate a Noise seed edit and a Spline control-point edit.
@@ -803,7 +827,6 @@ int main(int argc, char** argv) {
             ready_frames = 0;
           }
         }
-        last_frame = now_s();
         const bool is_done = opt.is_measure
                                  ? edit_count >= 10 && edit_time == 0 && ready_frames >= 1
                                  : ready_frames >= opt.frames;
@@ -818,6 +841,8 @@ int main(int argc, char** argv) {
         }
       }
       glfwSwapBuffers(window);
+      if (frame_list) frame_list->push_back((now_s() - frame_start) * 1000);
+      frame_list = nullptr;
     }
     if (opt.is_measure && !frame_ms.empty()) {
       std::sort(frame_ms.begin(), frame_ms.end());

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <vector>
 
@@ -418,7 +419,12 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 end{s.origin.x + s.size.x, s.origin.y + s.size.y};
   dl->PushClipRect(s.origin, end, true);
-  dl->AddRectFilled(s.origin, end, kBackground);
+  if (s.opaque_fill) {
+    dl->AddCallback(s.opaque_fill, reinterpret_cast<void*>(std::uintptr_t{kBackground}));
+    dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+  } else {
+    dl->AddRectFilled(s.origin, end, kBackground);
+  }
   const float step = 32.0f * s.zoom;
   for (float x = std::fmod(s.pan.x, step); x < s.size.x; x += step)
     dl->AddLine({s.origin.x + x, s.origin.y}, {s.origin.x + x, end.y}, kGridLine);

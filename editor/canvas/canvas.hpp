@@ -33,6 +33,9 @@ struct CanvasState {
   float zoom = 1.0f;
   ImVec2 origin{0, 0};  // set by draw_canvas every frame
   ImVec2 size{0, 0};  // of the canvas area, set by draw_canvas
+  // Fills the canvas background when set (the editor passes an opaque GL fill, much cheaper on
+  // software GL than a blended quad; its user data is the ImU32 colour); null draws a rect.
+  ImDrawCallback opaque_fill = nullptr;
 
   // Whose output the viewport shows ("" = pick automatically), as the evaluation names it: an
   // inner node of group "a" is "a/noise".

@@ -5,6 +5,14 @@
 
 #include <chrono>
 
+#include <tbb/task_scheduler_observer.h>
+
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace grotto::editor {
 namespace {
 
@@ -13,7 +21,27 @@ double now_ms() {
   return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
+// Evaluation threads run at a lower priority than the UI thread and the GL driver's threads
+// (nice +5: the UI wins ~3 of 4 time slices it competes for), so that a frame never waits for
+// the cores while an evaluation runs. Linux sets nice per thread; elsewhere this does nothing.
+constexpr int kEvaluationNice = 5;
+void lower_this_thread_priority() {
+#if defined(__linux__)
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kEvaluationNice);
+#endif
+}
+
 }  // namespace
+
+// TBB's worker threads run the evaluation's parallel loops: each is lowered when it joins.
+class LiveEvaluator::WorkerPriority final : public tbb::task_scheduler_observer {
+ public:
+  WorkerPriority() { observe(true); }
+  ~WorkerPriority() override { observe(false); }
+  void on_scheduler_entry(bool is_worker) override {
+    if (is_worker) lower_this_thread_priority();
+  }
+};
 
 std::shared_ptr<const graph::Graph> with_provenance(
     const std::shared_ptr<const graph::Graph>& graph) {
@@ -29,7 +57,12 @@ std::shared_ptr<const graph::Graph> with_provenance(
 }
 
 LiveEvaluator::LiveEvaluator(std::size_t cache_bytes)
-    : cache_(cache_bytes), worker_([this] { run(); }) {}
+    : cache_(cache_bytes),
+      worker_priority_(std::make_unique<WorkerPriority>()),
+      worker_([this] {
+        lower_this_thread_priority();
+        run();
+      }) {}
 
 LiveEvaluator::~LiveEvaluator() {
   {
@@ -115,14 +148,14 @@ void LiveEvaluator::run() {
         status_.running_node = id;
         status_.fraction = 0;
       }
-      if (on_change_) on_change_();
+      if (on_change_) on_change_(false);
     };
     options.on_progress = [this](const std::string&, double fraction) {
       {
         std::lock_guard lock(mutex_);
         status_.fraction = fraction;
       }
-      if (on_change_) on_change_();
+      if (on_change_) on_change_(false);
     };
     auto result = std::make_shared<LiveResult>();
     result->revision = job->revision;
@@ -147,7 +180,7 @@ void LiveEvaluator::run() {
       status_.is_busy = pending_ != nullptr;
     }
     idle_.notify_all();
-    if (on_change_) on_change_();
+    if (on_change_) on_change_(true);
   }
 }
 

@@ -57,10 +57,13 @@ class LiveEvaluator {
   // Backs the in-memory cache with a persistent one shared with `grotto eval --cache` (call
   // before the first submit).
   void attach_disk_cache(std::shared_ptr<graph::DiskCache> disk) { cache_.attach_disk(std::move(disk)); }
-  // Called from the worker thread whenever status() or latest() changed (a node started, made
-  // progress or the evaluation finished), so an event-driven UI can wake up. Must be thread-safe
-  // and quick (e.g. glfwPostEmptyEvent). Set before the first submit.
-  void set_on_change(std::function<void()> on_change) { on_change_ = std::move(on_change); }
+  // Called from the worker thread whenever status() or latest() changed, so an event-driven UI
+  // can wake up: with is_finished false when a node started or made progress, true when an
+  // evaluation finished or was discarded (show it at once). Must be thread-safe and quick (e.g.
+  // glfwPostEmptyEvent). Set before the first submit.
+  void set_on_change(std::function<void(bool is_finished)> on_change) {
+    on_change_ = std::move(on_change);
+  }
   // The last finished evaluation, or null before the first one. Cheap; call every frame.
   std::shared_ptr<const LiveResult> latest() const;
   LiveStatus status() const;
@@ -89,7 +92,10 @@ class LiveEvaluator {
   bool has_submitted_ = false;
   std::shared_ptr<const LiveResult> latest_;
   LiveStatus status_;
-  std::function<void()> on_change_;
+  std::function<void(bool)> on_change_;
+  // The evaluation's threads (this worker and TBB's) run below the UI's priority.
+  class WorkerPriority;
+  std::unique_ptr<WorkerPriority> worker_priority_;
   std::thread worker_;  // last: it starts running in the constructor
 };
 

@@ -16,6 +16,7 @@ namespace grotto::editor::gl {
   X(BindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)               \
   X(BindTexture, PFNGLBINDTEXTUREPROC)                         \
   X(BindVertexArray, PFNGLBINDVERTEXARRAYPROC)                 \
+  X(BlitFramebuffer, PFNGLBLITFRAMEBUFFERPROC)                 \
   X(BufferData, PFNGLBUFFERDATAPROC)                           \
   X(CheckFramebufferStatus, PFNGLCHECKFRAMEBUFFERSTATUSPROC)   \
   X(Clear, PFNGLCLEARPROC)                                     \
@@ -56,6 +57,7 @@ namespace grotto::editor::gl {
   X(PolygonOffset, PFNGLPOLYGONOFFSETPROC)                     \
   X(ReadPixels, PFNGLREADPIXELSPROC)                           \
   X(RenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)         \
+  X(Scissor, PFNGLSCISSORPROC)                                 \
   X(ShaderSource, PFNGLSHADERSOURCEPROC)                       \
   X(TexImage2D, PFNGLTEXIMAGE2DPROC)                           \
   X(TexParameteri, PFNGLTEXPARAMETERIPROC)                     \

@@ -255,6 +255,16 @@ void Renderer::resize(Target& t, int w, int h) {
   gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void Renderer::blit(int x, int y, int w, int h) const {
+  const Target& front = targets_[front_];
+  if (!front.fbo || w < 1 || h < 1) return;
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, front.fbo);
+  const bool is_same_size = w == front.width && h == front.height;
+  gl::BlitFramebuffer(0, 0, front.width, front.height, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT,
+                      is_same_size ? GL_NEAREST : GL_LINEAR);
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+}
+
 void Renderer::start(int w, int h, const Camera& camera, const ViewOptions& o) {
   is_drawing_ = false;
   if (w < 1 || h < 1 || !ok()) return;

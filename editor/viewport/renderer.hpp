@@ -47,6 +47,11 @@ class Renderer {
   bool is_drawing() const { return is_drawing_; }
   // The colour texture of the last finished picture (0 before the first).
   unsigned texture() const { return targets_[front_].color; }
+  // Copies the last finished picture into the bound draw framebuffer, its lower-left corner at
+  // (x, y) and scaled to (width, height) framebuffer pixels (both rows start at the bottom). On
+  // software GL a blit is a copy, much cheaper than the textured, blended quad of an ImGui image
+  // of the same size. Obeys the scissor box; restores the read framebuffer binding.
+  void blit(int x, int y, int width, int height) const;
 
  private:
   struct GpuMesh {

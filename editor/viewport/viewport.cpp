@@ -9,6 +9,8 @@
 #include <glm/geometric.hpp>
 
 #include "editor/model/commands.hpp"
+#include "editor/platform/draw_callbacks.hpp"
+#include "editor/platform/gl.hpp"
 
 namespace grotto::editor {
 namespace {
@@ -181,10 +183,24 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   // A failed evaluation keeps the scene: the picture on screen is that revision's.
   if (has_picture_ && !renderer_->is_drawing() && key == drawn_key_)
     picture_revision_ = shown_revision_;
-  const unsigned tex = renderer_->texture();
-  // The framebuffer's rows start at the bottom: flip v.
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), size, {0, 1},
-               {1, 0});
+  // The picture is copied straight into the window's framebuffer where the panel is, when ImGui
+  // renders this draw list (an ImGui::Image would be a textured, blended quad: on software GL
+  // a third of a frame's cost). The panel has no background of its own to draw under it.
+  ImGui::Dummy(size);
+  blit_rect_ = {origin.x, origin.y, size.x, size.y};
+  ImDrawList* const list = ImGui::GetWindowDrawList();
+  list->AddCallback(
+      [](const ImDrawList*, const ImDrawCmd* cmd) {
+        const auto* self = static_cast<const Viewport*>(cmd->UserCallbackData);
+        const auto& r = self->blit_rect_;
+        const gl::PixelRect clip = gl::framebuffer_rect(cmd->ClipRect);
+        const gl::PixelRect to = gl::framebuffer_rect({r[0], r[1], r[0] + r[2], r[1] + r[3]});
+        gl::Enable(GL_SCISSOR_TEST);
+        gl::Scissor(clip.x, clip.y, clip.width, clip.height);
+        self->renderer_->blit(to.x, to.y, to.width, to.height);
+      },
+      this);
+  list->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   const bool is_hovered = ImGui::IsItemHovered();
   ImGuiIO& io = ImGui::GetIO();
   ImDrawList* dl = ImGui::GetWindowDrawList();

@@ -100,6 +100,7 @@ class Viewport {
   std::uint64_t drawn_revision_ = 0;  // shown_revision_ when the picture in progress started
   std::uint64_t picture_revision_ = 0;  // the revision whose scene the finished picture shows
   double frame_budget_ms_ = 12;
+  std::array<float, 4> blit_rect_{};  // where the picture goes: x, y, width, height (ImGui px)
 };
 
 }  // namespace grotto::editor

@@ -1,5 +1,6 @@
 // The whole editor window under xvfb-run with Mesa's software OpenGL: `--screenshot` renders
-// paper-default and the PNG must show geometry (many distinct colours, not one flat fill).
+// paper-default and the PNG must show geometry (many distinct colours, not one flat fill) and
+// the canvas its background.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -42,7 +43,16 @@ TEST(EditorScreenshot, ViewportShowsTheCave) {
       colours.insert((p[0] >> 2) << 12 | (p[1] >> 2) << 6 | (p[2] >> 2));
       lit += p[0] > 80 && p[1] > 70 && p[2] > 60;
     }
+  // The canvas paints its background with an opaque GL fill (no window background under it):
+  // most of an empty stretch of canvas is its colour, RGB (28, 30, 34), between grid lines.
+  int canvas = 0, canvas_bg = 0;
+  for (int y = h / 10; y < h / 4; ++y)
+    for (int x = 20; x < w * 2 / 5; ++x, ++canvas) {
+      const unsigned char* p = px + (static_cast<std::size_t>(y) * w + x) * 3;
+      canvas_bg += p[0] == 28 && p[1] == 30 && p[2] == 34;
+    }
   stbi_image_free(px);
+  EXPECT_GT(canvas_bg, canvas * 3 / 4) << "the canvas background is not drawn";
   EXPECT_GT(colours.size(), 40u) << "viewport looks blank";
   EXPECT_GT(lit, 2000) << "no shaded geometry in the viewport";
   std::remove(out.c_str());
