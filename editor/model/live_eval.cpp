@@ -31,10 +31,9 @@ void lower_this_thread_priority() {
 #endif
 }
 
-}  // namespace
-
-// TBB's worker threads run the evaluation's parallel loops: each is lowered when it joins.
-class LiveEvaluator::WorkerPriority final : public tbb::task_scheduler_observer {
+// TBB's worker threads run the evaluation's parallel loops: each is lowered when it joins the
+// arena of the thread that creates this (an observer sees the arena of its creator's thread).
+class WorkerPriority final : public tbb::task_scheduler_observer {
  public:
   WorkerPriority() { observe(true); }
   ~WorkerPriority() override { observe(false); }
@@ -42,6 +41,8 @@ class LiveEvaluator::WorkerPriority final : public tbb::task_scheduler_observer 
     if (is_worker) lower_this_thread_priority();
   }
 };
+
+}  // namespace
 
 std::shared_ptr<const graph::Graph> with_provenance(
     const std::shared_ptr<const graph::Graph>& graph) {
@@ -57,10 +58,9 @@ std::shared_ptr<const graph::Graph> with_provenance(
 }
 
 LiveEvaluator::LiveEvaluator(std::size_t cache_bytes)
-    : cache_(cache_bytes),
-      worker_priority_(std::make_unique<WorkerPriority>()),
-      worker_([this] {
+    : cache_(cache_bytes), worker_([this] {
         lower_this_thread_priority();
+        const WorkerPriority helpers;  // for the evaluations this thread runs
         run();
       }) {}
 

@@ -93,9 +93,7 @@ class LiveEvaluator {
   std::shared_ptr<const LiveResult> latest_;
   LiveStatus status_;
   std::function<void(bool)> on_change_;
-  // The evaluation's threads (this worker and TBB's) run below the UI's priority.
-  class WorkerPriority;
-  std::unique_ptr<WorkerPriority> worker_priority_;
+  // Runs the evaluations, below the UI's priority (and so do TBB's threads helping it).
   std::thread worker_;  // last: it starts running in the constructor
 };
 

@@ -2,10 +2,18 @@
 // clipboard, open/save, recovery files and the live evaluation worker.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
+#include <thread>
+
+#include <tbb/parallel_for.h>
 
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
@@ -378,6 +386,46 @@ TEST(EditorLiveEval, BurstOfEditsEndsWithTheNewestGraph) {
   const auto st = live.status();
   EXPECT_FALSE(st.is_busy);
   EXPECT_EQ(st.evaluations + st.cancelled, 20u) << "each submission finished or was superseded";
+}
+
+// The nice value of each thread of this process, by thread id (Linux: /proc/self/task).
+std::map<long, int> thread_nice_values() {
+  std::map<long, int> nice;
+  for (const auto& task : fs::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Fields after the command, which is in parentheses: state is field 3, nice field 19.
+    std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+    std::string field;
+    for (int i = 3; i < 19 && rest >> field; ++i) {
+    }
+    int value = 0;
+    if (rest >> value) nice[std::stol(task.path().filename().string())] = value;
+  }
+  return nice;
+}
+
+TEST(EditorLiveEval, EvaluationThreadsRunBelowTheUiThreadsPriority) {
+  // TBB's workers start here, from the UI thread, with its priority (as when the UI uses TBB
+  // before the first evaluation): the evaluation must lower them when they help it.
+  std::atomic<int> sum{0};
+  tbb::parallel_for(0, 1 << 16, [&](int i) { sum += i & 1; });
+  ASSERT_EQ(sum.load(), 1 << 15);
+  Document doc(nodes::builtin_registry());
+  ASSERT_TRUE(doc.open(paper_default()).ok());
+  LiveEvaluator live;
+  EXPECT_TRUE(live.submit(doc.snapshot(), doc.revision()));  // all of it: Boolean's loops too
+  ASSERT_TRUE(live.wait_idle(60));
+  ASSERT_NE(live.latest(), nullptr);
+  ASSERT_TRUE(live.latest()->result.ok());
+  const auto nice = thread_nice_values();
+  const long self = static_cast<long>(getpid());  // this test runs on the main thread
+  ASSERT_TRUE(nice.count(self));
+  EXPECT_EQ(nice.at(self), 0) << "the UI thread keeps its priority";
+  std::size_t lowered = 0;
+  for (const auto& [tid, value] : nice) lowered += value == 5;
+  // The evaluator's worker, and TBB's workers when the machine has more than one core.
+  EXPECT_GE(lowered, std::thread::hardware_concurrency() > 1 ? 2u : 1u);
 }
 
 }  // namespace
