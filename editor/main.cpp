@@ -717,6 +717,10 @@ int main(int argc, char** argv) {
     // frame with --orbit, which stands for a user dragging the camera).
     constexpr double kIdleWakeS = 1.0, kFrameS = 1.0 / 60, kBusyFrameS = 0.1;
     constexpr int kSettleFrames = 3;
+    // A frame aims at 25 ms in all: the picture's slices get what the rest of the frame (UI,
+    // ImGui's drawing, the swap; measured, smoothed) leaves, 2 to 12 ms.
+    constexpr double kFrameTargetMs = 25, kMinSliceMs = 2, kMaxSliceMs = 12;
+    double rest_of_frame_ms = 10;
     int settle_frames = kSettleFrames;
     double frame_start = 0;
     std::shared_ptr<const LiveResult> drawn_result;
@@ -841,7 +845,14 @@ int main(int argc, char** argv) {
         }
       }
       glfwSwapBuffers(window);
-      if (frame_list) frame_list->push_back((now_s() - frame_start) * 1000);
+      const double this_frame_ms = (now_s() - frame_start) * 1000;
+      if (frame_list) frame_list->push_back(this_frame_ms);
+      if (!app.is_screenshot || opt.is_measure) {
+        const double rest_ms = this_frame_ms - app.viewport.picture_ms();
+        rest_of_frame_ms = 0.8 * rest_of_frame_ms + 0.2 * rest_ms;
+        app.viewport.set_frame_budget_ms(
+            std::clamp(kFrameTargetMs - rest_of_frame_ms, kMinSliceMs, kMaxSliceMs));
+      }
       frame_list = nullptr;
     }
     if (opt.is_measure && !frame_ms.empty()) {

@@ -389,7 +389,11 @@ bool Renderer::step(double budget_ms) {
   while (pass_ < pass_count && !items_.empty()) {
     const double left_ms = budget_ms - elapsed_ms();
     if (left_ms <= 0) break;
-    drawn += draw_slice(static_cast<long>(std::max(1000.0, left_ms * triangles_per_ms_)));
+    // Three quarters of what the time left holds at the measured rate, so that a misjudged
+    // rate (a new camera, the first slice's clear) seldom overshoots; stop when what is left
+    // would hold less than 2,000 triangles.
+    if (drawn > 0 && left_ms * triangles_per_ms_ < 2000) break;
+    drawn += draw_slice(static_cast<long>(std::max(1000.0, 0.75 * left_ms * triangles_per_ms_)));
     // Software GL draws asynchronously: finish, so that the time measured is the slices'.
     gl::Finish();
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -176,7 +177,12 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
     drawn_key_ = key;
     drawn_revision_ = shown_revision_;
   }
-  if (renderer_->step(frame_budget_ms_)) {
+  const auto step_begin = std::chrono::steady_clock::now();
+  const bool is_finished = renderer_->step(frame_budget_ms_);
+  picture_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - step_begin)
+          .count();
+  if (is_finished) {
     has_picture_ = true;
     picture_revision_ = drawn_revision_;
   }

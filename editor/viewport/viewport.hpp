@@ -81,6 +81,8 @@ class Viewport {
   bool is_drawing() const { return renderer_ && renderer_->is_drawing(); }
   // How long each frame may spend drawing the picture (--screenshot draws it whole).
   void set_frame_budget_ms(double ms) { frame_budget_ms_ = ms; }
+  // How long the last draw() spent drawing the picture's slices, in ms.
+  double picture_ms() const { return picture_ms_; }
   // The scene is an older, good evaluation kept because the newest one failed.
   bool is_stale() const { return !stale_reason_.empty(); }
   const std::string& stale_reason() const { return stale_reason_; }
@@ -100,6 +102,7 @@ class Viewport {
   std::uint64_t drawn_revision_ = 0;  // shown_revision_ when the picture in progress started
   std::uint64_t picture_revision_ = 0;  // the revision whose scene the finished picture shows
   double frame_budget_ms_ = 12;
+  double picture_ms_ = 0;
   std::array<float, 4> blit_rect_{};  // where the picture goes: x, y, width, height (ImGui px)
 };
 
