@@ -22,6 +22,7 @@ grotto_test(grotto_kernel_tests
   kernels/assets_test.cpp
   kernels/boolean_test.cpp
   kernels/boolean_checks_test.cpp
+  kernels/boolean_localise_test.cpp
   kernels/boolean_robustness_test.cpp
   kernels/frames_test.cpp
   kernels/gltf_chunks_test.cpp

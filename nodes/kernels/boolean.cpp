@@ -44,6 +44,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include "nodes/kernels/boolean/checks.hpp"
+#include "nodes/kernels/boolean/localise.hpp"
 #include "nodes/kernels/math.hpp"
 #include "nodes/kernels/mesh_checks.hpp"
 #include "nodes/kernels/overlap.hpp"
@@ -54,7 +55,7 @@ namespace grotto::kernels {
 namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
-using namespace boolean_stages;  // K, Point, Tri, Combined, the checks (boolean/checks.hpp)
+using namespace boolean_stages;  // K, Point, Tri, Combined, the checks, Soup, the spans
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 using FaceIndex = SurfaceMesh::Face_index;
 using VertexIndex = SurfaceMesh::Vertex_index;
@@ -62,7 +63,6 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 // (is_reversed: the face winds opposite to its source triangle, so its normal is negated).
 using OriginMap = SurfaceMesh::Property_map<FaceIndex, std::int64_t>;
 constexpr std::int64_t kUnknownOrigin = -1;
-constexpr std::int64_t kCapOrigin = -2;  // a temporary cap of the localised route
 // Milliseconds since the last call (or construction), for BooleanStats::timings.
 class Lap {
  public:
@@ -322,44 +322,6 @@ SurfaceMesh input_mesh(const Mesh& m, bool is_cut) {
   for (FaceIndex f : c.mesh.faces()) origin[f] = make_origin(i++, is_cut);
   return std::move(c.mesh);
 }
-
-// A triangle soup on its own compact vertex numbering, with an origin per triangle.
-struct Soup {
-  std::vector<Point> points;
-  std::vector<std::uint32_t> keys;  // per point: its weld group, or a unique id past them (caps)
-  std::vector<Tri> triangles;
-  std::vector<std::int64_t> origins;
-  std::vector<std::int32_t> spans;  // per triangle, on the localised route: its span
-};
-
-// Adds triangles given on weld groups, numbering the groups they use as they come.
-class SoupBuilder {
- public:
-  SoupBuilder(const Combined& c, Soup& soup)
-      : c_(c), soup_(soup), local_(c.weld.group_count, kNone) {}
-  void add(const Tri& groups, std::int64_t origin, std::int32_t span = -1) {
-    Tri t;
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t& id = local_[groups[k]];
-      if (id == kNone) {
-        id = static_cast<std::uint32_t>(soup_.points.size());
-        const glm::vec3& p = c_.group_position[groups[k]];
-        soup_.points.emplace_back(p.x, p.y, p.z);
-        soup_.keys.push_back(groups[k]);
-      }
-      t[k] = id;
-    }
-    soup_.triangles.push_back(t);
-    soup_.origins.push_back(origin);
-    soup_.spans.push_back(span);
-  }
-
- private:
-  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
-  const Combined& c_;
-  Soup& soup_;
-  std::vector<std::uint32_t> local_;
-};
 
 // The soup as a Surface_mesh whose face i is triangle i, with its "f:origin" map; false when it
 // is not a closed, consistently oriented 2-manifold.
@@ -1054,280 +1016,11 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
 // copied unchanged: nothing intersects it, so it is kept as it is. The carved spans are sewn back
 // on the untouched rings (bit-identical vertices). docs/boolean.md has the preconditions.
 
-constexpr std::uint32_t kNoStation = ~std::uint32_t{0};
-
-// Closes each border loop of the soup with a fan to an apex off the loop's centroid, along the
-// loop's normal (outward for a bulge, inward otherwise) by a quarter of its mean radius. Cap
-// triangles get kCapOrigin; their apexes get keys from `next_key` up. Returns the directed border
-// edges (as weld-group pairs) it closed, or nothing when the border is not a set of simple loops.
-std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_caps(
-    Soup& soup, bool is_bulge, std::uint32_t& next_key) {
-  std::unordered_map<std::uint64_t, std::uint32_t> directed;  // edge -> its triangle
-  directed.reserve(3 * soup.triangles.size());
-  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
-  for (std::size_t t = 0; t < soup.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k)
-      if (!directed
-               .emplace(key(soup.triangles[t][k], soup.triangles[t][(k + 1) % 3]),
-                        static_cast<std::uint32_t>(t))
-               .second)
-        return std::nullopt;
-  std::map<std::uint32_t, std::uint32_t> next;  // border edge u -> v, ordered for determinism
-  for (const auto& [edge, triangle] : directed) {
-    const auto u = static_cast<std::uint32_t>(edge >> 32), v = static_cast<std::uint32_t>(edge);
-    if (directed.count(key(v, u)) == 0 && !next.emplace(u, v).second) return std::nullopt;
-  }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> closed;
-  std::vector<bool> is_used(soup.points.size(), false);
-  for (const auto& [first, unused] : next) {
-    if (is_used[first]) continue;
-    std::vector<std::uint32_t> loop;
-    for (std::uint32_t u = first; !is_used[u];) {
-      is_used[u] = true;
-      loop.push_back(u);
-      auto it = next.find(u);
-      if (it == next.end()) return std::nullopt;
-      u = it->second;
-      if (is_used[u] && u != first) return std::nullopt;
-    }
-    if (loop.size() < 3) return std::nullopt;
-    glm::dvec3 centre(0.0);
-    for (std::uint32_t u : loop) {
-      const Point& p = soup.points[u];
-      centre += glm::dvec3(p.x(), p.y(), p.z());
-    }
-    centre /= static_cast<double>(loop.size());
-    glm::dvec3 normal(0.0);
-    double radius = 0;
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      const Point& a = soup.points[loop[i]];
-      const Point& b = soup.points[loop[(i + 1) % loop.size()]];
-      const glm::dvec3 pa = glm::dvec3(a.x(), a.y(), a.z()) - centre;
-      const glm::dvec3 pb = glm::dvec3(b.x(), b.y(), b.z()) - centre;
-      normal += glm::cross(pb, pa);
-      radius += glm::length(pa);
-    }
-    radius /= static_cast<double>(loop.size());
-    const double length = glm::length(normal);
-    if (!(length > 0) || !(radius > 0)) return std::nullopt;
-    const glm::dvec3 apex = centre + (is_bulge ? 0.25 : -0.25) * radius * normal / length;
-    const auto a = static_cast<std::uint32_t>(soup.points.size());
-    soup.points.emplace_back(apex.x, apex.y, apex.z);
-    soup.keys.push_back(next_key++);
-    const std::int32_t span = soup.spans[directed.at(key(loop[0], loop[1 % loop.size()]))];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      const std::uint32_t u = loop[i], v = loop[(i + 1) % loop.size()];
-      soup.triangles.push_back(Tri{v, u, a});
-      soup.origins.push_back(kCapOrigin);
-      soup.spans.push_back(span);
-      closed.emplace_back(soup.keys[u], soup.keys[v]);
-    }
-  }
-  return closed;
-}
-
-// True when no cap triangle of either soup meets another triangle of either soup anywhere but
-// at shared corners.
-bool caps_are_clear(const Soup& hull, const Soup& cut) {
-  std::unordered_map<std::uint32_t, std::uint32_t> index;  // key -> position in `points`
-  std::vector<Point> points;
-  std::vector<Tri> triangles;
-  std::vector<bool> is_cap;
-  for (const Soup* soup : {&hull, &cut}) {
-    for (std::size_t t = 0; t < soup->triangles.size(); ++t) {
-      Tri tri;
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = soup->triangles[t][k];
-        auto [it, is_new] =
-            index.try_emplace(soup->keys[v], static_cast<std::uint32_t>(points.size()));
-        if (is_new) points.push_back(soup->points[v]);
-        tri[k] = it->second;
-      }
-      triangles.push_back(tri);
-      is_cap.push_back(soup->origins[t] == kCapOrigin);
-    }
-  }
-  std::vector<bool> marks;
-  return mark_intersecting(points, triangles, &is_cap, marks) == 0;
-}
-
-struct Localisation {
-  std::vector<std::int32_t> solid_span;  // per solid triangle: the carved span it is in, or -1
-  std::vector<std::int32_t> cut_span;  // per cut triangle
-  std::size_t span_count = 0;
-};
-
-// Which triangles lie in spans around the intersections, `margin` cross-sections wide on each
-// side. Empty when the sections are missing or inconsistent.
-std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const Combined& c,
-                                       const std::vector<bool>& solid_dirty,
-                                       const std::vector<bool>& cut_dirty, std::uint32_t margin) {
-  const std::uint32_t groups = c.weld.group_count;
-  std::vector<std::uint32_t> station(groups, kNoStation);
-  for (std::size_t v = 0; v < c.positions.size(); ++v) {
-    const std::uint32_t s = v < c.cut_base ? solid.sections[v] : cut.sections[v - c.cut_base];
-    std::uint32_t& g = station[c.weld.group[v]];
-    if (g == kNoStation) g = s;
-    if (g != s || s == kNoStation) return std::nullopt;
-  }
-  // Components over both meshes: a tube and its tunnel share the tunnel wall's vertices.
-  UnionFind connected(groups);
-  auto find = [&](std::uint32_t x) { return connected.find(x); };
-  auto unite = [&](const Tri& t) {
-    connected.unite(t[0], t[1]);
-    connected.unite(t[0], t[2]);
-  };
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t) unite(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t) unite(c.corners(cut, t, true));
-  // Per component: station range, and the stations that must be carved.
-  std::unordered_map<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> range;
-  for (std::uint32_t g = 0; g < groups; ++g) {
-    auto [it, is_new] = range.try_emplace(find(g), station[g], station[g]);
-    it->second.first = std::min(it->second.first, station[g]);
-    it->second.second = std::max(it->second.second, station[g]);
-  }
-  std::unordered_map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> wanted;
-  auto stations_of = [&](const Tri& t) {
-    return std::pair{std::min({station[t[0]], station[t[1]], station[t[2]]}),
-                     std::max({station[t[0]], station[t[1]], station[t[2]]})};
-  };
-  auto want = [&](const Tri& t) {
-    const std::uint32_t k = find(t[0]);
-    const auto [lo, hi] = stations_of(t);
-    const auto [first, last] = range[k];
-    wanted[k].emplace_back(lo - std::min(margin, lo - first), std::min(hi + margin, last));
-  };
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    if (solid_dirty[t]) want(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
-    if (cut_dirty[t]) want(c.corners(cut, t, true));
-  // Merge overlapping or nearly touching intervals into spans.
-  std::unordered_map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> spans;
-  Localisation out;
-  for (auto& [k, intervals] : wanted) {
-    std::sort(intervals.begin(), intervals.end());
-    auto& merged = spans[k];
-    for (const auto& i : intervals) {
-      if (!merged.empty() && i.first <= merged.back().second + margin) {
-        merged.back().second = std::max(merged.back().second, i.second);
-      } else {
-        merged.push_back(i);
-      }
-    }
-    out.span_count += merged.size();
-  }
-  // Spans numbered in component order, then along the component.
-  std::vector<std::uint32_t> components;
-  for (const auto& [k, unused] : spans) components.push_back(k);
-  std::sort(components.begin(), components.end());
-  std::unordered_map<std::uint32_t, std::int32_t> first_span;
-  std::int32_t next = 0;
-  for (std::uint32_t k : components) {
-    first_span[k] = next;
-    next += static_cast<std::int32_t>(spans[k].size());
-  }
-  auto span_of = [&](const Tri& t) -> std::int32_t {
-    const std::uint32_t k = find(t[0]);
-    auto it = spans.find(k);
-    if (it == spans.end()) return -1;
-    const auto [lo, hi] = stations_of(t);
-    for (std::size_t i = 0; i < it->second.size(); ++i)
-      if (it->second[i].first <= lo && hi <= it->second[i].second)
-        return first_span[k] + static_cast<std::int32_t>(i);
-    return -1;
-  };
-  out.solid_span.resize(solid.triangle_count());
-  out.cut_span.resize(cut.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    out.solid_span[t] = span_of(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
-    out.cut_span[t] = span_of(c.corners(cut, t, true));
-  return out;
-}
-
-// Triangles that intersect another one anywhere but at shared corners: the solid's triangles
-// and the cut's uncancelled ones (the end discs; the rest of the cut is the solid's inner wall).
-void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
-                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats) {
-  // On the weld groups directly: every group is a point (unused ones cost nothing but a copy).
-  std::vector<Point> points(c.group_position.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size()), [&](const auto& r) {
-    for (std::size_t g = r.begin(); g < r.end(); ++g) {
-      const glm::vec3& q = c.group_position[g];
-      points[g] = Point(q.x, q.y, q.z);
-    }
-  });
-  std::vector<std::size_t> discs;
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
-    if (c.partner[t] < 0) discs.push_back(t);
-  std::vector<Tri> triangles(solid.triangle_count() + discs.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, solid.triangle_count()), [&](const auto& r) {
-    for (std::size_t t = r.begin(); t < r.end(); ++t) triangles[t] = c.corners(solid, t, false);
-  });
-  for (std::size_t i = 0; i < discs.size(); ++i)
-    triangles[solid.triangle_count() + i] = c.corners(cut, discs[i], true);
-  std::vector<bool> marks;
-  stats.solid_self_intersections = mark_intersecting(points, triangles, nullptr, marks);
-  solid_dirty.assign(marks.begin(),
-                     marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
-  cut_dirty.assign(cut.triangle_count(), false);
-  for (std::size_t i = 0; i < discs.size(); ++i)
-    cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
-}
-
-// Spans whose triangles (caps included) have overlapping bounding boxes are carved together;
-// the groups are numbered by their smallest span. Returns each span's cluster.
-std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::size_t span_count) {
-  std::vector<CGAL::Bbox_3> boxes(span_count);
-  for (const Soup* soup : {&hull, &cut})
-    for (std::size_t t = 0; t < soup->triangles.size(); ++t)
-      for (std::uint32_t v : soup->triangles[t])
-        boxes[static_cast<std::size_t>(soup->spans[t])] += soup->points[v].bbox();
-  UnionFind groups(span_count);
-  for (std::uint32_t i = 0; i < span_count; ++i)
-    for (std::uint32_t j = i + 1; j < span_count; ++j)
-      if (CGAL::do_overlap(boxes[i], boxes[j])) groups.unite(i, j);
-  std::vector<std::int32_t> cluster(span_count, -1), number(span_count, -1);
-  std::int32_t next = 0;
-  for (std::uint32_t i = 0; i < span_count; ++i) {
-    const std::size_t root = groups.find(i);
-    if (number[root] < 0) number[root] = next++;
-    cluster[i] = number[root];
-  }
-  return cluster;
-}
-
 // "(x, y, z) cm": the centre of a soup's bounding box, for messages.
 std::string soup_place(const Soup& soup) {
   CGAL::Bbox_3 box;
   for (const Point& p : soup.points) box += p.bbox();
   return centre_text(box);
-}
-
-// The soup's triangles by cluster, each part on its own compact numbering.
-void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster,
-                      std::vector<Soup>& parts) {
-  const std::int32_t count =
-      cluster.empty() ? 0 : *std::max_element(cluster.begin(), cluster.end()) + 1;
-  parts.assign(static_cast<std::size_t>(count), Soup{});
-  std::vector<std::unordered_map<std::uint32_t, std::uint32_t>> local(parts.size());
-  for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
-    const auto k = static_cast<std::size_t>(cluster[static_cast<std::size_t>(soup.spans[t])]);
-    Soup& part = parts[k];
-    Tri tri;
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t v = soup.triangles[t][i];
-      auto [it, is_new] = local[k].try_emplace(v, static_cast<std::uint32_t>(part.points.size()));
-      if (is_new) {
-        part.points.push_back(soup.points[v]);
-        part.keys.push_back(soup.keys[v]);
-      }
-      tri[i] = it->second;
-    }
-    part.triangles.push_back(tri);
-    part.origins.push_back(soup.origins[t]);
-    part.spans.push_back(soup.spans[t]);
-  }
 }
 
 // The localised route; nothing when it does not apply (no sections, nothing cancelled, caps

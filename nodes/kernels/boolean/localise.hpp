@@ -1,0 +1,104 @@
+// Boolean, stage 2 (docs/boolean.md, "Localisation"): which parts of the cave are carved. The
+// triangles that intersect are found, widened to whole spans of cross-sections (Mesh::sections)
+// plus a margin, and each span's triangles are gathered into a soup closed by temporary cone
+// caps; spans whose boxes overlap are carved together (a cluster). Everything outside the spans
+// is copied unchanged. Plain arrays and EPICK's predicates only: Surface_mesh stays in
+// boolean.cpp. Internal to the Boolean kernel (nodes/kernels/boolean.hpp is its interface);
+// declared here so that its steps can be read and tested on tiny inputs.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "nodes/kernels/boolean.hpp"
+#include "nodes/kernels/boolean/checks.hpp"
+#include "nodes/kernels/types.hpp"
+
+namespace grotto::kernels::boolean_stages {
+
+// The origin of a temporary cap triangle (real triangles' origins are >= 0).
+constexpr std::int64_t kCapOrigin = -2;
+
+// A triangle soup on its own compact vertex numbering, with an origin per triangle.
+struct Soup {
+  std::vector<Point> points;
+  std::vector<std::uint32_t> keys;  // per point: its weld group, or a unique id past them (caps)
+  std::vector<Tri> triangles;
+  std::vector<std::int64_t> origins;
+  std::vector<std::int32_t> spans;  // per triangle, on the localised route: its span
+};
+
+// Adds triangles given on weld groups, numbering the groups they use as they come.
+class SoupBuilder {
+ public:
+  SoupBuilder(const Combined& c, Soup& soup)
+      : c_(c), soup_(soup), local_(c.weld.group_count, kNone) {}
+  void add(const Tri& groups, std::int64_t origin, std::int32_t span = -1) {
+    Tri t;
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t& id = local_[groups[k]];
+      if (id == kNone) {
+        id = static_cast<std::uint32_t>(soup_.points.size());
+        const glm::vec3& p = c_.group_position[groups[k]];
+        soup_.points.emplace_back(p.x, p.y, p.z);
+        soup_.keys.push_back(groups[k]);
+      }
+      t[k] = id;
+    }
+    soup_.triangles.push_back(t);
+    soup_.origins.push_back(origin);
+    soup_.spans.push_back(span);
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  const Combined& c_;
+  Soup& soup_;
+  std::vector<std::uint32_t> local_;
+};
+
+// Triangles that intersect another one anywhere but at shared corners: the solid's triangles
+// and the cut's uncancelled ones (the end discs; the rest of the cut is the solid's inner wall).
+// Sets stats.solid_self_intersections to how many were marked.
+void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
+                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats);
+
+struct Localisation {
+  std::vector<std::int32_t> solid_span;  // per solid triangle: the carved span it is in, or -1
+  std::vector<std::int32_t> cut_span;  // per cut triangle
+  std::size_t span_count = 0;
+};
+
+// Which triangles lie in spans around the dirty ones, `margin` cross-sections wide on each
+// side; intervals closer than `margin` merge. Spans are numbered by connected component (over
+// both meshes), then along it. Empty when the sections are missing or inconsistent (a weld
+// group on two stations).
+std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const Combined& c,
+                                       const std::vector<bool>& solid_dirty,
+                                       const std::vector<bool>& cut_dirty, std::uint32_t margin);
+
+// Closes each border loop of the soup with a fan to an apex off the loop's centroid, along the
+// loop's normal (outward for a bulge, inward otherwise) by a quarter of its mean radius. Cap
+// triangles get kCapOrigin and the span of the loop's first triangle; their apexes get keys from
+// `next_key` up. Returns the directed border edges (as key pairs) it closed, or nothing when the
+// border is not a set of simple loops.
+std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_caps(
+    Soup& soup, bool is_bulge, std::uint32_t& next_key);
+
+// True when no cap triangle of either soup meets another triangle of either soup anywhere but
+// at shared corners (points are shared by key).
+bool caps_are_clear(const Soup& hull, const Soup& cut);
+
+// Spans whose triangles (caps included) have overlapping bounding boxes are carved together;
+// the groups are numbered by their smallest span. Returns each span's cluster.
+std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::size_t span_count);
+
+// The soup's triangles by cluster (`cluster` per span), each part on its own compact numbering
+// in the order the triangles come.
+void split_by_cluster(const Soup& soup, const std::vector<std::int32_t>& cluster,
+                      std::vector<Soup>& parts);
+
+}  // namespace grotto::kernels::boolean_stages
