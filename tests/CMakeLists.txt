@@ -21,6 +21,7 @@ endfunction()
 grotto_test(grotto_kernel_tests
   kernels/assets_test.cpp
   kernels/boolean_test.cpp
+  kernels/boolean_assemble_test.cpp
   kernels/boolean_checks_test.cpp
   kernels/boolean_localise_test.cpp
   kernels/boolean_robustness_test.cpp

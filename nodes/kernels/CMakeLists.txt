@@ -1,8 +1,9 @@
 # Geometry kernels: plain functions on plain data. No graph types, no file I/O.
-# CGAL is compiled only in boolean.cpp, as its own object library linked privately: CGAL's
-# compile options (-frounding-math among them) then stay off every other kernel, and only its
-# link dependencies (GMP, MPFR) travel on.
-add_library(grotto_boolean OBJECT boolean.cpp boolean/checks.cpp boolean/localise.cpp)
+# CGAL is compiled only in boolean.cpp and its stages (boolean/), as its own object library
+# linked privately: CGAL's compile options (-frounding-math among them) then stay off every
+# other kernel, and only its link dependencies (GMP, MPFR) travel on.
+add_library(grotto_boolean OBJECT boolean.cpp boolean/assemble.cpp boolean/checks.cpp
+                                  boolean/localise.cpp)
 target_include_directories(grotto_boolean PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_boolean PRIVATE grotto_warnings glm::glm TBB::tbb CGAL::CGAL grotto_format)
 # Its self-intersection tests may use TBB.

@@ -1,0 +1,261 @@
+#include "nodes/kernels/boolean/assemble.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+#include <tbb/parallel_invoke.h>
+#include <glm/geometric.hpp>
+
+#include "nodes/kernels/union_find.hpp"
+
+namespace grotto::kernels::boolean_stages {
+namespace {
+
+std::uint32_t bits_of(float f) {
+  if (f == 0.0f) f = 0.0f;  // +0 and -0 share a key
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+float as_float(std::uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+
+struct BitsHash {
+  template <std::size_t N>
+  std::size_t operator()(const std::array<std::uint32_t, N>& c) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::uint32_t x : c) h = (h ^ x) * 0x100000001b3ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+}  // namespace
+
+Attributes interpolate(const Mesh& m, std::size_t triangle, const Point& p, bool is_reversed) {
+  const std::uint32_t* t = &m.indices[3 * triangle];
+  const double sign = is_reversed ? -1.0 : 1.0;
+  // At a corner of the source triangle: that vertex's own attributes, bit for bit, so carved
+  // faces and untouched ones agree where they meet.
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec3& v = m.positions[t[k]];
+    if (!m.normals.empty() && p.x() == v.x && p.y() == v.y && p.z() == v.z) {
+      Attributes out;
+      out.normal = glm::vec3(sign * glm::dvec3(m.normals[t[k]]));
+      if (!m.uvs.empty()) out.uv = m.uvs[t[k]];
+      return out;
+    }
+  }
+  const glm::dvec3 a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
+  const glm::dvec3 q(p.x(), p.y(), p.z());
+  const glm::dvec3 e0 = b - a, e1 = c - a, d = q - a;
+  const double d00 = glm::dot(e0, e0), d01 = glm::dot(e0, e1), d11 = glm::dot(e1, e1);
+  const double d20 = glm::dot(d, e0), d21 = glm::dot(d, e1);
+  const double denom = d00 * d11 - d01 * d01;
+  double w1 = denom > 0 ? (d11 * d20 - d01 * d21) / denom : 0.0;
+  double w2 = denom > 0 ? (d00 * d21 - d01 * d20) / denom : 0.0;
+  double w0 = 1.0 - w1 - w2;
+  Attributes out;
+  if (!m.normals.empty()) {
+    const glm::dvec3 n = w0 * glm::dvec3(m.normals[t[0]]) + w1 * glm::dvec3(m.normals[t[1]]) +
+                         w2 * glm::dvec3(m.normals[t[2]]);
+    const double len = glm::length(n);
+    out.normal = glm::vec3(len > 0 ? sign * n / len : glm::dvec3(0.0));
+  }
+  if (glm::length(glm::dvec3(out.normal)) == 0.0) {
+    const glm::dvec3 n = glm::cross(e0, e1);
+    const double len = glm::length(n);
+    out.normal = glm::vec3(len > 0 ? sign * n / len : glm::dvec3(0, 1, 0));
+  }
+  if (!m.uvs.empty()) {
+    out.uv = glm::vec2(w0 * glm::dvec2(m.uvs[t[0]]) + w1 * glm::dvec2(m.uvs[t[1]]) +
+                       w2 * glm::dvec2(m.uvs[t[2]]));
+  }
+  return out;
+}
+
+std::string centre_text(const CGAL::Bbox_3& box) {
+  auto number = [](double x) { return std::to_string(static_cast<long long>(std::llround(x))); };
+  return "(" + number((box.xmin() + box.xmax()) / 2) + ", " +
+         number((box.ymin() + box.ymax()) / 2) + ", " + number((box.zmin() + box.zmax()) / 2) +
+         ") cm";
+}
+
+Corner make_corner(const glm::vec3& p, const Attributes& a) {
+  return {bits_of(p.x),        bits_of(p.y),        bits_of(p.z),    bits_of(a.normal.x),
+          bits_of(a.normal.y), bits_of(a.normal.z), bits_of(a.uv.x), bits_of(a.uv.y)};
+}
+
+std::array<std::uint32_t, 3> position_bits(const glm::vec3& p) {
+  return {bits_of(p.x), bits_of(p.y), bits_of(p.z)};
+}
+
+KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
+                                   bool has_uvs, const BooleanParams& params, BooleanStats stats) {
+  const auto start = std::chrono::steady_clock::now();
+  // Point ids: the combined weld groups for copied triangles (and carved corners on the seam),
+  // fresh ids past them for every other carved position.
+  const std::size_t carved_count = pieces.carved.size();
+  const std::size_t count = carved_count + pieces.copied.size();
+  std::vector<Point> points;
+  points.reserve(c.weld.group_count + carved_count);
+  for (const glm::vec3& q : c.group_position) points.emplace_back(q.x, q.y, q.z);
+  std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, BitsHash> ids;
+  ids.reserve(pieces.seam.size() + carved_count);
+  for (std::uint32_t g : pieces.seam) ids.emplace(position_bits(c.group_position[g]), g);
+  std::vector<Tri> welded(count);
+  for (std::size_t t = 0; t < carved_count; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Corner& corner = pieces.carved[t][k];
+      auto [it, is_new] = ids.try_emplace({corner[0], corner[1], corner[2]},
+                                          static_cast<std::uint32_t>(points.size()));
+      if (is_new)
+        points.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+      welded[t][k] = it->second;
+    }
+  }
+  for (std::size_t i = 0; i < pieces.copied.size(); ++i)
+    welded[carved_count + i] = c.corners(solid, pieces.copied[i], false);
+  std::vector<bool> is_carved(count, false);
+  std::fill_n(is_carved.begin(), carved_count, true);
+
+  // The surface check and the rounding check read the same triangles: both at once.
+  const bool is_rounding_checked = params.check_rounding && carved_count > 0;
+  EdgeTable table;
+  std::string problem;
+  std::vector<bool> marks;
+  tbb::parallel_invoke(
+      [&] { problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table); },
+      [&] {
+        if (is_rounding_checked)
+          stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
+      });
+  if (!problem.empty()) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The carved cave is not a closed surface after rounding to float32 (" +
+                           problem +
+                           "); move the cave closer to the origin or change the noise "
+                           "slightly."};
+  }
+  if (is_rounding_checked) {
+    CGAL::Bbox_3 broken;
+    for (std::size_t t = 0; t < count; ++t) {
+      const Tri& w = welded[t];
+      const bool is_flat =
+          t < carved_count && CGAL::collinear(points[w[0]], points[w[1]], points[w[2]]);
+      stats.rounding_degenerate_count += is_flat ? 1 : 0;
+      if (is_flat || marks[t])
+        broken += points[w[0]].bbox() + points[w[1]].bbox() + points[w[2]].bbox();
+    }
+    if (stats.rounding_self_intersections > 0 || stats.rounding_degenerate_count > 0) {
+      return KernelError{
+          KernelErrc::kFailed, "solid",
+          "Rounding the carved cave to float32 made " +
+              std::to_string(stats.rounding_self_intersections) +
+              " triangles intersect others and " +
+              std::to_string(stats.rounding_degenerate_count) + " flat, around " +
+              centre_text(broken) +
+              ": walls there are closer together than float32 can keep apart (squeezed by a bend "
+              "tighter than the tube, or far from the origin). Move the spline points there "
+              "apart, make the tube narrower, or move the cave closer to the origin."};
+    }
+  }
+
+  // Pieces of surface: triangles joined across each edge (to its twin's triangle).
+  UnionFind pieces_of(count);
+  auto find = [&](std::uint32_t x) { return pieces_of.find(x); };
+  for (std::size_t k = 0; k < table.twin.size(); ++k)
+    pieces_of.unite(static_cast<std::uint32_t>(k / 3), table.twin[k] / 3);
+  std::vector<double> areas(count, 0.0);  // per root
+  for (std::size_t t = 0; t < count; ++t) {
+    auto point = [&](int k) {
+      const Point& q = points[welded[t][k]];
+      return glm::dvec3(q.x(), q.y(), q.z());
+    };
+    areas[find(static_cast<std::uint32_t>(t))] +=
+        0.5 * glm::length(glm::cross(point(1) - point(0), point(2) - point(0)));
+  }
+  for (std::size_t t = 0; t < count; ++t) {
+    if (find(static_cast<std::uint32_t>(t)) != t) continue;
+    if (areas[t] < params.min_fragment) {
+      ++stats.removed_fragment_count;
+      stats.removed_fragment_area += areas[t];
+    } else {
+      ++stats.component_count;
+    }
+  }
+  if (stats.component_count == 0) {
+    return KernelError{KernelErrc::kFailed, "",
+                       "The carved cave is empty: the cut removes the whole solid, or every "
+                       "piece is smaller than min_fragment. Check that solid and cut are the "
+                       "tube and tunnel of the same sweep, or lower min_fragment."};
+  }
+  auto is_kept = [&](std::size_t t) {
+    return areas[find(static_cast<std::uint32_t>(t))] >= params.min_fragment;
+  };
+  std::vector<CornerTriangle> carved;
+  carved.reserve(carved_count);
+  for (std::size_t t = 0; t < carved_count; ++t) {
+    if (!is_kept(t)) continue;
+    CornerTriangle tri = pieces.carved[t];
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());
+    carved.push_back(tri);
+  }
+  std::sort(carved.begin(), carved.end());
+
+  BooleanResult result;
+  Mesh& out = result.mesh;
+  std::unordered_map<Corner, std::uint32_t, BitsHash> corners;
+  corners.reserve(2 * carved.size());
+  out.indices.reserve(3 * count);
+  auto emit = [&](const Corner& corner) {
+    auto [it, is_new] =
+        corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
+    if (is_new) {
+      out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+      out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
+      if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
+    }
+    return it->second;
+  };
+  for (const CornerTriangle& t : carved)
+    for (const Corner& corner : t) out.indices.push_back(emit(corner));
+  // Copied triangles keep their vertices: one output vertex per solid vertex (found among the
+  // carved corners on the seam), unless the solid has no normals and each face brings its own.
+  constexpr std::uint32_t kUnset = ~std::uint32_t{0};
+  std::vector<std::uint32_t> vertex_of(solid.normals.empty() ? 0 : solid.vertex_count(), kUnset);
+  for (std::size_t i = 0; i < pieces.copied.size(); ++i) {
+    if (!is_kept(carved_count + i)) continue;
+    const std::uint32_t t = pieces.copied[i];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = solid.indices[3 * t + k];
+      if (!vertex_of.empty() && vertex_of[v] != kUnset) {
+        out.indices.push_back(vertex_of[v]);
+        continue;
+      }
+      const glm::vec3& p = solid.positions[v];
+      Attributes a;
+      if (solid.normals.empty()) {
+        a = interpolate(solid, t, Point(p.x, p.y, p.z), false);  // the face normal
+      } else {
+        a.normal = solid.normals[v];
+        if (!solid.uvs.empty()) a.uv = solid.uvs[v];
+      }
+      const std::uint32_t id = emit(make_corner(p, a));
+      if (!vertex_of.empty()) vertex_of[v] = id;
+      out.indices.push_back(id);
+    }
+  }
+  result.stats = stats;
+  result.stats.timings.finish_ms +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace grotto::kernels::boolean_stages

@@ -1,0 +1,101 @@
+// Boolean's last stage on tiny inputs (nodes/kernels/boolean/assemble.hpp): attributes at
+// carved points, and the output mesh from carved corners and copied triangles.
+#include "nodes/kernels/boolean/assemble.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace grotto::kernels::boolean_stages {
+namespace {
+
+// A tetrahedron, outward, with per-vertex normals pointing away from its centre.
+Mesh tetrahedron(float size, glm::vec3 at) {
+  Mesh m;
+  for (const glm::vec3& p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0),
+                             glm::vec3(0, 0, 1)}) {
+    m.positions.push_back(at + size * p);
+    m.normals.push_back(glm::normalize(p - glm::vec3(0.25f)));
+  }
+  m.indices = {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2};
+  return m;
+}
+
+TEST(BooleanAssemble, AttributesAtACornerAreTheVertexsOwnAndReversedNegatesTheNormal) {
+  Mesh m = tetrahedron(1, glm::vec3(0));
+  m.uvs = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  const Attributes at_corner = interpolate(m, 1, Point(1, 0, 0), false);
+  EXPECT_EQ(at_corner.normal, m.normals[1]);
+  EXPECT_EQ(at_corner.uv, m.uvs[1]);
+  EXPECT_EQ(interpolate(m, 1, Point(1, 0, 0), true).normal, -m.normals[1]);
+  // Halfway along the edge 0-1 of triangle 1 (corners 0, 1, 3): the uv is the mean.
+  const Attributes mid = interpolate(m, 1, Point(0.5, 0, 0), false);
+  EXPECT_NEAR(mid.uv.x, 0.5f, 1e-6f);
+  EXPECT_NEAR(mid.uv.y, 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(mid.normal), 1.0f, 1e-6f);
+}
+
+// Pieces of a copied tetrahedron (the solid's triangles 0..3) and a small carved one at `at`,
+// its triangles in `order`, each rotated by `turn` corners.
+Pieces pieces_of(const Mesh& small, const std::vector<int>& order, int turn) {
+  Pieces p;
+  p.copied = {0, 1, 2, 3};
+  for (int t : order) {
+    CornerTriangle tri;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = small.indices[3 * static_cast<std::size_t>(t) + k];
+      tri[static_cast<std::size_t>((k + turn) % 3)] =
+          make_corner(small.positions[v], Attributes{small.normals[v], {}});
+    }
+    p.carved.push_back(tri);
+  }
+  return p;
+}
+
+TEST(BooleanAssemble, FinishKeepsCopiedTrianglesAndGivesOneOrderForAnyCarvedOrder) {
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  const Mesh small = tetrahedron(1, glm::vec3(20, 0, 0));
+  const Combined c = combine(solid, Mesh{});
+  BooleanParams params;
+  params.min_fragment = 0;
+  auto a = finish(pieces_of(small, {0, 1, 2, 3}, 0), solid, c, false, params, {});
+  auto b = finish(pieces_of(small, {3, 1, 0, 2}, 2), solid, c, false, params, {});
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_EQ(a.value().mesh.triangle_count(), 8u);
+  EXPECT_EQ(a.value().stats.component_count, 2u);
+  EXPECT_EQ(a.value().mesh.indices, b.value().mesh.indices);
+  EXPECT_EQ(a.value().mesh.positions, b.value().mesh.positions);
+  // Copied triangles come last, in input order, with the solid's own vertices.
+  const Mesh& out = a.value().mesh;
+  for (std::size_t k = 0; k < 12; ++k)
+    EXPECT_EQ(out.positions[out.indices[12 + k]], solid.positions[solid.indices[k]]);
+}
+
+TEST(BooleanAssemble, PiecesBelowMinFragmentAreRemovedAndCounted) {
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  const Mesh small = tetrahedron(1, glm::vec3(20, 0, 0));
+  const Combined c = combine(solid, Mesh{});
+  BooleanParams params;
+  params.min_fragment = 10;  // cm²: the small piece has ~2.4, the big one ~237
+  auto r = finish(pieces_of(small, {0, 1, 2, 3}, 0), solid, c, false, params, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().mesh.triangle_count(), 4u);
+  EXPECT_EQ(r.value().stats.removed_fragment_count, 1u);
+  EXPECT_EQ(r.value().stats.component_count, 1u);
+  EXPECT_EQ(r.value().mesh.vertex_count(), 4u);
+}
+
+TEST(BooleanAssemble, AnOpenResultIsRefused) {
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  const Combined c = combine(solid, Mesh{});
+  Pieces open;
+  open.copied = {0, 1, 2};  // one face missing
+  auto r = finish(open, solid, c, false, BooleanParams{}, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("not a closed surface"), std::string::npos) << r.error().message;
+}
+
+}  // namespace
+}  // namespace grotto::kernels::boolean_stages
