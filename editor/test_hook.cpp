@@ -51,6 +51,7 @@ std::string test_hook_state(const TestHookView& v) {
   j += ", \"shown_revision\": " + std::to_string(v.viewport.picture_revision());
   j += ", \"triangles\": " + std::to_string(sc.triangle_count);
   j += ", \"instances\": " + std::to_string(sc.instance_count);
+  j += ", \"curves\": " + std::to_string(sc.curves.size());  // guide curves and Curve outputs
   j += ", \"is_stale\": " + std::string(v.viewport.is_stale() ? "true" : "false");
   j += ", \"nav\": {\"is_shown\": " +
        std::string(v.viewport.state().is_nav_shown ? "true" : "false") +
@@ -107,6 +108,18 @@ std::string test_hook_state(const TestHookView& v) {
   items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
   for (const auto& [key, r] : v.canvas.item_rects) items[key] = r;
   rects("items", items);
+  j += ", \"spreadsheet\": ";
+  if (const OutputStats* st = v.spreadsheet) {
+    j += "{\"vertices\": " + std::to_string(st->vertex_count) +
+         ", \"triangles\": " + std::to_string(st->triangle_count) +
+         ", \"instances\": " + std::to_string(st->instance_count) +
+         ", \"instance_rows\": " + std::to_string(st->instances.size()) + ", \"attributes\": [";
+    for (std::size_t i = 0; i < st->attributes.size(); ++i)
+      j += (i ? ", " : "") + json_string(st->attributes[i].name);
+    j += "]}";
+  } else {
+    j += "null";
+  }
   return j + "}\n";
 }
 

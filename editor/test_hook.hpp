@@ -21,14 +21,16 @@ struct TestHookView {
   const std::string& open_modal;  // the modal drawn this frame ("" = none)
   const std::string& status;  // the menu bar's message (the canvas's message wins)
   const std::map<std::string, std::array<float, 4>>& item_rects;  // menu items, popup buttons
+  const OutputStats* spreadsheet = nullptr;  // the Spreadsheet tab's numbers, when it is shown
 };
 
 // One JSON object: frame number (a test sees the editor went idle), revision, dirty flag, path,
 // node and undo counts, the group path shown (`scope`) with its exposed params and bypassed
-// nodes, evaluation and viewport state (triangles, instances, stale, navmesh), the open modal,
-// whether a text field has the keys, the message, active and displayed node, zoom, selection,
-// screen rectangles of the nodes shown, the inspector's params and the items, and the active
-// node's param values as `grotto nodes` writes them.
+// nodes, evaluation and viewport state (triangles, instances, curves, stale, navmesh), the open
+// modal, whether a text field has the keys, the message, active and displayed node, zoom,
+// selection, screen rectangles of the nodes shown, the inspector's params and the items, and the
+// active node's param values as `grotto nodes` writes them; with the Spreadsheet tab shown, its
+// counts and attribute names (`spreadsheet`, else null).
 std::string test_hook_state(const TestHookView& view);
 
 }  // namespace grotto::editor

@@ -116,6 +116,7 @@ add_test(NAME GnuParallel.ShardedWedgeAsDocumented
 
 if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
+    editor/app_test.cpp
     editor/canvas_test.cpp
     editor/export_test.cpp
     editor/file_browser_test.cpp
@@ -125,7 +126,8 @@ if(GROTTO_BUILD_EDITOR)
     editor/nav_overlay_test.cpp
     editor/scene_test.cpp
   )
-  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_canvas grotto_editor_viewport
+  target_link_libraries(grotto_editor_tests PRIVATE grotto_editor_app grotto_editor_measure
+                                                    grotto_editor_canvas grotto_editor_viewport
                                                     grotto_nodes)
   target_compile_definitions(grotto_editor_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
   add_dependencies(grotto_editor_tests grotto)

@@ -7,7 +7,7 @@
 //   in one frame and a release in the next (ImGui 1.86 only samples io.KeysDown per frame), with
 //   the modifiers that were held when it went down;
 // - collect files dropped on the window.
-// The only other GLFW code is editor/main.cpp's window set-up.
+// The only other GLFW code is the window set-up, editor/platform/editor_window.cpp.
 #pragma once
 
 #include <string>

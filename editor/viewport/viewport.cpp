@@ -6,59 +6,7 @@
 #include <array>
 #include <cmath>
 
-#include <glm/geometric.hpp>
-
-#include "editor/model/commands.hpp"
-
 namespace grotto::editor {
-namespace {
-
-glm::vec3 to_glm(const graph::Vec3& v) {
-  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
-}
-
-// Hermite tangent handles are drawn at P + T/3, where a Bézier control point would be.
-constexpr float kTangentHandle = 1.0f / 3.0f;
-
-float distance2(ImVec2 a, ImVec2 b) {
-  return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
-}
-
-}  // namespace
-
-std::vector<float> handle_radii(const std::vector<Handle>& handles, const std::string& selected) {
-  std::vector<float> radii(handles.size(), 4.0f);
-  std::vector<std::size_t> points;  // indices of the point handles, in table order per node
-  for (std::size_t i = 0; i < handles.size(); ++i)
-    if (!handles[i].is_tangent) points.push_back(i);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    const Handle& h = handles[points[k]];
-    float nearest = 1e9f;
-    for (const std::size_t j : {k - 1, k + 1}) {
-      if (j >= points.size() || handles[points[j]].table.node != h.table.node) continue;
-      nearest = std::min(nearest, std::sqrt(distance2(h.screen, handles[points[j]].screen)));
-    }
-    const float cap = h.table.node == selected ? 7.0f : 6.0f;
-    radii[points[k]] = std::clamp(nearest / 3.0f, 2.0f, cap);
-  }
-  return radii;
-}
-
-const Handle* pick_handle(const std::vector<Handle>& handles, ImVec2 mouse,
-                          const PickedPoint& picked) {
-  constexpr float kReach2 = 100.0f;  // (10 px)^2
-  const Handle* best = nullptr;
-  float best_score = 1e30f;
-  for (const auto& h : handles) {
-    const float d2 = distance2(h.screen, mouse);
-    if (d2 >= kReach2) continue;
-    const float bonus = !h.is_tangent && picked.is(h.table.node, h.row) ? -2 * kReach2
-                        : h.is_tangent                                  ? -kReach2
-                                                                        : 0;
-    if (d2 + bonus < best_score) best_score = d2 + bonus, best = &h;
-  }
-  return best;
-}
 
 void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResult>& result,
                       const std::string& display_node) {
@@ -87,6 +35,8 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
     if (!scene_.is_empty && is_same_display) return;
   }
   scene_ = std::move(next);
+  scene_result_ = result;
+  scene_outputs_ = displayed_outputs(*result->graph, display_node);
   ++scene_generation_;
   if (renderer_) renderer_->set_scene(scene_);
   if (!state_.is_framed && !scene_.is_empty) {
@@ -95,61 +45,9 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
   }
 }
 
-void Viewport::draw(Document& doc, const std::string& selected_node, bool is_busy,
-                    PickedPoint& picked) {
-  if (!renderer_) {
-    renderer_ = std::make_unique<Renderer>();
-    renderer_->set_scene(scene_);
-  }
-  ViewportState& s = state_;
-  // Toolbar.
-  int mode = static_cast<int>(s.options.shade);
-  ImGui::SetNextItemWidth(110);
-  ImGui::Combo("##shade", &mode, "shaded\0normals\0UV checker\0");
-  s.options.shade = static_cast<ShadeMode>(mode);
-  ImGui::SameLine();
-  ImGui::Checkbox("wireframe", &s.options.is_wireframe);
-  ImGui::SameLine();
-  ImGui::Checkbox("curve", &s.options.is_curve_shown);
-  ImGui::SameLine();
-  ImGui::Checkbox("navmesh", &s.is_nav_shown);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip(
-        "Can a 40 cm agent walk the cave? Draws the navmesh, the paths between "
-        "the passage ends and where the walk is blocked (as `grotto check`)");
-  s.nav_toggle_rect = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
-                       ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y};
-  ImGui::SameLine();
-  bool is_fly = s.camera.is_fly;
-  if (ImGui::Checkbox("fly (WASD)", &is_fly)) s.camera.set_fly(is_fly);
-  ImGui::SameLine();
-  if (ImGui::Button("frame") && !scene_.is_empty)
-    s.camera.frame(scene_.bounds_min, scene_.bounds_max);
-  ImGui::SameLine();
-  ImGui::TextDisabled("%zu tris, %zu inst%s", scene_.triangle_count, scene_.instance_count,
-                      is_busy ? "  | evaluating..." : "");
-  if (s.is_nav_shown) {
-    const bool is_ok = nav_.is_passable && nav_.error.empty();
-    ImGui::TextColored(is_ok ? ImVec4{0.4f, 0.95f, 0.45f, 1.0f} : ImVec4{1.0f, 0.4f, 0.35f, 1.0f},
-                       "navigation: %s",
-                       nav_.has_result ? nav_.summary.c_str()
-                       : is_busy       ? "evaluating..."
-                                 : "not checked (the graph needs an export node and a Spline)");
-  }
-  if (is_stale()) {
-    ImGui::TextColored({1.0f, 0.55f, 0.3f, 1.0f}, "stale: last good cave shown; %s",
-                       stale_reason_.c_str());
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", stale_reason_.c_str());
-  }
-
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  ImVec2 size = ImGui::GetContentRegionAvail();
-  size.x = std::max(size.x, 16.0f);
-  size.y = std::max(size.y, 16.0f);
-  if (!renderer_->ok()) {
-    ImGui::TextWrapped("viewport renderer failed: %s", renderer_->error().c_str());
-    return;
-  }
+// The picture of the scene as an image item of `size` pixels; true when the mouse is over it.
+bool Viewport::draw_picture(ImVec2 size) {
+  const ViewportState& s = state_;
   // Software GL makes a redraw costly: re-render only when the picture can have changed.
   const std::array<float, 16> key = {s.camera.target.x,
                                      s.camera.target.y,
@@ -185,152 +83,52 @@ void Viewport::draw(Document& doc, const std::string& selected_node, bool is_bus
   // The framebuffer's rows start at the bottom: flip v.
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), size, {0, 1},
                {1, 0});
-  const bool is_hovered = ImGui::IsItemHovered();
+  return ImGui::IsItemHovered();
+}
+
+void Viewport::draw(Document& doc, const std::string& selected_node, bool is_busy,
+                    PickedPoint& picked) {
+  if (!renderer_) {
+    renderer_ = std::make_unique<Renderer>();
+    renderer_->set_scene(scene_);
+  }
+  ViewportState& s = state_;
+  draw_toolbar(is_busy);
+
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImVec2 size = ImGui::GetContentRegionAvail();
+  size.x = std::max(size.x, 16.0f);
+  size.y = std::max(size.y, 16.0f);
+  if (!renderer_->ok()) {
+    ImGui::TextWrapped("viewport renderer failed: %s", renderer_->error().c_str());
+    return;
+  }
+  const bool is_hovered = draw_picture(size);
   ImGuiIO& io = ImGui::GetIO();
   ImDrawList* dl = ImGui::GetWindowDrawList();
   if (s.is_nav_shown) draw_nav_overlay(dl, s.camera, origin, size, nav_);
   const ImVec2 m{io.MousePos.x - origin.x, io.MousePos.y - origin.y};
-
-  // Control points and tangent handles, in screen space.
-  std::vector<Handle> handles;
-  // Handles are shown with the guide curve (and while one is dragged), inside the viewport only.
-  // They belong to top-level Spline nodes: while the canvas shows a group (whose edits and
-  // selection are the group's), they are not offered.
-  const bool is_handles_shown =
-      doc.scope().empty() && (s.options.is_curve_shown || !s.drag_node.empty());
-  dl->PushClipRect(origin, {origin.x + size.x, origin.y + size.y}, true);
-  for (const auto& t :
-       is_handles_shown ? control_tables(doc.graph()) : std::vector<ControlTable>{}) {
-    const auto& value = doc.graph().find_node(t.node)->params.at(t.param);
-    const auto& table = std::get<graph::Table>(value);
-    const bool is_selected = t.node == selected_node;
-    ImVec2 prev{};
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-      const glm::vec3 p = to_glm(std::get<graph::Vec3>(table.rows[r][t.position_column]));
-      float x, y;
-      if (!project(s.camera, p, size.x, size.y, x, y)) continue;
-      const ImVec2 sp{origin.x + x, origin.y + y};
-      if (r > 0 && is_selected) dl->AddLine(prev, sp, IM_COL32(255, 200, 60, 90));
-      prev = sp;
-      handles.push_back({t, static_cast<int>(r), false, p, sp});
-      if (t.tangent_column >= 0 && is_selected &&
-          std::holds_alternative<graph::Vec3>(table.rows[r][t.tangent_column])) {
-        const glm::vec3 tp =
-            p + to_glm(std::get<graph::Vec3>(table.rows[r][t.tangent_column])) * kTangentHandle;
-        float tx, ty;
-        if (project(s.camera, tp, size.x, size.y, tx, ty)) {
-          const ImVec2 tsp{origin.x + tx, origin.y + ty};
-          dl->AddLine(sp, tsp, IM_COL32(120, 200, 255, 200), 1.5f);
-          handles.push_back({t, static_cast<int>(r), true, tp, tsp});
-        }
-      }
-    }
-  }
-  const std::vector<float> radii = handle_radii(handles, selected_node);
-  for (std::size_t i = 0; i < handles.size(); ++i) {
-    const Handle& h = handles[i];
-    const bool is_dragged =
-        h.table.node == s.drag_node && h.row == s.drag_row && h.is_tangent == s.is_drag_tangent;
-    const bool is_picked = !h.is_tangent && picked.is(h.table.node, h.row);
-    const ImU32 col = h.is_tangent                ? IM_COL32(120, 200, 255, 255)
-                      : (is_dragged || is_picked) ? IM_COL32(255, 255, 255, 255)
-                                                  : IM_COL32(255, 200, 60, 255);
-    const float r = radii[i];
-    if (h.is_tangent)
-      dl->AddRectFilled({h.screen.x - r, h.screen.y - r}, {h.screen.x + r, h.screen.y + r}, col);
-    else
-      dl->AddCircleFilled(h.screen, r, col);
-    if (is_picked) dl->AddCircle(h.screen, r + 4, IM_COL32(255, 255, 255, 220), 0, 1.5f);
-  }
-  dl->PopClipRect();
+  const std::vector<Handle> handles = draw_handles(doc, selected_node, picked, origin, size);
 
   // Input: handle drags first, then the camera.
-  if (is_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    const Handle* hit = pick_handle(handles, io.MousePos, picked);
-    if (hit) {
-      if (!hit->is_tangent) picked = {hit->table.node, hit->row};
-      s.drag_node = hit->table.node;
-      s.drag_param = hit->table.param;
-      s.drag_row = hit->row;
-      s.is_drag_tangent = hit->is_tangent;
-      s.drag_start_world = hit->world;
-      s.drag_plane_normal = s.camera.forward();
-      const Ray ray = pixel_ray(s.camera, m.x, m.y, size.x, size.y);
-      const float t = glm::dot(hit->world - ray.origin, s.drag_plane_normal) /
-                      glm::dot(ray.direction, s.drag_plane_normal);
-      s.drag_grab_offset = hit->world - (ray.origin + ray.direction * t);
-      s.axis = -1;
-      doc.selection() = {s.drag_node};
-    }
-  }
+  if (is_hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left))
+    if (const Handle* hit = pick_handle(handles, io.MousePos, picked))
+      start_drag(doc, *hit, picked, m, size);
   if (!s.drag_node.empty()) {
-    if (ImGui::IsKeyPressed('X', false)) s.axis = s.axis == 0 ? -1 : 0;
-    if (ImGui::IsKeyPressed('Y', false)) s.axis = s.axis == 1 ? -1 : 1;
-    if (ImGui::IsKeyPressed('Z', false) && !io.KeyCtrl) s.axis = s.axis == 2 ? -1 : 2;
-    const Ray ray = pixel_ray(s.camera, m.x, m.y, size.x, size.y);
-    const float denom = glm::dot(ray.direction, s.drag_plane_normal);
-    const auto* node = doc.graph().find_node(s.drag_node);
-    if (node && std::fabs(denom) > 1e-6f) {
-      const float t = glm::dot(s.drag_start_world - ray.origin, s.drag_plane_normal) / denom;
-      glm::vec3 target = ray.origin + ray.direction * t + s.drag_grab_offset;
-      if (s.axis >= 0) {
-        glm::vec3 axis(0);
-        axis[s.axis] = 1;
-        target = s.drag_start_world + axis * glm::dot(target - s.drag_start_world, axis);
-        const ImU32 axis_col = s.axis == 0   ? IM_COL32(230, 70, 70, 255)
-                               : s.axis == 1 ? IM_COL32(70, 230, 70, 255)
-                                             : IM_COL32(70, 120, 230, 255);
-        dl->AddText({origin.x + 8, origin.y + size.y - 20}, axis_col,
-                    s.axis == 0   ? "constrained to X"
-                    : s.axis == 1 ? "constrained to Y"
-                                  : "constrained to Z");
-      }
-      graph::Table table = std::get<graph::Table>(node->params.at(s.drag_param));
-      const auto& decl = *doc.graph().decl(*node).find_param(s.drag_param);
-      if (s.drag_row < static_cast<int>(table.rows.size())) {
-        auto& row = table.rows[s.drag_row];
-        const int pc = decl.column_index("position"), tc = decl.column_index("tangent");
-        if (s.is_drag_tangent && tc >= 0) {
-          const glm::vec3 p = to_glm(std::get<graph::Vec3>(row[pc]));
-          const glm::vec3 tan = (target - p) / kTangentHandle;
-          row[tc] = graph::Vec3{tan.x, tan.y, tan.z};
-        } else {
-          row[pc] = graph::Vec3{std::round(target.x), std::round(target.y), std::round(target.z)};
-        }
-        if (auto st = set_param(doc, s.drag_node, s.drag_param, std::move(table),
-                                coalesce_key_for(s.drag_node, s.drag_param));
-            !st)
-          s.message = st.error().to_string();
-      }
-    }
-    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-      s.drag_node.clear();
-      doc.end_coalescing();
-    }
+    update_drag(doc, m, origin, size);
     return;
   }
-  if (!is_hovered) return;
-  if (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
-      ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
-    if (s.camera.is_fly)
-      s.camera.orbit(io.MouseDelta.x * 0.25f, io.MouseDelta.y * 0.25f);
-    else
-      s.camera.orbit(io.MouseDelta.x * 0.4f, io.MouseDelta.y * 0.4f);
+  if (is_hovered) camera_input(size);
+}
+
+const OutputStats& Viewport::output_stats() const {
+  if (stats_generation_ != scene_generation_) {
+    stats_ = scene_result_ ? editor::output_stats(*scene_result_->graph, scene_result_->result,
+                                                  scene_outputs_)
+                           : OutputStats{};
+    stats_generation_ = scene_generation_;
   }
-  if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
-    s.camera.pan(io.MouseDelta.x, io.MouseDelta.y, size.y);
-  if (io.MouseWheel != 0) s.camera.dolly(io.MouseWheel);
-  if (s.camera.is_fly && !io.WantTextInput) {
-    const float speed = (io.KeyShift ? 2000.0f : 500.0f) * io.DeltaTime;  // cm per second
-    glm::vec3 move(0);
-    if (ImGui::IsKeyDown('W')) move.z += speed;
-    if (ImGui::IsKeyDown('S')) move.z -= speed;
-    if (ImGui::IsKeyDown('D')) move.x += speed;
-    if (ImGui::IsKeyDown('A')) move.x -= speed;
-    if (ImGui::IsKeyDown('E')) move.y += speed;
-    if (ImGui::IsKeyDown('Q')) move.y -= speed;
-    s.camera.fly(move);
-  }
+  return stats_;
 }
 
 }  // namespace grotto::editor

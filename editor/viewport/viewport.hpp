@@ -15,6 +15,7 @@
 #include "editor/model/picked_point.hpp"
 #include "editor/viewport/camera.hpp"
 #include "editor/viewport/nav_overlay.hpp"
+#include "editor/viewport/output_stats.hpp"
 #include "editor/viewport/renderer.hpp"
 #include "editor/viewport/scene.hpp"
 
@@ -84,8 +85,22 @@ class Viewport {
   // The scene is an older, good evaluation kept because the newest one failed.
   bool is_stale() const { return !stale_reason_.empty(); }
   const std::string& stale_reason() const { return stale_reason_; }
+  // The spreadsheet's statistics of the outputs the scene shows (computed on the first call
+  // after the scene changed: one pass over its vertices and instances).
+  const OutputStats& output_stats() const;
 
  private:
+  // The parts of draw(), in the order it calls them: viewport_toolbar.cpp, the picture (here),
+  // viewport_handles.cpp, viewport_drag.cpp, viewport_camera.cpp.
+  void draw_toolbar(bool is_busy);
+  bool draw_picture(ImVec2 size);
+  std::vector<Handle> draw_handles(const Document& doc, const std::string& selected_node,
+                                   const PickedPoint& picked, ImVec2 origin, ImVec2 size);
+  // `mouse` is relative to the picture's top-left corner `origin`.
+  void start_drag(Document& doc, const Handle& hit, PickedPoint& picked, ImVec2 mouse, ImVec2 size);
+  void update_drag(Document& doc, ImVec2 mouse, ImVec2 origin, ImVec2 size);
+  void camera_input(ImVec2 size);
+
   std::unique_ptr<Renderer> renderer_;
   ViewportState state_;
   Scene scene_;
@@ -95,6 +110,10 @@ class Viewport {
   std::uint64_t shown_revision_ = 0;
   std::string stale_reason_;  // why the scene is stale ("" = it is the newest result)
   std::uint64_t scene_generation_ = 0;  // bumped on every uploaded scene
+  std::shared_ptr<const LiveResult> scene_result_;  // the result scene_ was built from
+  std::vector<graph::Endpoint> scene_outputs_;  // the outputs of it scene_ shows
+  mutable OutputStats stats_;  // of scene_outputs_, as of stats_generation_
+  mutable std::uint64_t stats_generation_ = ~std::uint64_t{0};
   std::array<float, 16> drawn_key_{};  // camera, options, size, scene of the last picture started
   bool has_picture_ = false;  // a picture was finished
   std::uint64_t drawn_revision_ = 0;  // shown_revision_ when the picture in progress started

@@ -6,10 +6,12 @@
 
 #include "editor/model/commands.hpp"
 #include "editor/viewport/camera.hpp"
+#include "editor/viewport/output_stats.hpp"
 #include "editor/viewport/scene.hpp"
 #include "editor/viewport/viewport.hpp"
 #include "graph/evaluator.hpp"
 #include "nodes/kernels/spline.hpp"
+#include "nodes/kernels/types.hpp"
 #include "nodes/register_all.hpp"
 
 namespace grotto::editor {
@@ -214,6 +216,87 @@ TEST(EditorViewport, PickingPrefersThePickedPointThenTangentHandles) {
   handles.push_back(tangent);
   EXPECT_TRUE(pick_handle(handles, {100, 100}, {})->is_tangent);
   EXPECT_EQ(pick_handle(handles, {300, 300}, {}), nullptr) << "nothing within 10 px";
+}
+
+// The spreadsheet's numbers on hand-made values: a single triangle whose attributes all differ
+// per vertex (so a range that read the wrong array or component shows), one normal of the wrong
+// length (the "normal length" range must reveal it), and two instances, one scaled and turned.
+TEST(EditorSpreadsheet, StatsGiveCountsBoundsAttributeRangesAndInstanceRows) {
+  kernels::Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {100, 0, -20}, {0, 50, 30}};
+  mesh.normals = {{0, 0, 1}, {0, 1, 0}, {0, 0, 2}};
+  mesh.uvs = {{0, 0.5f}, {1, 0.25f}, {2, 1}};
+  mesh.sections = {3, 3, 7};
+  mesh.indices = {0, 1, 2};
+  OutputStats s;
+  add_mesh(s, mesh);
+  EXPECT_EQ(s.vertex_count, 3u);
+  EXPECT_EQ(s.triangle_count, 1u);
+  ASSERT_TRUE(s.has_bounds);
+  EXPECT_EQ(s.bounds_min, glm::dvec3(0, 0, -20));
+  EXPECT_EQ(s.bounds_max, glm::dvec3(100, 50, 30));
+  ASSERT_EQ(s.attributes.size(), 5u);
+  EXPECT_EQ(s.attributes[0].name, "position");
+  EXPECT_EQ(s.attributes[1].name, "normal");
+  EXPECT_EQ(s.attributes[1].max, glm::dvec3(0, 1, 2));
+  EXPECT_EQ(s.attributes[2].name, "normal length");
+  EXPECT_EQ(s.attributes[2].min.x, 1);
+  EXPECT_EQ(s.attributes[2].max.x, 2);
+  EXPECT_EQ(s.attributes[3].name, "uv");
+  EXPECT_EQ(s.attributes[3].component_count, 2);
+  EXPECT_EQ(s.attributes[3].min.y, 0.25);
+  EXPECT_EQ(s.attributes[3].max.x, 2);
+  EXPECT_EQ(s.attributes[4].name, "section");
+  EXPECT_EQ(s.attributes[4].min.x, 3);
+  EXPECT_EQ(s.attributes[4].max.x, 7);
+
+  kernels::Instances in;
+  in.assets = {std::make_shared<const kernels::Mesh>(mesh)};
+  in.asset_names = {"rock"};
+  in.asset_index = {0, 0};
+  glm::mat4 turned(0.0f);  // 90 degrees about Z, scale 2, at (10, 20, 30)
+  turned[0] = {0, 2, 0, 0};
+  turned[1] = {-2, 0, 0, 0};
+  turned[2] = {0, 0, 2, 0};
+  turned[3] = {10, 20, 30, 1};
+  in.transforms = {glm::mat4(1.0f), turned};
+  in.categories = {0, 1};
+  add_instances(s, in);
+  EXPECT_EQ(s.instance_count, 2u);
+  EXPECT_EQ(s.asset_triangle_count, 2u);
+  ASSERT_EQ(s.instances.size(), 2u);
+  EXPECT_EQ(s.instances[1].asset, "rock");
+  EXPECT_EQ(s.instances[1].category, 1);
+  EXPECT_EQ(s.instances[1].position, glm::vec3(10, 20, 30));
+  EXPECT_NEAR(s.instances[1].scale.x, 2, 1e-6);
+  EXPECT_NEAR(s.instances[1].rotation_deg.x, 0, 1e-4);
+  EXPECT_NEAR(s.instances[1].rotation_deg.y, 0, 1e-4);
+  EXPECT_NEAR(s.instances[1].rotation_deg.z, 90, 1e-4);
+  EXPECT_EQ(s.instances[0].rotation_deg, glm::vec3(0));
+}
+
+// The spreadsheet counts what the viewport shows: the export's mesh by default, the displayed
+// node's outputs when a show-output ring is on.
+TEST(EditorSpreadsheet, ViewportStatsFollowTheDisplayedOutput) {
+  Document doc = chain();
+  graph::Cache cache;
+  auto r = std::make_shared<LiveResult>();
+  r->revision = doc.revision();
+  r->graph = doc.snapshot();
+  graph::EvalOptions options;
+  options.targets = {"noise", "spline", "sweep"};
+  r->result = graph::evaluate(*r->graph, cache, options);
+  ASSERT_TRUE(r->result.ok());
+  Viewport view;
+  view.update(doc, r, "");
+  const OutputStats& all = view.output_stats();
+  EXPECT_EQ(all.triangle_count, view.scene().triangle_count);
+  EXPECT_GT(all.triangle_count, 100u);
+  ASSERT_EQ(all.sources.size(), 1u);
+  EXPECT_EQ(all.sources[0], "noise.mesh");
+  view.update(doc, r, "sweep");  // tube and tunnel
+  EXPECT_EQ(view.output_stats().mesh_count, 2u);
+  EXPECT_EQ(view.output_stats().triangle_count, view.scene().triangle_count);
 }
 
 }  // namespace

@@ -745,3 +745,98 @@ TEST_F(EditorUi, SaveGroupAsFileWritesItAndTheCaveStaysTheSame) {
   EXPECT_EQ(saved["nodes"]["group"]["type"], "Subgraph");
   EXPECT_EQ(saved["nodes"]["group"]["params"]["path"], "lib/tunnel.json");
 }
+
+// Issue 12, Layout: the panels are split by draggable splitters. Dragging the canvas's edge 200 px
+// left widens the viewport and inspector by as much; dragging the viewport's bottom edge 150 px
+// up shortens it and raises the inspector. The split stays, also in the next session.
+TEST_F(EditorUi, SplittersResizeThePanels) {
+  start();
+  const json before = settled_state()["items"];
+  ASSERT_TRUE(before["splitter/canvas"].is_array()) << before.dump();
+  auto drag = [&](const json& r, int dx, int dy) {
+    const int x = static_cast<int>((r[0].get<double>() + r[2].get<double>()) / 2),
+              y = static_cast<int>((r[1].get<double>() + r[3].get<double>()) / 2);
+    move_to(x, y);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    xdo("mousedown 1");
+    // The backend reads the cursor when it draws a frame: a move sent before the press's frame
+    // would make the press land beside the 6 px splitter. The splitter then follows the cursor.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    for (int k = 1; k <= 5; ++k) {
+      move_to(x + dx * k / 5, y + dy * k / 5);
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    xdo("mouseup 1");
+  };
+  const double viewport_x = before["panel/viewport"][0].get<double>();
+  drag(before["splitter/canvas"], -200, 0);
+  ASSERT_TRUE(wait_state(
+      [&](const json& s) {
+        return std::abs(s["items"]["panel/viewport"][0].get<double>() - (viewport_x - 200)) <= 2;
+      },
+      30))
+      << "the canvas splitter did not move the viewport: " << state()["items"].dump();
+  EXPECT_NEAR(state()["items"]["panel/canvas"][2].get<double>(), viewport_x - 200, 2);
+
+  const json mid = settled_state()["items"];
+  const double inspector_y = mid["panel/inspector"][1].get<double>();
+  drag(mid["splitter/viewport"], 0, -150);
+  ASSERT_TRUE(wait_state(
+      [&](const json& s) {
+        return std::abs(s["items"]["panel/inspector"][1].get<double>() - (inspector_y - 150)) <= 2;
+      },
+      30))
+      << "the viewport splitter did not move the inspector: " << state()["items"].dump();
+  const json after = settled_state()["items"];
+  EXPECT_NEAR(after["panel/viewport"][3].get<double>(), inspector_y - 150, 2);
+  EXPECT_NEAR(after["panel/viewport"][0].get<double>(), viewport_x - 200, 2)
+      << "the first split was not kept";
+  EXPECT_EQ(state()["undo_count"], 0) << "moving a splitter is no edit";
+  EXPECT_GT(viewport_colours(), 40) << "the viewport looks blank after the resize";
+  // The next session starts with the same split (kept in the state folder).
+  stop();
+  start();
+  const json again = settled_state()["items"];
+  EXPECT_NEAR(again["panel/viewport"][0].get<double>(), viewport_x - 200, 2);
+  EXPECT_NEAR(again["panel/inspector"][1].get<double>(), inspector_y - 150, 2);
+}
+
+// Issue 12, Inspection: the Spreadsheet tab beside the inspector shows the viewed output's
+// numbers; on paper-default the export's cave (the triangles the viewport counts) and the
+// scattered rocks, one row each, with the ranges of positions, normals and UVs (and sections on
+// Noise's swept mesh).
+TEST_F(EditorUi, SpreadsheetShowsTheViewedOutputsCounts) {
+  start();
+  const json first = state();
+  EXPECT_TRUE(first["spreadsheet"].is_null());
+  click_widget("items", "tab/Spreadsheet");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["spreadsheet"].is_object(); }, 30))
+      << "the Spreadsheet tab did not open";
+  const json sheet = state()["spreadsheet"];
+  EXPECT_EQ(sheet["triangles"], first["triangles"]);
+  EXPECT_GT(sheet["triangles"].get<int>(), 1000);
+  EXPECT_EQ(sheet["instances"], first["instances"]);
+  EXPECT_EQ(sheet["instance_rows"], first["instances"]);
+  auto has_attributes = [](const json& attributes, std::initializer_list<const char*> names) {
+    for (const char* a : names)
+      EXPECT_NE(std::find(attributes.begin(), attributes.end(), a), attributes.end())
+          << a << " missing from " << attributes.dump();
+  };
+  // The Boolean's cave carries no sweep sections any more.
+  has_attributes(sheet["attributes"], {"position", "normal", "normal length", "uv"});
+  // It keeps showing what the viewport shows: Noise's output (tube and tunnel, 18560 + 9280).
+  const json noise = settled_state()["nodes"]["noise"];
+  const double zoom = state()["zoom"].get<double>();
+  click(noise[2].get<double>() - 12 * zoom, noise[1].get<double>() + 12 * zoom);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == "noise"; }, 30));
+  ASSERT_TRUE(wait_idle());
+  EXPECT_TRUE(wait_state([](const json& s) { return s["spreadsheet"]["triangles"] == 27840; }, 30))
+      << state()["spreadsheet"].dump();
+  has_attributes(state()["spreadsheet"]["attributes"], {"position", "normal", "uv", "section"});
+  // The picture for docs/images/editor-spreadsheet.png (kept with GROTTO_TEST_DUMP).
+  click(noise[2].get<double>() - 12 * zoom, noise[1].get<double>() + 12 * zoom);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 30));
+  ASSERT_TRUE(wait_idle());
+  EXPECT_GT(shot_pixels([](int, int, int) { return true; }, "editor-spreadsheet.png"), 0);
+}
