@@ -840,3 +840,25 @@ TEST_F(EditorUi, SpreadsheetShowsTheViewedOutputsCounts) {
   ASSERT_TRUE(wait_idle());
   EXPECT_GT(shot_pixels([](int, int, int) { return true; }, "editor-spreadsheet.png"), 0);
 }
+
+// Issue 16: the show-output views of Sweep and Scatter did not draw the guide curve that the
+// automatic view draws: with Sweep (or Scatter) a cache hit, the Spline it reads was "not needed"
+// and its curve missing from the result. Fixed in the evaluator (5749c56: every target produces
+// its output); this test fails with that change taken out.
+TEST_F(EditorUi, ShowOutputOfSweepAndScatterDrawsTheGuideCurve) {
+  start();
+  ASSERT_GE(state()["curves"].get<int>(), 1) << "the automatic view draws the guide curve";
+  const double zoom = state()["zoom"].get<double>();
+  for (const char* node : {"sweep", "scatter"}) {
+    const json r = settled_state()["nodes"][node];
+    ASSERT_TRUE(r.is_array()) << node;
+    const double ring_x = r[2].get<double>() - 12 * zoom, ring_y = r[1].get<double>() + 12 * zoom;
+    click(ring_x, ring_y);
+    ASSERT_TRUE(wait_state([&](const json& s) { return s["display_node"] == node; }, 30)) << node;
+    ASSERT_TRUE(wait_idle());
+    EXPECT_TRUE(wait_state([](const json& s) { return s["curves"].get<int>() >= 1; }, 20))
+        << "showing " << node << "'s output hid the guide curve";
+    click(ring_x, ring_y);
+    ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 30)) << node;
+  }
+}
