@@ -81,7 +81,7 @@ int run(EditorWindow& window, const Options& opt) {
     return 2;
   }
   std::optional<EditorMeasure> measure;
-  if (opt.app.is_measure) {
+  if (opt.app.is_measure && app.is_screenshot()) {  // --measure belongs to --screenshot
     auto edits = choose_measure_edits(app.doc().graph());
     if (edits.empty()) {
       std::fprintf(stderr,

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 
 #include "editor/app/spreadsheet.hpp"
 #include "editor/canvas/shortcut_overlay.hpp"
