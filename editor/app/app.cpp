@@ -205,7 +205,8 @@ bool App::panels(float width, float height) {
   begin_panel("Viewport", rects.viewport, kNoScroll);
   const PickedPoint picked_before = canvas_.picked_point;
   viewport_.draw(doc_, canvas_.active_node, st.is_busy, canvas_.picked_point);
-  if (!canvas_.picked_point.is(picked_before.node, picked_before.row)) {
+  const bool is_picked_now = !canvas_.picked_point.is(picked_before.node, picked_before.row);
+  if (is_picked_now) {
     canvas_.is_pick_from_viewport = true;
     canvas_.active_node = canvas_.picked_point.node;  // the inspector shows its table
   }
@@ -214,7 +215,9 @@ bool App::panels(float width, float height) {
   begin_panel("Inspector", rects.inspector, 0);
   is_spreadsheet_shown_ = false;
   if (ImGui::BeginTabBar("##inspector_tabs")) {
-    const bool is_inspector_tab = ImGui::BeginTabItem("Inspector");
+    // A point picked in the viewport shows its row in the inspector's table.
+    const bool is_inspector_tab = ImGui::BeginTabItem(
+        "Inspector", nullptr, is_picked_now ? ImGuiTabItemFlags_SetSelected : 0);
     note("tab/Inspector");
     if (is_inspector_tab) {
       draw_inspector(doc_, canvas_);
