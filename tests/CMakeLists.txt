@@ -37,6 +37,7 @@ grotto_test(grotto_kernel_tests
   kernels/scatter_test.cpp
   kernels/spline_test.cpp
   kernels/sweep_test.cpp
+  kernels/topology_test.cpp
   kernels/union_find_test.cpp
 )
 

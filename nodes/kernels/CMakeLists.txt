@@ -27,6 +27,7 @@ add_library(grotto_kernels STATIC
   scatter.cpp
   spline.cpp
   sweep.cpp
+  topology.cpp
   weld.cpp
 )
 target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})

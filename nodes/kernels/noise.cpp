@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
+#include "nodes/kernels/topology.hpp"
 #include "nodes/kernels/weld.hpp"
 
 namespace grotto::kernels {
@@ -119,23 +120,10 @@ std::optional<KernelError> check_mesh(const Mesh& mesh) {
   return std::nullopt;
 }
 
-// Vertices of each weld group, in vertex order (compressed rows).
-struct Groups {
-  std::vector<std::uint32_t> offsets;  // group g's members are members[offsets[g], offsets[g+1])
-  std::vector<std::uint32_t> members;
-};
-
-Groups group_members(const Weld& weld) {
-  Groups g;
-  g.offsets.assign(weld.group_count + 1, 0);
-  for (std::uint32_t id : weld.group) ++g.offsets[id + 1];
-  std::partial_sum(g.offsets.begin(), g.offsets.end(), g.offsets.begin());
-  g.members.resize(weld.group.size());
-  std::vector<std::uint32_t> cursor(g.offsets.begin(), g.offsets.end() - 1);
-  for (std::size_t v = 0; v < weld.group.size(); ++v) {
-    g.members[cursor[weld.group[v]]++] = static_cast<std::uint32_t>(v);
-  }
-  return g;
+// Vertices of each weld group, in vertex order.
+Buckets group_members(const Weld& weld) {
+  return bucket_by(weld.group_count, weld.group.size(),
+                   [&](std::size_t v) { return weld.group[v]; });
 }
 
 bool agree(const glm::vec3& a, const glm::vec3& b) {
@@ -159,7 +147,7 @@ bool normalise(const glm::vec3& v, glm::vec3& out) {
 std::vector<glm::vec3> area_weighted_normals(const std::vector<glm::vec3>& positions,
                                              const std::vector<std::uint32_t>& indices,
                                              const std::vector<glm::vec3>& current,
-                                             const Groups& groups) {
+                                             const Buckets& groups) {
   const std::size_t n = positions.size();
   const bool has_normals = current.size() == n;
   std::vector<glm::vec3> sums(n, glm::vec3(0.0f));  // face sums, normalised in place below
@@ -182,9 +170,9 @@ std::vector<glm::vec3> area_weighted_normals(const std::vector<glm::vec3>& posit
   // degrees or more apart; a member without a usable normal stays on its own.
   constexpr int kMaxSheets = 16;
   constexpr std::uint8_t kAlone = 0xff;
-  for_each_index(groups.offsets.size() - 1, [&](std::size_t g) {
-    const std::uint32_t* first = groups.members.data() + groups.offsets[g];
-    const std::size_t count = groups.offsets[g + 1] - groups.offsets[g];
+  for_each_index(groups.bucket_count(), [&](std::size_t g) {
+    const std::uint32_t* first = groups.begin(g);
+    const auto count = static_cast<std::size_t>(groups.end(g) - first);
     if (count == 1) return finish(*first, sums[*first]);
     std::uint32_t leader[kMaxSheets];
     glm::vec3 sheet_sum[kMaxSheets];
@@ -280,7 +268,7 @@ namespace {
 
 Mesh displace_checked(const Mesh& mesh, const NoiseParams& params) {
   const Weld weld = weld_identical_positions(mesh.positions);
-  const Groups groups = group_members(weld);
+  const Buckets groups = group_members(weld);
   const PerlinNoise noise(params.seed);
   Mesh out;
   out.positions.resize(mesh.positions.size());
@@ -289,8 +277,8 @@ Mesh displace_checked(const Mesh& mesh, const NoiseParams& params) {
     // A group moves once, along the summed normal of the members on the first member's smooth
     // sheet: a cap rim copy (a crease) does not tilt the wall it sits on, so a tube's inner
     // wall and the tunnel (same positions, negated normals) stay bit-identical.
-    const std::uint32_t* first = groups.members.data() + groups.offsets[g];
-    const std::uint32_t* last = groups.members.data() + groups.offsets[g + 1];
+    const std::uint32_t* first = groups.begin(g);
+    const std::uint32_t* last = groups.end(g);
     const glm::vec3& lead = mesh.normals[*first];
     glm::vec3 sum = lead;
     for (const std::uint32_t* m = first + 1; m != last; ++m) {

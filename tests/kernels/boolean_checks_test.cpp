@@ -1,5 +1,6 @@
-// Boolean's first stage on tiny hand-made inputs (nodes/kernels/boolean/checks.hpp): the
-// manifold check, the exact triangle test and the cancellation of coincident faces.
+// Boolean's first stage on tiny hand-made inputs (nodes/kernels/boolean/checks.hpp): the exact
+// triangle test, the intersection marks and the cancellation of coincident faces (the manifold
+// check is tests/kernels/topology_test.cpp's).
 #include "nodes/kernels/boolean/checks.hpp"
 
 #include <gtest/gtest.h>
@@ -9,30 +10,6 @@
 
 namespace grotto::kernels::boolean_stages {
 namespace {
-
-// A tetrahedron, outward: four triangles on vertices 0..3.
-const std::vector<Tri> kTetrahedron = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
-
-TEST(BooleanChecks, ATetrahedronIsAClosedOrientedManifold) {
-  EdgeTable table;
-  EXPECT_EQ(manifold_problem(kTetrahedron, 4, table), "");
-  ASSERT_EQ(table.twin.size(), 12u);
-  for (std::uint32_t c = 0; c < 12; ++c) EXPECT_EQ(table.twin[table.twin[c]], c);
-}
-
-TEST(BooleanChecks, AHoleAFlippedFaceAndTwoSheetsAreNamed) {
-  EdgeTable table;
-  std::vector<Tri> open(kTetrahedron.begin(), kTetrahedron.end() - 1);
-  EXPECT_NE(manifold_problem(open, 4, table).find("open"), std::string::npos);
-  std::vector<Tri> flipped = kTetrahedron;
-  flipped[2] = {1, 3, 2};
-  EXPECT_NE(manifold_problem(flipped, 4, table).find("consistently oriented"), std::string::npos);
-  // Two tetrahedra sharing only vertex 0: closed and oriented, but not a 2-manifold there.
-  std::vector<Tri> two = kTetrahedron;
-  for (const Tri& t : kTetrahedron)
-    two.push_back({t[0] == 0 ? 0u : t[0] + 3, t[1] == 0 ? 0u : t[1] + 3, t[2] == 0 ? 0u : t[2] + 3});
-  EXPECT_NE(manifold_problem(two, 7, table).find("two sheets"), std::string::npos);
-}
 
 TEST(BooleanChecks, TrianglesMeetingOnlyAtSharedCornersDoNotIntersect) {
   const std::vector<Point> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1},

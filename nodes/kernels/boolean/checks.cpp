@@ -123,24 +123,17 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
   // Solid triangles listed by their smallest corner (CSR); a cut triangle looks in its own
   // smallest corner's list for the same three corners in the opposite order.
   auto smallest = [](const Tri& t) { return std::min({t[0], t[1], t[2]}); };
-  const std::uint32_t groups = c.weld.group_count;
-  std::vector<std::uint32_t> offsets(groups + 1, 0), listed(solid.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    ++offsets[smallest(c.corners(solid, t, false)) + 1];
-  for (std::uint32_t g = 0; g < groups; ++g) offsets[g + 1] += offsets[g];
-  {
-    std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
-    for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-      listed[cursor[smallest(c.corners(solid, t, false))]++] = static_cast<std::uint32_t>(t);
-  }
+  const Buckets by_corner =
+      bucket_by(c.weld.group_count, solid.triangle_count(),
+                [&](std::size_t t) { return smallest(c.corners(solid, t, false)); });
   c.solid_gone.assign(solid.triangle_count(), false);
   c.partner.assign(cut.triangle_count(), -1);
   for (std::size_t t = 0; t < cut.triangle_count(); ++t) {
     const Tri k = c.corners(cut, t, true);
     const Tri reversed = {k[0], k[2], k[1]};
     const std::uint32_t m = smallest(k);
-    for (std::uint32_t i = offsets[m]; i < offsets[m + 1]; ++i) {
-      const std::uint32_t candidate = listed[i];
+    for (const std::uint32_t* it = by_corner.begin(m); it != by_corner.end(m); ++it) {
+      const std::uint32_t candidate = *it;
       if (c.solid_gone[candidate]) continue;
       const Tri s = c.corners(solid, candidate, false);
       const bool is_opposite = (s == reversed) ||
@@ -160,58 +153,6 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
 // A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
 // oriented 2-manifold: every directed edge once and its reverse once, one umbrella of
 // triangles per vertex. Linear time. Fills `table` (twins valid only on success).
-std::string manifold_problem(const std::vector<Tri>& triangles, std::uint32_t vertex_count,
-                             EdgeTable& table) {
-  const std::string not_manifold =
-      "it is not a consistently oriented 2-manifold (an edge is shared by more than two "
-      "triangles, or two triangles disagree on their winding)";
-  const std::size_t n = 3 * triangles.size();
-  table.offsets.assign(vertex_count + 1, 0);
-  for (const Tri& t : triangles)
-    for (std::uint32_t v : t) ++table.offsets[v + 1];
-  for (std::uint32_t v = 0; v < vertex_count; ++v) table.offsets[v + 1] += table.offsets[v];
-  table.corners.resize(n);
-  {
-    std::vector<std::uint32_t> cursor(table.offsets.begin(), table.offsets.end() - 1);
-    for (std::size_t c = 0; c < n; ++c)
-      table.corners[cursor[triangles[c / 3][c % 3]]++] = static_cast<std::uint32_t>(c);
-  }
-  auto head = [&](std::uint32_t c) { return triangles[c / 3][(c % 3 + 1) % 3]; };
-  table.twin.assign(n, 0);
-  for (std::uint32_t u = 0; u < vertex_count; ++u) {
-    for (std::uint32_t i = table.offsets[u]; i < table.offsets[u + 1]; ++i) {
-      const std::uint32_t c = table.corners[i];
-      const std::uint32_t v = head(c);
-      for (std::uint32_t j = i + 1; j < table.offsets[u + 1]; ++j)
-        if (head(table.corners[j]) == v) return not_manifold;
-      bool has_twin = false;
-      for (std::uint32_t j = table.offsets[v]; j < table.offsets[v + 1]; ++j) {
-        if (head(table.corners[j]) == u) {
-          table.twin[c] = table.corners[j];
-          has_twin = true;
-          break;
-        }
-      }
-      if (!has_twin) return "it is open (it has border edges)";
-    }
-  }
-  // Around a vertex: from corner c (edge a -> b), the twin b -> a is the corner at b in the
-  // next triangle, whose following corner is at a again.
-  std::vector<bool> is_visited(n, false);
-  std::vector<std::uint8_t> umbrellas(vertex_count, 0);
-  for (std::size_t c = 0; c < n; ++c) {
-    if (is_visited[c]) continue;
-    if (++umbrellas[triangles[c / 3][c % 3]] > 1) {
-      return "it is not a 2-manifold (two sheets of triangles meet at one vertex)";
-    }
-    for (std::size_t x = c; !is_visited[x];) {
-      is_visited[x] = true;
-      const std::uint32_t t = table.twin[x];
-      x = 3 * (t / 3) + (t % 3 + 1) % 3;
-    }
-  }
-  return "";
-}
 
 // Whether triangles a and b (on one point array; shared corners are shared indices) intersect
 // anywhere but in the corners they share. Exact predicates.

@@ -18,6 +18,7 @@
 
 #include "nodes/kernels/mesh_checks.hpp"
 #include "nodes/kernels/result.hpp"
+#include "nodes/kernels/topology.hpp"
 #include "nodes/kernels/types.hpp"
 #include "nodes/kernels/weld.hpp"
 
@@ -25,7 +26,7 @@ namespace grotto::kernels::boolean_stages {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
-using Tri = std::array<std::uint32_t, 3>;
+using Tri = Triangle;  // nodes/kernels/topology.hpp
 
 // ---- Input arrays -------------------------------------------------------------------------
 
@@ -66,21 +67,6 @@ struct Combined {
 Combined combine(const Mesh& solid, const Mesh& cut);
 
 // ---- Checks on plain triangle arrays -----------------------------------------------------
-
-// Directed edges of triangles on vertex ids 0..vertex_count-1, grouped by their start vertex
-// (CSR), with each edge's twin (the reverse edge) once the mesh is known to be closed and
-// edge-manifold. Corner c = 3 t + k stands for the edge from corner k to corner k + 1 of t.
-struct EdgeTable {
-  std::vector<std::uint32_t> offsets;  // per vertex: first entry in `corners`
-  std::vector<std::uint32_t> corners;  // corner ids, grouped by start vertex
-  std::vector<std::uint32_t> twin;  // per corner: the corner of the reverse edge
-};
-
-// A problem with triangles on shared vertex ids, or "" when they form a closed, consistently
-// oriented 2-manifold: every directed edge once and its reverse once, one umbrella of
-// triangles per vertex. Linear time. Fills `table` (twins valid only on success).
-std::string manifold_problem(const std::vector<Tri>& triangles, std::uint32_t vertex_count,
-                             EdgeTable& table);
 
 // Whether triangles a and b (on one point array; shared corners are shared indices) intersect
 // anywhere but in the corners they share. Exact predicates.
