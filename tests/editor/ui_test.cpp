@@ -862,3 +862,40 @@ TEST_F(EditorUi, ShowOutputOfSweepAndScatterDrawsTheGuideCurve) {
     ASSERT_TRUE(wait_state([](const json& s) { return s["display_node"] == ""; }, 30)) << node;
   }
 }
+
+namespace grotto::editor {
+namespace {
+
+// Issue 16: the spline table's "+", clicked with the real mouse, inserts a point halfway to the
+// next one (an exact copy of the row made two points coincide, an error); the cave still
+// evaluates, and the saved file has the new point.
+TEST_F(EditorUi, TheTablesPlusInsertsAPointHalfwayToTheNext) {
+  start("--select spline");
+  ASSERT_GT(state()["triangles"].get<int>(), 1000);
+  auto points_of = [](const json& g) { return g["nodes"]["spline"]["params"]["points"]; };
+  const json before = points_of(json::parse(read_file(graph_)));
+  ASSERT_GT(before.size(), 3u);
+  ASSERT_TRUE(wait_state([](const json& s) { return s["params"].contains("points[1].+"); }, 30))
+      << "the table's + is not on screen";
+  click_widget("params", "points[1].+");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30))
+      << "the click on + made no edit: " << state()["status"];
+  ASSERT_TRUE(wait_idle());
+  EXPECT_FALSE(state()["is_stale"].get<bool>()) << "the insert broke the spline: "
+                                                << state()["status"];
+  EXPECT_GT(state()["triangles"].get<int>(), 1000);
+  move_to(300, 850);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
+  const json after = points_of(json::parse(read_file(graph_)));
+  ASSERT_EQ(after.size(), before.size() + 1);
+  for (int k = 0; k < 3; ++k) {
+    const double mid = (before[1]["position"][k].get<double>() +
+                        before[2]["position"][k].get<double>()) / 2;
+    EXPECT_DOUBLE_EQ(after[2]["position"][k].get<double>(), mid) << "coordinate " << k;
+  }
+  EXPECT_EQ(after[3], before[2]) << "the rows after it moved down by one";
+}
+
+}  // namespace
+}  // namespace grotto::editor
