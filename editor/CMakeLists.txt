@@ -6,12 +6,14 @@ add_library(grotto_editor_model STATIC
   model/commands.cpp
   model/document.cpp
   model/grouping.cpp
+  model/layout.cpp
   model/live_eval.cpp
   model/recovery.cpp
+  model/wiring.cpp
 )
 target_include_directories(grotto_editor_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
-                                          PRIVATE grotto_warnings)
+                                          PRIVATE grotto_warnings nlohmann_json::nlohmann_json)
 
 # Node canvas and inspector: Dear ImGui draw lists and widgets only, no GL or window.
 add_library(grotto_editor_canvas STATIC
@@ -21,6 +23,7 @@ add_library(grotto_editor_canvas STATIC
   canvas/inspector.cpp
   canvas/node_menu.cpp
   canvas/number_field.cpp
+  canvas/reroutes.cpp
   canvas/shortcut_overlay.cpp
 )
 target_link_libraries(grotto_editor_canvas PUBLIC grotto_editor_model PkgConfig::IMGUI

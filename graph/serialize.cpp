@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,9 @@ namespace {
 using nlohmann::json;
 
 Error file_error(std::string message) { return Error{"", "", "", std::move(message)}; }
+
+constexpr const char* kViewMustBeObject =
+    "\"view\" must be an object of editor layout (reroutes, frames)";
 
 std::string clip(const std::string& s) { return s.size() > 64 ? s.substr(0, 64) + "..." : s; }
 
@@ -335,10 +339,10 @@ Expected<Graph> load_body(const json& doc, const LoadContext& ctx, bool is_top) 
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     const std::string& k = it.key();
     const bool is_known = k == "nodes" || k == "links" || k == "interface" ||
-                          (is_top && (k == "format" || k == "version"));
+                          (is_top && (k == "format" || k == "version" || k == "view"));
     if (!is_known)
       return file_error("unknown " + std::string(is_top ? "top-level " : "") + "key \"" + clip(k) +
-                        "\" (expected " + (is_top ? "format, version, " : "") +
+                        "\" (expected " + (is_top ? "format, version, view, " : "") +
                         "nodes, links, interface)");
   }
   Graph graph(ctx.registry);
@@ -369,6 +373,9 @@ Expected<Graph> load_body(const json& doc, const LoadContext& ctx, bool is_top) 
   }
   if (auto iface = doc.find("interface"); iface != doc.end())
     if (auto s = load_interface(graph, *iface, *nodes); !s) return s.error();
+  // The editor's layout (reroutes, frames): read by load_view, never by the graph.
+  if (auto view = doc.find("view"); is_top && view != doc.end() && !view->is_object())
+    return file_error(kViewMustBeObject);
   return graph;
 }
 
@@ -536,8 +543,22 @@ Status set_subgraph_path(Graph& graph, const std::string& id, const std::string&
   return graph.replace_composite(id, std::move(composite).value());
 }
 
-std::string save_graph(const Graph& graph) {
+Expected<std::string> load_view(std::string_view json_text) {
+  const json doc = json::parse(json_text.begin(), json_text.end(), nullptr, false);
+  if (!doc.is_object()) return file_error("a graph file must be a JSON object");
+  const auto view = doc.find("view");
+  if (view == doc.end()) return std::string();
+  if (!view->is_object()) return file_error(kViewMustBeObject);
+  return view->empty() ? std::string() : view->dump();
+}
+
+std::string save_graph(const Graph& graph, const std::string& view_json) {
   json doc = body_json(graph);
+  if (!view_json.empty()) {
+    json view = json::parse(view_json, nullptr, false);
+    assert(view.is_object() && "save_graph: view_json must be a JSON object's text");
+    if (view.is_object() && !view.empty()) doc["view"] = std::move(view);
+  }
   doc["format"] = kGraphFormat;
   doc["version"] = kGraphVersion;
   return doc.dump(2) + "\n";

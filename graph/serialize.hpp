@@ -41,7 +41,15 @@ Status set_subgraph_path(Graph& graph, const std::string& id, const std::string&
 // Canonical text: 2-space indent, sorted keys, every param written (except those an exposed
 // param drives: the interface holds their value), groups inline, trailing newline.
 // load_graph(save_graph(g)) reproduces g exactly.
-std::string save_graph(const Graph& graph);
+// `view_json`: the editor's layout (reroute dots, comment frames), the text of a JSON object
+// written as the file's top-level "view" ("" or "{}" = none). View state only: load_graph checks
+// that it is an object and otherwise ignores it, so it never reaches a Graph, a cache key or
+// graph_content_hash.
+std::string save_graph(const Graph& graph, const std::string& view_json = "");
+
+// The top-level "view" object of a graph file as compact JSON text with sorted keys ("" when
+// there is none or it is empty). What is inside is the editor's to check (editor/model/layout.hpp).
+Expected<std::string> load_view(std::string_view json_text);
 
 // Writes `bytes` to `path` atomically: a temporary file in the same folder, then rename.
 // On failure nothing is left behind and the old file (if any) is untouched.

@@ -121,6 +121,7 @@ if(GROTTO_BUILD_EDITOR)
     editor/file_browser_test.cpp
     editor/grouping_test.cpp
     editor/inspector_test.cpp
+    editor/layout_test.cpp
     editor/model_test.cpp
     editor/nav_overlay_test.cpp
     editor/scene_test.cpp

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "editor/canvas/grouping.hpp"
+#include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
+#include "editor/model/wiring.hpp"
 #include "graph/compose.hpp"
 
 namespace grotto::editor {
@@ -33,8 +35,7 @@ float node_height(const graph::NodeDecl& decl) {
 }
 
 ImU32 port_color(const graph::Graph& g, const std::string& type) {
-  const auto* info = g.registry().find_port_type(type);
-  return info ? info->color : IM_COL32(170, 170, 170, 255);
+  return port_type_color(g, type);
 }
 
 const graph::PortDecl* find_port(const graph::Graph& g, const std::string& node,
@@ -268,18 +269,37 @@ void make_link(Document& doc, CanvasState& s, const graph::Link& link) {
   if (!st) s.hint = s.message = st.error().to_string();
 }
 
+// Opens the add-node search at canvas point `at`; a non-empty `from` connects what is added.
+void request_add_menu(CanvasState& s, ImVec2 at, graph::Endpoint from = {}) {
+  s.is_add_menu_requested = true;
+  s.add_menu_canvas_pos = at;
+  s.add_menu_from = std::move(from);
+}
+
 void add_node_menu(Document& doc, CanvasState& s) {
   if (s.is_add_menu_requested) {
     ImGui::OpenPopup("add_node");
     s.search[0] = '\0';
     s.is_add_menu_requested = false;
   }
-  if (!ImGui::BeginPopup("add_node")) return;
+  if (!ImGui::BeginPopup("add_node")) {
+    s.add_menu_from = {};
+    return;
+  }
   // The search field swallows Escape (it only reverts the text): close the popup ourselves.
   if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) {
+    s.add_menu_from = {};
     ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
     return;
+  }
+  const graph::Endpoint from = s.add_menu_from;
+  const auto* from_port =
+      from.node.empty() ? nullptr : find_port(doc.shown(), from.node, from.port, true);
+  std::vector<std::string> takers;
+  if (from_port) {
+    takers = types_taking(doc.registry(), from_port->type);
+    ImGui::TextDisabled("connect %s (%s) to", from.to_string().c_str(), from_port->type.c_str());
   }
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   const bool is_enter = ImGui::InputTextWithHint(
@@ -289,6 +309,7 @@ void add_node_menu(Document& doc, CanvasState& s) {
   std::string chosen;
   for (const auto* d : doc.registry().nodes()) {
     if (d->is_composite) continue;  // made from a selection (Ctrl+G) or a file, not empty
+    if (from_port && std::find(takers.begin(), takers.end(), d->type_id) == takers.end()) continue;
     std::string hay = d->type_id + " " + d->category + " " + d->doc;
     std::transform(hay.begin(), hay.end(), hay.begin(), ::tolower);
     if (!needle.empty() && hay.find(needle) == std::string::npos) continue;
@@ -298,13 +319,18 @@ void add_node_menu(Document& doc, CanvasState& s) {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d->doc.c_str());
   }
   if (!chosen.empty()) {
-    auto id = add_node(doc, chosen, s.add_menu_canvas_pos.x, s.add_menu_canvas_pos.y);
+    const ImVec2 at = s.add_menu_canvas_pos;
+    // Dropped from a link: the new node's first input row sits at the drop point.
+    auto id = from_port ? add_node_connected(doc, chosen, at.x,
+                                             at.y - kTitleHeight - 0.5f * kRowHeight, from)
+                        : add_node(doc, chosen, at.x, at.y);
     if (id) {
       doc.selection() = {id.value()};
       s.active_node = id.value();
     } else {
       s.message = id.error().to_string();
     }
+    s.add_menu_from = {};
     ImGui::CloseCurrentPopup();
   }
   ImGui::EndPopup();
@@ -388,6 +414,11 @@ std::string type_refusal(const graph::Graph& g, const graph::Endpoint& from,
   return "";
 }
 
+ImU32 port_type_color(const graph::Graph& g, const std::string& type) {
+  const auto* info = g.registry().find_port_type(type);
+  return info ? info->color : IM_COL32(170, 170, 170, 255);
+}
+
 ImU32 category_color(const std::string& category) {
   if (category == "Curve") return IM_COL32(150, 110, 40, 255);
   if (category == "Mesh") return IM_COL32(55, 120, 70, 255);
@@ -435,11 +466,14 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     s.hint.clear();
     s.drag_start = mouse;
     const std::string under = node_at(s, g, mouse);
+    const bool is_double_click = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
+    s.dot_link.reset();
     if (auto pin = pin_at(s, g, mouse)) {
       s.drag = CanvasState::Drag::kLink;
       s.link_node = pin->node;
       s.link_port = pin->port;
       s.is_link_from_output = pin->is_output;
+      s.is_link_detached = false;
       if (!pin->is_output) {
         // Dragging a link off an input takes it off, still attached to its source.
         const auto links = g.links_into(pin->node, pin->port);
@@ -449,14 +483,16 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
             s.link_node = l.from.node;
             s.link_port = l.from.port;
             s.is_link_from_output = true;
+            s.is_link_detached = true;
           }
         }
       }
+    } else if (under.empty() && press_reroute(doc, s, mouse, is_double_click)) {
+      // a dot selected or dragged, or one added on a link
     } else if (!under.empty()) {
       const ImVec2 eye = display_toggle_center(s, g, under);
       const float ex = mouse.x - eye.x, ey = mouse.y - eye.y;
-      if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
-          g.find_node(under)->type == graph::kGroupType) {
+      if (is_double_click && g.find_node(under)->type == graph::kGroupType) {
         enter_group(doc, s, under);  // the canvas shows its inside from the next frame
       } else if (ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
         const std::string shown = scope_prefix(doc) + under;  // as the evaluation names it
@@ -534,7 +570,11 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
         }
       }
       if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-        if (link) make_link(doc, s, *link);
+        if (link)
+          make_link(doc, s, *link);
+        else if (!target && s.is_link_from_output && !s.is_link_detached && is_hovered &&
+                 node_at(s, g, mouse).empty())
+          request_add_menu(s, screen_to_canvas(s, mouse), {s.link_node, s.link_port});
         s.drag = CanvasState::Drag::kNone;
       }
       break;
@@ -566,29 +606,37 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
           if (const std::string on = node_at(s, g, mouse); !on.empty()) {
             open_node_menu(s, doc.scope(), on);
           } else {
-            s.is_add_menu_requested = true;
-            s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+            request_add_menu(s, screen_to_canvas(s, mouse));
           }
         }
         s.drag = CanvasState::Drag::kNone;
       }
       break;
+    case CanvasState::Drag::kReroute:
+      drag_reroute(doc, s, mouse);
+      break;
+    case CanvasState::Drag::kFrameMove:
+    case CanvasState::Drag::kFrameResize:
     case CanvasState::Drag::kNone:
       break;
   }
   if (is_hovered && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Tab)) && !io.WantTextInput) {
-    s.is_add_menu_requested = true;
-    s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+    request_add_menu(s, screen_to_canvas(s, mouse));
   }
 
   // --- drawing -----------------------------------------------------------------------------
   const graph::Graph& now = doc.shown();  // after this frame's edits
   for (const auto& l : now.links()) {
     const auto* out = find_port(now, l.from.node, l.from.port, true);
-    draw_link(dl, pin_position(s, now, l.from.node, l.from.port, true),
-              pin_position(s, now, l.to.node, l.to.port, false),
-              out ? port_color(now, out->type) : kTextColor, s.zoom);
+    draw_link_path(dl, link_path(s, now, shown_layout(doc), l),
+                   out ? port_color(now, out->type) : kTextColor, s.zoom);
   }
+  draw_reroutes(dl, s, doc);
+  if (const auto* from = s.add_menu_from.node.empty()
+                             ? nullptr
+                             : find_port(now, s.add_menu_from.node, s.add_menu_from.port, true))
+    draw_link(dl, pin_position(s, now, s.add_menu_from.node, s.add_menu_from.port, true),
+              canvas_to_screen(s, s.add_menu_canvas_pos), port_color(now, from->type), s.zoom);
   for (const auto& [id, n] : now.nodes()) draw_node(dl, s, doc, id, eval);
   if (!s.hint.empty() && s.drag == CanvasState::Drag::kNone)
     dl->AddText({s.origin.x + 8, end.y - 22}, kErrorColor, s.hint.c_str());
@@ -631,6 +679,17 @@ void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
       for (const auto& [id, n] : doc.shown().nodes()) doc.selection().insert(id);
       break;
     case CanvasCommand::kDelete:
+      if (s.dot_link) {
+        const graph::Link link = *s.dot_link;
+        const std::size_t index = s.dot_index;
+        s.dot_link.reset();
+        (void)doc.apply_layout("Delete reroute dot", [&](Layout& layout) {
+          return remove_reroute(layout, link, index)
+                     ? graph::ok_status()
+                     : graph::Error{"", "", "", "the reroute dot is gone"};
+        });
+        break;
+      }
       if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
       break;
     case CanvasCommand::kFrameSelected:

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,13 @@ struct CanvasState {
   // state, for the editor's --test-dir hook.
   std::map<std::string, std::array<float, 4>> param_rects;
   NumberTyping typing;  // the inspector's number being typed, until Enter
+  // Where `typing` goes: a param of a node at a scope, and for a table its cell (row, column;
+  // -1 otherwise). A field that is no longer drawn (another node was clicked) still commits.
+  struct TypingTarget {
+    GroupPath scope;
+    std::string node, param;
+    int row = -1, column = -1;
+  } typing_target;
   PickedPoint picked_point;  // the control point picked in the table or the viewport
   bool is_pick_from_viewport = false;  // the table scrolls to a point picked in the viewport
   // The tangents the last evaluation derived at each control point, by node (set by the app from
@@ -52,12 +60,24 @@ struct CanvasState {
   std::map<std::string, std::vector<graph::Vec3>> derived_tangents;
 
   // Interaction in progress.
-  enum class Drag { kNone, kNodes, kLink, kBox, kPan };
+  enum class Drag { kNone, kNodes, kLink, kBox, kPan, kReroute, kFrameMove, kFrameResize };
   Drag drag = Drag::kNone;
   std::string click_node;  // a selected node pressed without Shift/Ctrl: alone if not dragged
   std::string link_node, link_port;  // the pin a link drag started from
   bool is_link_from_output = true;
+  bool is_link_detached =
+      false;  // the link was taken off an input: a drop on empty canvas drops it
   ImVec2 drag_start{0, 0};
+  // The reroute dot selected (Delete removes it) or dragged: its link and index; and the comment
+  // frame selected, dragged or resized (-1 = none) with the nodes it carries (inside it when the
+  // drag began), the frame whose menu is open and the title being typed there.
+  std::optional<graph::Link> dot_link;
+  std::size_t dot_index = 0;
+  int frame = -1;
+  std::vector<std::string> frame_nodes;
+  int frame_menu = -1;
+  std::string frame_title;
+  bool is_frame_menu_requested = false;
   bool is_add_menu_requested = false;
   // The node context menu (editor/canvas/node_menu.hpp): its node, the id being typed, why a
   // rename was refused, and the node whose help window is open ("" = none).
@@ -76,6 +96,10 @@ struct CanvasState {
   // the node menu's items ("node_menu/Bypass") drawn last frame: view state, for --test-dir.
   std::map<std::string, std::array<float, 4>> item_rects;
   ImVec2 add_menu_canvas_pos{0, 0};
+  // The output a link was dragged from and dropped on empty canvas: the add-node search then
+  // lists the types that take it and connects the one chosen (editor/model/wiring.hpp). Empty
+  // node = a plain search (Tab, right-click).
+  graph::Endpoint add_menu_from;
   char search[64] = {};
 };
 
@@ -116,6 +140,9 @@ std::string type_refusal(const graph::Graph& graph, const graph::Endpoint& from,
 // ("a/" inside group a; scope_prefix).
 std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id,
                        const std::string& prefix = "");
+
+// Colour of a port type's pins and links.
+ImU32 port_type_color(const graph::Graph& graph, const std::string& type);
 
 // Fill colour of a node's title bar for its category.
 ImU32 category_color(const std::string& category);

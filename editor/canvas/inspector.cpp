@@ -1,10 +1,14 @@
 // The inspector: one widget per declared param, chosen from its ParamDecl (type, range, unit).
 #include <imgui.h>
+#include <imgui_internal.h>  // GetItemID: which field the typing belongs to
 #include <imgui_stdlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "editor/canvas/canvas.hpp"
 #include "editor/canvas/number_field.hpp"
@@ -47,6 +51,74 @@ void commit(Document& doc, CanvasState& s, const std::string& node, const graph:
   const std::string key = ImGui::IsItemActive() ? coalesce_key_for(node, p.name) : "";
   if (auto st = set_param(doc, node, p.name, std::move(value), key); !st)
     s.message = st.error().to_string();
+}
+
+// The param value a number field's `numbers` stand for: the param itself, or for a table the
+// cell at (row, column) of `current`. Empty when they do not fit (the table changed size).
+std::optional<graph::ParamValue> numbers_to_value(const graph::ParamDecl& p,
+                                                  const graph::ParamValue& current, int row,
+                                                  int column, const std::vector<double>& v) {
+  auto vec3 = [&] { return graph::Vec3{v[0], v[1], v[2]}; };
+  switch (p.type) {
+    case graph::ParamType::kInt:
+      if (v.size() == 1) return static_cast<std::int64_t>(std::llround(v[0]));
+      break;
+    case graph::ParamType::kFloat:
+      if (v.size() == 1) return v[0];
+      break;
+    case graph::ParamType::kVec3:
+      if (v.size() == 3) return vec3();
+      break;
+    case graph::ParamType::kRange:
+      if (v.size() == 2) return graph::Range{std::min(v[0], v[1]), std::max(v[0], v[1])};
+      break;
+    case graph::ParamType::kTable: {
+      const auto* table = std::get_if<graph::Table>(&current);
+      if (!table || row < 0 || column < 0 || static_cast<std::size_t>(row) >= table->rows.size() ||
+          static_cast<std::size_t>(column) >= p.columns.size())
+        break;
+      const bool is_vec3 = p.columns[column].type == graph::ParamType::kVec3;
+      if (v.size() != (is_vec3 ? 3u : 1u)) break;
+      graph::Table edited = *table;
+      edited.rows[row][column] = is_vec3 ? graph::Cell{vec3()} : graph::Cell{v[0]};
+      return edited;
+    }
+    default:
+      break;
+  }
+  return std::nullopt;
+}
+
+// number_field, remembering which param (or cell) a value being typed belongs to.
+bool param_number_field(Document& doc, CanvasState& s, const std::string& node,
+                        const graph::ParamDecl& p, int row, int column, const char* label,
+                        double* values, int count, const NumberSpan& span, const char* format) {
+  const bool is_changed = number_field(label, s.typing, values, count, span, format);
+  if (s.typing.id != 0 && s.typing.id == ImGui::GetItemID())
+    s.typing_target = {doc.scope(), node, p.name, row, column};
+  return is_changed;
+}
+
+// A value being typed whose field was not drawn this frame (the user clicked another node, or
+// left the group) is committed as a click elsewhere commits it.
+void commit_abandoned_typing(Document& doc, CanvasState& s) {
+  if (s.typing.id == 0 || s.typing.drawn_frame == ImGui::GetFrameCount()) return;
+  const std::vector<double> typed = std::move(s.typing.values);
+  const CanvasState::TypingTarget target = std::move(s.typing_target);
+  s.typing = {};
+  s.typing_target = {};
+  const graph::Graph* g = graph_at(doc.graph(), target.scope);
+  const graph::Node* n = g ? g->find_node(target.node) : nullptr;
+  const graph::ParamDecl* p = n ? g->decl(*n).find_param(target.param) : nullptr;
+  if (!p || !n->params.count(p->name)) return;
+  const auto value = numbers_to_value(*p, n->params.at(p->name), target.row, target.column, typed);
+  if (!value || *value == n->params.at(p->name)) return;
+  const std::string node = target.node, param = target.param;
+  const auto st = doc.apply_top("Set " + node + "." + param, [&](graph::Graph& top) {
+    return edit_at(top, target.scope,
+                   [&](graph::Graph& inner) { return inner.set_param(node, param, *value); });
+  });
+  if (!st) s.message = st.error().to_string();
 }
 
 // The last item's screen rectangle, for the test hook.
@@ -126,7 +198,8 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
             ImGui::SameLine();
             ImGui::SetNextItemWidth(-1);
           }
-          if (number_field("##v", s.typing, xyz, 3, number_span(col), "%.0f")) {
+          if (param_number_field(doc, s, node, p, static_cast<int>(r), c, "##v", xyz, 3,
+                                 number_span(col), "%.0f")) {
             edited.rows[r][c] = graph::Vec3{xyz[0], xyz[1], xyz[2]};
             is_changed = true;
           }
@@ -136,7 +209,8 @@ void table_widget(Document& doc, CanvasState& s, const std::string& node, const 
         }
       } else {
         double v = std::holds_alternative<double>(cell) ? std::get<double>(cell) : 0.0;
-        if (number_field("##f", s.typing, &v, 1, number_span(col), "%.2f")) {
+        if (param_number_field(doc, s, node, p, static_cast<int>(r), c, "##f", &v, 1,
+                               number_span(col), "%.2f")) {
           edited.rows[r][c] = v;
           is_changed = true;
         }
@@ -181,35 +255,27 @@ void param_widget(Document& doc, CanvasState& s, const std::string& node, const 
       tooltip_for(p);
       break;
     }
-    case graph::ParamType::kInt: {
-      double v = static_cast<double>(std::get<std::int64_t>(value));
-      if (number_field(label.c_str(), s.typing, &v, 1, number_span(p), "%.0f"))
-        commit(doc, s, node, p, static_cast<std::int64_t>(std::llround(v)));
-      tooltip_for(p);
-      break;
-    }
-    case graph::ParamType::kFloat: {
-      double v = std::get<double>(value);
-      if (number_field(label.c_str(), s.typing, &v, 1, number_span(p), float_format(v)))
-        commit(doc, s, node, p, v);
-      tooltip_for(p);
-      break;
-    }
-    case graph::ParamType::kVec3: {
-      const auto v = std::get<graph::Vec3>(value);
-      double xyz[3] = {v.x, v.y, v.z};
-      if (number_field(label.c_str(), s.typing, xyz, 3, number_span(p), "%.4g"))
-        commit(doc, s, node, p, graph::Vec3{xyz[0], xyz[1], xyz[2]});
-      tooltip_for(p);
-      break;
-    }
+    case graph::ParamType::kInt:
+    case graph::ParamType::kFloat:
+    case graph::ParamType::kVec3:
     case graph::ParamType::kRange: {
-      const auto r = std::get<graph::Range>(value);
-      double mm[2] = {r.min, r.max};
-      if (number_field(label.c_str(), s.typing, mm, 2, number_span(p), "%.3g")) {
-        if (mm[0] > mm[1]) std::swap(mm[0], mm[1]);
-        commit(doc, s, node, p, graph::Range{mm[0], mm[1]});
+      std::vector<double> v;
+      const char* format = "%.4g";
+      if (const auto* i = std::get_if<std::int64_t>(&value)) {
+        v = {static_cast<double>(*i)};
+        format = "%.0f";
+      } else if (const auto* f = std::get_if<double>(&value)) {
+        v = {*f};
+        format = float_format(*f);
+      } else if (const auto* x = std::get_if<graph::Vec3>(&value)) {
+        v = {x->x, x->y, x->z};
+      } else if (const auto* r = std::get_if<graph::Range>(&value)) {
+        v = {r->min, r->max};
+        format = "%.3g";
       }
+      if (param_number_field(doc, s, node, p, -1, -1, label.c_str(), v.data(),
+                             static_cast<int>(v.size()), number_span(p), format))
+        if (auto typed = numbers_to_value(p, value, -1, -1, v)) commit(doc, s, node, p, *typed);
       tooltip_for(p);
       break;
     }
@@ -297,6 +363,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
   }
   if (!n) {
     ImGui::TextDisabled("Select a node to edit its parameters.");
+    commit_abandoned_typing(doc, s);
     return;
   }
   const std::string id = n->id;  // `n` dies with the next edit
@@ -361,6 +428,7 @@ void draw_inspector(Document& doc, CanvasState& s) {
   }
   if (doc.shown().find_node(id)) param_menu(doc, s, id);
   ImGui::PopID();
+  commit_abandoned_typing(doc, s);
 }
 
 }  // namespace grotto::editor

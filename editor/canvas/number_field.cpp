@@ -79,8 +79,9 @@ bool number_field(const char* label, NumberTyping& typing, double* values, int c
   }
 
   if (is_typing) {
-    if (typing.id != id) typing = {id, {values, values + count}};
+    if (typing.id != id) typing = {id, {values, values + count}, -1};
     if (is_changed) typing.values.assign(edited, edited + count);
+    typing.drawn_frame = ImGui::GetFrameCount();
     return false;
   }
   if (typing.id != 0 && typing.id == id) {

@@ -15,6 +15,7 @@ namespace grotto::editor {
 struct NumberTyping {
   ImGuiID id = 0;  // the ImGui item being typed into, 0 = none
   std::vector<double> values;  // its components as typed so far
+  int drawn_frame = -1;  // the last ImGui frame that drew the field being typed into
 };
 
 // What a drag spans: the declared soft range, else the hard range when finite and at most 1e6

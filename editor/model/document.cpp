@@ -1,6 +1,8 @@
 #include "editor/model/document.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <utility>
 
 #include "graph/compose.hpp"
@@ -67,21 +69,39 @@ graph::Status Document::apply(const std::string& label, const EditFn& edit,
       label, [&](graph::Graph& top) { return edit_at(top, scope, edit); }, coalesce_key);
 }
 
-graph::Status Document::apply_top(const std::string& label, const EditFn& edit,
-                                  const std::string& coalesce_key) {
-  auto copy = std::make_shared<graph::Graph>(*graph_);
-  if (auto s = edit(*copy); !s) return s;
+void Document::push_undo(const std::string& label, const std::string& coalesce_key) {
   const bool is_joining = !coalesce_key.empty() && is_coalescing_open_ && !undo_.empty() &&
                           undo_.back().coalesce_key == coalesce_key && redo_.empty();
   if (!is_joining) {
-    undo_.push_back({graph_, state_id_, label, coalesce_key});
+    undo_.push_back({graph_, layout_, state_id_, label, coalesce_key});
     if (undo_.size() > kMaxUndo) undo_.erase(undo_.begin());
   }
   redo_.clear();
   is_coalescing_open_ = !coalesce_key.empty();
+}
+
+graph::Status Document::apply_top(const std::string& label, const EditFn& edit,
+                                  const std::string& coalesce_key) {
+  auto copy = std::make_shared<graph::Graph>(*graph_);
+  if (auto s = edit(*copy); !s) return s;
+  push_undo(label, coalesce_key);
+  prune_layout(layout_, *copy);
   set_graph(std::move(copy), next_state_id_++);
   return graph::ok_status();
 }
+
+graph::Status Document::apply_layout(const std::string& label,
+                                     const std::function<graph::Status(Layout&)>& edit,
+                                     const std::string& coalesce_key) {
+  Layout copy = layout_;
+  if (auto s = edit(copy); !s) return s;
+  push_undo(label, coalesce_key);
+  layout_ = std::move(copy);
+  set_graph(graph_, next_state_id_++);
+  return graph::ok_status();
+}
+
+std::string Document::file_text() const { return graph::save_graph(*graph_, layout_json(layout_)); }
 
 const std::string& Document::undo_label() const {
   static const std::string kNone;
@@ -97,8 +117,9 @@ bool Document::undo() {
   if (undo_.empty()) return false;
   Step step = std::move(undo_.back());
   undo_.pop_back();
-  redo_.push_back({graph_, state_id_, step.label, ""});
+  redo_.push_back({graph_, layout_, state_id_, step.label, ""});
   is_coalescing_open_ = false;
+  layout_ = std::move(step.layout);
   set_graph(std::move(step.graph), step.state_id);
   return true;
 }
@@ -107,8 +128,9 @@ bool Document::redo() {
   if (redo_.empty()) return false;
   Step step = std::move(redo_.back());
   redo_.pop_back();
-  undo_.push_back({graph_, state_id_, step.label, ""});
+  undo_.push_back({graph_, layout_, state_id_, step.label, ""});
   is_coalescing_open_ = false;
+  layout_ = std::move(step.layout);
   set_graph(std::move(step.graph), step.state_id);
   return true;
 }
@@ -119,39 +141,49 @@ void Document::reset() {
   selection_.clear();
   scope_.clear();
   path_.clear();
+  layout_ = {};
   is_coalescing_open_ = false;
   const auto id = next_state_id_++;
   set_graph(std::make_shared<const graph::Graph>(*registry_), id);
   saved_state_id_ = id;
 }
 
-graph::Status Document::open(const std::string& path) {
-  auto loaded = graph::load_graph_file(path, *registry_, {"", asset_roots_});
+graph::Status Document::load(graph::Expected<graph::Graph> loaded, std::string_view text,
+                             const std::string& path) {
   if (!loaded) return loaded.error();
+  auto view = graph::load_view(text);
+  if (!view) return view.error();
+  auto layout = parse_layout(view.value());
+  if (!layout) return layout.error();
+  prune_layout(layout.value(), loaded.value());  // dots of links a hand merge removed
   undo_.clear();
   redo_.clear();
   selection_.clear();
   scope_.clear();
   path_ = path;
   is_coalescing_open_ = false;
-  const auto id = next_state_id_++;
-  set_graph(std::make_shared<const graph::Graph>(std::move(loaded).value()), id);
-  saved_state_id_ = id;
+  layout_ = std::move(layout).value();
+  set_graph(std::make_shared<const graph::Graph>(std::move(loaded).value()), next_state_id_++);
+  return graph::ok_status();
+}
+
+graph::Status Document::open(const std::string& path) {
+  auto loaded = graph::load_graph_file(path, *registry_, {"", asset_roots_});
+  if (!loaded) return loaded.error();
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();  // read once more for its "view": the loader keeps no layout
+  if (auto s = load(std::move(loaded), text.str(), path); !s) return s;
+  saved_state_id_ = state_id_;
   return graph::ok_status();
 }
 
 graph::Status Document::restore(const std::string& json_text, const std::string& path) {
   // Subgraph and LoadMesh paths start from the document's folder, as when it is opened.
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  auto loaded = graph::load_graph(json_text, *registry_, {dir, asset_roots_});
-  if (!loaded) return loaded.error();
-  undo_.clear();
-  redo_.clear();
-  selection_.clear();
-  scope_.clear();
-  path_ = path;
-  is_coalescing_open_ = false;
-  set_graph(std::make_shared<const graph::Graph>(std::move(loaded).value()), next_state_id_++);
+  if (auto s = load(graph::load_graph(json_text, *registry_, {dir, asset_roots_}), json_text, path);
+      !s)
+    return s;
   saved_state_id_ = 0;  // a recovered graph is unsaved work
   return graph::ok_status();
 }
@@ -162,7 +194,7 @@ graph::Status Document::save() {
 }
 
 graph::Status Document::save_as(const std::string& path) {
-  if (auto s = graph::write_file_atomic(path, graph::save_graph(*graph_)); !s) return s;
+  if (auto s = graph::write_file_atomic(path, file_text()); !s) return s;
   path_ = path;
   saved_state_id_ = state_id_;
   return graph::ok_status();

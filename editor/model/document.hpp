@@ -8,8 +8,10 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "editor/model/layout.hpp"
 #include "graph/graph.hpp"
 
 namespace grotto::editor {
@@ -61,6 +63,17 @@ class Document {
   // and for the viewport's control points, which belong to top-level nodes).
   graph::Status apply_top(const std::string& label, const EditFn& edit,
                           const std::string& coalesce_key = "");
+  // The reroute dots and comment frames (view state, saved in the file's "view"). A graph edit
+  // that removes a link also removes its dots, in the same undo step.
+  const Layout& layout() const { return layout_; }
+  // Runs `edit` on a copy of the layout; on success it becomes one undo step named `label`
+  // (coalescing as apply() does). The graph does not change, so no cache key does either.
+  graph::Status apply_layout(const std::string& label,
+                             const std::function<graph::Status(Layout&)>& edit,
+                             const std::string& coalesce_key = "");
+  // The graph file's text, with the layout: what save() writes and recovery keeps.
+  std::string file_text() const;
+
   // A continuous gesture ended (mouse released): the next edit starts a new undo step.
   void end_coalescing() { is_coalescing_open_ = false; }
 
@@ -81,7 +94,8 @@ class Document {
   // Replaces the document with an empty, untitled, clean graph; clears undo history.
   void reset();
   // Loads a graph file. On failure returns the loader's message (it names the node, port or
-  // param) and leaves the document, its history and its selection untouched.
+  // param, or the field of "view") and leaves the document, its history and its selection
+  // untouched.
   graph::Status open(const std::string& path);
   // Replaces the document with a graph parsed from `json_text` (e.g. a recovery file), keeping
   // `path` as the document's file and marking it dirty. On failure nothing changes.
@@ -104,14 +118,21 @@ class Document {
  private:
   struct Step {
     std::shared_ptr<const graph::Graph> graph;  // the graph before (undo) or after (redo)
+    Layout layout;  // and the layout with it
     std::uint64_t state_id = 0;
     std::string label, coalesce_key;
   };
   void set_graph(std::shared_ptr<const graph::Graph> g, std::uint64_t state_id);
+  // Pushes the current state as an undo step (or joins the open one) before a change.
+  void push_undo(const std::string& label, const std::string& coalesce_key);
+  // Replaces the document with a loaded graph and its file's text (for its view).
+  graph::Status load(graph::Expected<graph::Graph> loaded, std::string_view text,
+                     const std::string& path);
   void prune_selection();
 
   const graph::Registry* registry_;
   std::shared_ptr<const graph::Graph> graph_;
+  Layout layout_;
   std::vector<Step> undo_, redo_;
   bool is_coalescing_open_ = false;
   std::uint64_t revision_ = 0;

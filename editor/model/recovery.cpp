@@ -61,7 +61,7 @@ graph::Status Autosaver::flush(const Document& doc) {
   if (!written_path_.empty() && written_path_ != path)
     fs::remove(written_path_, ec);  // the document was renamed (Save As) while dirty
   fs::create_directories(fs::path(path).parent_path(), ec);
-  auto st = graph::write_file_atomic(path, graph::save_graph(doc.graph()));
+  auto st = graph::write_file_atomic(path, doc.file_text());
   if (st) {
     written_path_ = path;
     written_revision_ = doc.revision();

@@ -560,3 +560,67 @@ TEST_F(CanvasHarness, NodeMenuBypassTogglesWhereATypeHasAPassThrough) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Wiring: a link dragged from an output and dropped on empty canvas opens the add-node
+// search there, listing only types that take it; the node chosen comes connected. A Boolean
+// dropped after Noise takes both its mesh (solid) and its tunnel (cut): one undo step.
+TEST_F(CanvasHarness, DroppingALinkOnEmptyCanvasAddsAConnectedNode) {
+  ASSERT_TRUE(disconnect(doc, {{"noise", "mesh"}, {"export_gltf", "mesh"}}).ok());
+  ASSERT_TRUE(connect(doc, {{"sweep", "tunnel"}, {"noise", "tunnel"}}).ok());
+  frame();
+  const std::size_t steps = doc.undo_count(), nodes = doc.graph().nodes().size();
+  const ImVec2 drop{700, 500};
+  drag(pin("noise", "mesh", true), drop);
+  frame();  // the search field takes keyboard focus
+  frame();
+  EXPECT_TRUE(ImGui::GetIO().WantTextInput) << "the drop opened no search";
+  EXPECT_EQ(doc.graph().nodes().size(), nodes) << "a drop adds nothing until a type is chosen";
+  ImGui::GetIO().AddInputCharactersUTF8("boolean");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  ASSERT_NE(doc.graph().find_node("boolean"), nullptr);
+  EXPECT_EQ(doc.graph().links_into("boolean", "solid"),
+            (std::vector<graph::Link>{{{"noise", "mesh"}, {"boolean", "solid"}}}));
+  EXPECT_EQ(doc.graph().links_into("boolean", "cut"),
+            (std::vector<graph::Link>{{{"noise", "tunnel"}, {"boolean", "cut"}}}));
+  EXPECT_EQ(doc.undo_count(), steps + 1) << "adding and wiring is one undo step";
+  EXPECT_EQ(doc.selection(), Selection{"boolean"});
+  // The new node's first input sits at the drop point.
+  frame();
+  const ImVec2 solid = pin("boolean", "solid", false);
+  EXPECT_NEAR(solid.x, drop.x, 1.0);
+  EXPECT_NEAR(solid.y, drop.y, 1.0);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.graph().find_node("boolean"), nullptr);
+  EXPECT_EQ(doc.graph().nodes().size(), nodes);
+}
+
+TEST_F(CanvasHarness, DropSearchListsOnlyTypesTakingTheOutputAndEscapeCancels) {
+  const std::size_t steps = doc.undo_count(), nodes = doc.graph().nodes().size();
+  drag(pin("spline", "curve", true), {700, 500});
+  frame();
+  frame();
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput);
+  ImGui::GetIO().AddInputCharactersUTF8("export");  // ExportGltf takes no Curve
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  EXPECT_EQ(doc.graph().find_node("export_gltf_2"), nullptr) << "a type taking no Curve was added";
+  EXPECT_EQ(doc.graph().nodes().size(), nodes);
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Escape]);
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "Escape closed the search";
+  EXPECT_EQ(doc.undo_count(), steps) << "Escape changed nothing";
+  EXPECT_EQ(doc.graph().nodes().size(), nodes);
+  // Dragging a link off an input and dropping it on empty canvas only takes it off.
+  const ImVec2 in = pin("sweep", "curve", false);
+  drag(in, {in.x - 40, in.y + 150});
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "a detached link opened the search";
+  EXPECT_TRUE(doc.graph().links_into("sweep", "curve").empty());
+}
+
+}  // namespace
+}  // namespace grotto::editor

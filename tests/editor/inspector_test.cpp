@@ -238,3 +238,75 @@ TEST_F(InspectorHarness, RightClickExposesAParamUnderATypedNameAndUnexposes) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// The canvas and the inspector side by side, drawn in the editor's order (canvas first), so a
+// click on the canvas changes the node the inspector shows within the frame.
+class CanvasAndInspector : public InspectorHarness {
+ protected:
+  void SetUp() override {
+    ctx_ = tests::make_test_imgui_context({1300, 900});
+    ASSERT_TRUE(add_node(doc, "Noise", 0, 0).ok());
+    ASSERT_TRUE(add_node(doc, "Noise", 0, 200).ok());
+    state.active_node = "noise";
+    both();
+    both();
+  }
+  void both() {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos({0, 0});
+    ImGui::SetNextWindowSize({700, 900});
+    ImGui::Begin("canvas", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+    draw_canvas(doc, state, eval);
+    ImGui::End();
+    ImGui::SetNextWindowPos({700, 0});
+    ImGui::SetNextWindowSize({600, 900});
+    ImGui::Begin("inspector");
+    draw_inspector(doc, state);
+    ImGui::End();
+    ImGui::Render();
+    for (auto& k : ImGui::GetIO().KeysDown) k = false;
+  }
+  void click_at(ImVec2 p) {
+    ImGui::GetIO().MousePos = p;
+    both();
+    ImGui::GetIO().MouseDown[0] = true;
+    both();
+    ImGui::GetIO().MouseDown[0] = false;
+    both();
+    both();
+  }
+  ImVec2 node_body(const std::string& id) {
+    ImVec2 a, b;
+    node_rect(state, doc.graph(), id, a, b);
+    return {(a.x + b.x) / 2 - 20, (a.y + b.y) / 2};
+  }
+  double amplitude_of(const std::string& id) const {
+    return std::get<double>(doc.graph().find_node(id)->params.at("amplitude"));
+  }
+  CanvasEval eval;
+};
+
+// Issue 12 (docs/editor.md: "Typing is one edit, committed on Enter or a click elsewhere"): a
+// value typed into a field was dropped when the user clicked another node instead of pressing
+// Enter: the field was no longer drawn, so it never saw itself lose the keys.
+TEST_F(CanvasAndInspector, ClickingAnotherNodeCommitsTheValueBeingTyped) {
+  click_at(centre("amplitude"));
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput) << "a click did not open a text field";
+  ImGui::GetIO().AddInputCharactersUTF8("55");
+  both();
+  EXPECT_EQ(amplitude_of("noise"), 1.0) << "a half-typed value reached the graph";
+  const std::size_t steps = doc.undo_count();
+  click_at(node_body("noise_2"));
+  ASSERT_EQ(state.active_node, "noise_2");
+  EXPECT_EQ(amplitude_of("noise"), 55.0) << "the typed value was dropped";
+  EXPECT_EQ(amplitude_of("noise_2"), 1.0) << "the typed value went to the node clicked";
+  EXPECT_EQ(doc.undo_count(), steps + 1) << "typing is one edit";
+  both();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput);
+}
+
+}  // namespace
+}  // namespace grotto::editor

@@ -11,20 +11,12 @@
 #include "graph/evaluator.hpp"
 #include "nodes/kernels/spline.hpp"
 #include "nodes/register_all.hpp"
+#include "tests/editor/chain_graph.hpp"
 
 namespace grotto::editor {
 namespace {
 
-// spline -> sweep -> noise -> export, built here so the test does not follow example files.
-Document chain() {
-  Document doc(nodes::builtin_registry());
-  const char* types[] = {"Spline", "Sweep", "Noise", "ExportGltf"};
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(add_node(doc, types[i], 260.0 * i, 0).ok());
-  EXPECT_TRUE(connect(doc, {{"spline", "curve"}, {"sweep", "curve"}}).ok());
-  EXPECT_TRUE(connect(doc, {{"sweep", "tube"}, {"noise", "mesh"}}).ok());
-  EXPECT_TRUE(connect(doc, {{"noise", "mesh"}, {"export_gltf", "mesh"}}).ok());
-  return doc;
-}
+Document chain() { return tests::chain_document(); }
 
 TEST(EditorScene, AutomaticDisplayShowsWhatTheExportNodeWrites) {
   Document doc = chain();
