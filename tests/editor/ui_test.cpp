@@ -745,3 +745,39 @@ TEST_F(EditorUi, SaveGroupAsFileWritesItAndTheCaveStaysTheSame) {
   EXPECT_EQ(saved["nodes"]["group"]["type"], "Subgraph");
   EXPECT_EQ(saved["nodes"]["group"]["params"]["path"], "lib/tunnel.json");
 }
+
+// Issue 12, Wiring: drag a link from Noise's mesh output, drop it on empty canvas, type a
+// type's name, Enter: the node comes connected, Boolean taking both solid and cut.
+TEST_F(EditorUi, DroppingALinkOnEmptyCanvasAddsAConnectedBoolean) {
+  start();
+  const json s0 = settled_state();
+  const double zoom = s0["zoom"].get<double>();
+  const json noise = s0["nodes"]["noise"], exporter = s0["nodes"]["export"];
+  // Noise's first output row (mesh): the pin on its right edge, half a row below the title.
+  const double px = noise[2].get<double>(), py = noise[1].get<double>() + (24 + 11) * zoom;
+  // Below the export node: nothing there in paper-default.
+  const double dx = exporter[0].get<double>() + 30, dy = exporter[3].get<double>() + 90 * zoom;
+  move_to(px, py);
+  xdo("mousedown 1");
+  for (int i = 1; i <= 8; ++i) move_to(px + (dx - px) * i / 8, py + (dy - py) * i / 8);
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_for_text_field()) << "the drop opened no search\n" << state().dump();
+  EXPECT_EQ(state()["node_count"], 8) << "a drop adds nothing until a type is chosen";
+  xdo("type --delay 20 boolean");
+  key("Return");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nodes"].contains("boolean_2"); }, 30))
+      << state().dump();
+  EXPECT_EQ(state()["undo_count"], 1) << "adding and wiring is one undo step";
+  const json r = state()["nodes"]["boolean_2"];
+  EXPECT_NEAR(r[0].get<double>(), dx, 3) << "the node is placed at the drop point";
+  move_to(dx, dy + 200 * zoom);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
+  const json saved = json::parse(read_file(graph_));
+  int wired = 0;
+  for (const auto& l : saved["links"]) {
+    if (l["from"] == "noise.mesh" && l["to"] == "boolean_2.solid") ++wired;
+    if (l["from"] == "noise.tunnel" && l["to"] == "boolean_2.cut") ++wired;
+  }
+  EXPECT_EQ(wired, 2) << saved["links"].dump();
+}
