@@ -10,6 +10,7 @@
 #include "editor/canvas/canvas.hpp"
 #include "editor/canvas/grouping.hpp"
 #include "editor/canvas/node_menu.hpp"
+#include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
 #include "editor/model/grouping.hpp"
@@ -620,6 +621,66 @@ TEST_F(CanvasHarness, DropSearchListsOnlyTypesTakingTheOutputAndEscapeCancels) {
   frame();
   EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "a detached link opened the search";
   EXPECT_TRUE(doc.graph().links_into("sweep", "curve").empty());
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Layout: a double-click on a link adds a reroute dot there, the link's path goes
+// through it, a drag moves it (one undo step), a click selects it and Delete removes it (not the
+// nodes). The graph never changes.
+TEST_F(CanvasHarness, RerouteDotsAddMoveAndDelete) {
+  const graph::Link link{{"noise", "mesh"}, {"export_gltf", "mesh"}};
+  const ImVec2 a = pin("noise", "mesh", true), b = pin("export_gltf", "mesh", false);
+  const ImVec2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2};
+  ASSERT_TRUE(link_at(state, doc.graph(), doc.layout(), mid).has_value());
+  const std::string before = graph::save_graph(doc.graph());
+  const std::size_t steps = doc.undo_count();
+  press(mid);
+  release(mid);
+  press(mid);
+  release(mid);
+  ASSERT_NE(doc.layout().find(link), nullptr) << "a double-click on the link added no dot";
+  ASSERT_EQ(doc.layout().find(link)->points.size(), 1u);
+  EXPECT_EQ(doc.undo_count(), steps + 1);
+
+  const ImVec2 low{mid.x, mid.y + 120};
+  drag(mid, low);
+  const CanvasPoint moved = doc.layout().find(link)->points[0];
+  const ImVec2 at = screen_to_canvas(state, low);
+  EXPECT_NEAR(moved.x, at.x, 1e-3);
+  EXPECT_NEAR(moved.y, at.y, 1e-3);
+  EXPECT_EQ(doc.undo_count(), steps + 2) << "a drag is one undo step";
+  // The drawn path goes through the dot, and no longer along the straight line.
+  EXPECT_EQ(link_path(state, doc.graph(), doc.layout(), link).size(), 3u);
+  EXPECT_TRUE(link_at(state, doc.graph(), doc.layout(), {low.x, low.y}).has_value());
+  EXPECT_FALSE(link_at(state, doc.graph(), doc.layout(), mid).has_value());
+
+  press(low);
+  release(low);
+  ASSERT_TRUE(state.dot_link.has_value()) << "a click did not select the dot";
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_EQ(doc.layout().find(link), nullptr) << "Delete left the dot";
+  EXPECT_EQ(doc.graph().nodes().size(), 4u) << "Delete removed nodes with the dot";
+  EXPECT_EQ(graph::save_graph(doc.graph()), before) << "a reroute changed the graph";
+  ASSERT_TRUE(doc.undo());
+  EXPECT_NE(doc.layout().find(link), nullptr);
+
+  ASSERT_TRUE(doc.undo());  // the move: the dot is back on the straight line
+  EXPECT_EQ(doc.layout().find(link)->points[0], (CanvasPoint{745, 35}));
+
+  // Alt+click adds one too, between the output and the first dot.
+  const ImVec2 near_a{a.x + 18, a.y};
+  ImGui::GetIO().KeyAlt = true;
+  press(near_a);
+  release(near_a);
+  ImGui::GetIO().KeyAlt = false;
+  EXPECT_EQ(doc.layout().find(link)->points.size(), 2u) << "Alt+click added no dot";
+  EXPECT_NEAR(doc.layout().find(link)->points[0].x, screen_to_canvas(state, near_a).x, 1e-3)
+      << "a dot nearer the output comes first";
 }
 
 }  // namespace
