@@ -19,6 +19,7 @@ target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
 add_library(grotto_editor_canvas STATIC
   canvas/canvas.cpp
   canvas/file_browser.cpp
+  canvas/frames.cpp
   canvas/grouping.cpp
   canvas/inspector.cpp
   canvas/node_menu.cpp

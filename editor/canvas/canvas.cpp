@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "editor/canvas/frames.hpp"
 #include "editor/canvas/grouping.hpp"
 #include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
@@ -269,6 +270,8 @@ void make_link(Document& doc, CanvasState& s, const graph::Link& link) {
   if (!st) s.hint = s.message = st.error().to_string();
 }
 
+constexpr const char* kFrameEntry = "#frame";  // the search's "Comment frame" entry
+
 // Opens the add-node search at canvas point `at`; a non-empty `from` connects what is added.
 void request_add_menu(CanvasState& s, ImVec2 at, graph::Endpoint from = {}) {
   s.is_add_menu_requested = true;
@@ -318,7 +321,17 @@ void add_node_menu(Document& doc, CanvasState& s) {
     if (ImGui::Selectable(label.c_str())) chosen = d->type_id;
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d->doc.c_str());
   }
-  if (!chosen.empty()) {
+  // Last, so Enter on an empty search still takes the first node type.
+  if (!from_port && doc.scope().empty() &&
+      (needle.empty() || std::string("comment frame").find(needle) != std::string::npos)) {
+    if (is_enter && chosen.empty()) chosen = kFrameEntry;
+    if (ImGui::Selectable("Comment frame  [Layout]")) chosen = kFrameEntry;
+  }
+  if (chosen == kFrameEntry) {
+    doc.selection().clear();
+    frame_selection(doc, s, s.add_menu_canvas_pos);
+    ImGui::CloseCurrentPopup();
+  } else if (!chosen.empty()) {
     const ImVec2 at = s.add_menu_canvas_pos;
     // Dropped from a link: the new node's first input row sits at the drop point.
     auto id = from_port ? add_node_connected(doc, chosen, at.x,
@@ -468,6 +481,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     const std::string under = node_at(s, g, mouse);
     const bool is_double_click = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
     s.dot_link.reset();
+    s.frame = -1;
     if (auto pin = pin_at(s, g, mouse)) {
       s.drag = CanvasState::Drag::kLink;
       s.link_node = pin->node;
@@ -508,6 +522,8 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
         s.active_node = under;
         s.drag = CanvasState::Drag::kNodes;
       }
+    } else if (press_frame(doc, s, mouse, is_double_click)) {
+      doc.selection().clear();  // a frame selected, moved or resized
     } else {
       if (!io.KeyShift && !io.KeyCtrl) doc.selection().clear();
       s.drag = CanvasState::Drag::kBox;
@@ -605,6 +621,8 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
           // A right click without a drag: the node's menu on a node, else add a node here.
           if (const std::string on = node_at(s, g, mouse); !on.empty()) {
             open_node_menu(s, doc.scope(), on);
+          } else if (const int f = frame_title_at(s, doc, mouse); f >= 0) {
+            open_frame_menu(s, doc, f);
           } else {
             request_add_menu(s, screen_to_canvas(s, mouse));
           }
@@ -617,6 +635,8 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
       break;
     case CanvasState::Drag::kFrameMove:
     case CanvasState::Drag::kFrameResize:
+      drag_frame(doc, s);
+      break;
     case CanvasState::Drag::kNone:
       break;
   }
@@ -626,6 +646,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
 
   // --- drawing -----------------------------------------------------------------------------
   const graph::Graph& now = doc.shown();  // after this frame's edits
+  draw_frames(dl, s, doc);
   for (const auto& l : now.links()) {
     const auto* out = find_port(now, l.from.node, l.from.port, true);
     draw_link_path(dl, link_path(s, now, shown_layout(doc), l),
@@ -646,6 +667,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   dl->PopClipRect();
   add_node_menu(doc, s);
   draw_node_menu(doc, s);
+  draw_frame_menu(doc, s);
 }
 
 void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
@@ -690,6 +712,11 @@ void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
         });
         break;
       }
+      if (s.frame >= 0) {
+        (void)remove_frame(doc, static_cast<std::size_t>(s.frame));
+        s.frame = -1;
+        break;
+      }
       if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
       break;
     case CanvasCommand::kFrameSelected:
@@ -721,6 +748,8 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
     run(CanvasCommand::kDuplicate);
   } else if (ctrl && pressed('G')) {
     handle_group_key(doc, s, {doc.selection().begin(), doc.selection().end()}, io.KeyShift);
+  } else if (ctrl && pressed('J')) {
+    frame_selection(doc, s, screen_to_canvas(s, io.MousePos));
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_A))) {
     run(CanvasCommand::kSelectAll);
   } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cctype>
+#include <functional>
 #include <map>
 
 #include "graph/serialize.hpp"
@@ -221,6 +222,95 @@ graph::Status rename_node(Document& doc, const std::string& id, const std::strin
   });
   if (st && doc.selection().erase(id)) doc.selection().insert(new_id);
   return st;
+}
+
+namespace {
+
+graph::Status frame_edit(Document& doc, std::size_t index, const std::string& label,
+                         const std::function<void(Frame&)>& edit,
+                         const std::string& coalesce_key = "") {
+  return doc.apply_layout(
+      label,
+      [&](Layout& layout) -> graph::Status {
+        if (index >= layout.frames.size())
+          return graph::Error{"", "", "", "there is no frame " + std::to_string(index)};
+        edit(layout.frames[index]);
+        return graph::ok_status();
+      },
+      coalesce_key);
+}
+
+graph::Status check_title(const std::string& title) {
+  if (title.size() > kMaxFrameTitle)
+    return graph::Error{"", "", "", "a frame title has at most 200 bytes; shorten it"};
+  return graph::ok_status();
+}
+
+}  // namespace
+
+graph::Expected<std::size_t> add_frame(Document& doc, Frame frame) {
+  if (auto st = check_title(frame.title); !st) return st.error();
+  frame.w = std::max(frame.w, kMinFrameSize);
+  frame.h = std::max(frame.h, kMinFrameSize);
+  std::size_t index = 0;
+  auto st = doc.apply_layout("Add frame", [&](Layout& layout) -> graph::Status {
+    if (layout.frames.size() >= kMaxFrames)
+      return graph::Error{"", "", "", "the graph has 1000 frames already"};
+    index = layout.frames.size();
+    layout.frames.push_back(frame);
+    return graph::ok_status();
+  });
+  if (!st) return st.error();
+  return index;
+}
+
+graph::Status move_frame(Document& doc, std::size_t index, const std::vector<std::string>& ids,
+                         double dx, double dy, const std::string& coalesce_key) {
+  return doc.apply_top(
+      "Move frame",
+      [&](graph::Graph& g) {
+        for (const auto& id : ids)
+          if (const auto* n = g.find_node(id))
+            if (auto st = g.set_ui(id, {n->ui.x + dx, n->ui.y + dy}); !st) return st;
+        return graph::ok_status();
+      },
+      coalesce_key,
+      [&](Layout& layout) -> graph::Status {
+        if (index >= layout.frames.size())
+          return graph::Error{"", "", "", "there is no frame " + std::to_string(index)};
+        layout.frames[index].x += dx;
+        layout.frames[index].y += dy;
+        return graph::ok_status();
+      });
+}
+
+graph::Status resize_frame(Document& doc, std::size_t index, double w, double h,
+                           const std::string& coalesce_key) {
+  return frame_edit(
+      doc, index, "Resize frame",
+      [&](Frame& f) {
+        f.w = std::max(w, kMinFrameSize);
+        f.h = std::max(h, kMinFrameSize);
+      },
+      coalesce_key);
+}
+
+graph::Status edit_frame(Document& doc, std::size_t index, const std::string& title,
+                         std::uint32_t rgb) {
+  if (auto st = check_title(title); !st) return st;
+  return frame_edit(doc, index, "Edit frame", [&](Frame& f) {
+    f.title = title;
+    f.rgb = rgb & 0xffffff;
+  });
+}
+
+graph::Status remove_frame(Document& doc, std::size_t index) {
+  return doc.apply_layout("Delete frame", [&](Layout& layout) -> graph::Status {
+    if (index >= layout.frames.size())
+      return graph::Error{"", "", "", "there is no frame " + std::to_string(index)};
+    layout.frames.erase(layout.frames.begin() + static_cast<std::ptrdiff_t>(index));
+    return graph::ok_status();
+  });
 }
 
 }  // namespace grotto::editor

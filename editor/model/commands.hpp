@@ -2,6 +2,7 @@
 // They go through Graph's checks; a refused edit returns the graph's message and changes nothing.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,20 @@ graph::Status duplicate_selection(Document& doc, double dx, double dy);
 // graph's checks apply: a malformed or taken id is refused with its message. The selection
 // follows the rename.
 graph::Status rename_node(Document& doc, const std::string& id, const std::string& new_id);
+
+// Comment frames (editor/model/layout.hpp), at the top level; each is one undo step (a drag or
+// resize coalesced by `coalesce_key`). A bad index or a title past kMaxFrameTitle is refused.
+// Adds `frame` on top of the others; returns its index.
+graph::Expected<std::size_t> add_frame(Document& doc, Frame frame);
+// Moves frame `index` and the nodes `ids` (those inside it) by (dx, dy) canvas units.
+graph::Status move_frame(Document& doc, std::size_t index, const std::vector<std::string>& ids,
+                         double dx, double dy, const std::string& coalesce_key = "");
+// Sets its size, at least kMinFrameSize each way.
+graph::Status resize_frame(Document& doc, std::size_t index, double w, double h,
+                           const std::string& coalesce_key = "");
+// Renames and recolours it (0xRRGGBB).
+graph::Status edit_frame(Document& doc, std::size_t index, const std::string& title,
+                         std::uint32_t rgb);
+graph::Status remove_frame(Document& doc, std::size_t index);
 
 }  // namespace grotto::editor

@@ -81,17 +81,20 @@ void Document::push_undo(const std::string& label, const std::string& coalesce_k
 }
 
 graph::Status Document::apply_top(const std::string& label, const EditFn& edit,
-                                  const std::string& coalesce_key) {
+                                  const std::string& coalesce_key, const LayoutFn& layout_edit) {
   auto copy = std::make_shared<graph::Graph>(*graph_);
   if (auto s = edit(*copy); !s) return s;
+  Layout layout = layout_;
+  if (layout_edit)
+    if (auto s = layout_edit(layout); !s) return s;
   push_undo(label, coalesce_key);
+  layout_ = std::move(layout);
   prune_layout(layout_, *copy);
   set_graph(std::move(copy), next_state_id_++);
   return graph::ok_status();
 }
 
-graph::Status Document::apply_layout(const std::string& label,
-                                     const std::function<graph::Status(Layout&)>& edit,
+graph::Status Document::apply_layout(const std::string& label, const LayoutFn& edit,
                                      const std::string& coalesce_key) {
   Layout copy = layout_;
   if (auto s = edit(copy); !s) return s;

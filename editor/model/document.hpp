@@ -20,6 +20,7 @@ namespace grotto::editor {
 using Selection = std::set<std::string>;
 
 using EditFn = std::function<graph::Status(graph::Graph&)>;
+using LayoutFn = std::function<graph::Status(Layout&)>;
 
 // Where the canvas is: the ids of the groups entered from the top level, outermost first
 // (empty = the top level). View state, like the selection; the breadcrumb shows it.
@@ -61,15 +62,15 @@ class Document {
                       const std::string& coalesce_key = "");
   // apply() on the whole graph, whatever the scope (for edits that name their own GroupPath,
   // and for the viewport's control points, which belong to top-level nodes).
+  // `layout_edit`, when given, edits the layout in the same step (a frame moving its nodes).
   graph::Status apply_top(const std::string& label, const EditFn& edit,
-                          const std::string& coalesce_key = "");
+                          const std::string& coalesce_key = "", const LayoutFn& layout_edit = {});
   // The reroute dots and comment frames (view state, saved in the file's "view"). A graph edit
   // that removes a link also removes its dots, in the same undo step.
   const Layout& layout() const { return layout_; }
   // Runs `edit` on a copy of the layout; on success it becomes one undo step named `label`
   // (coalescing as apply() does). The graph does not change, so no cache key does either.
-  graph::Status apply_layout(const std::string& label,
-                             const std::function<graph::Status(Layout&)>& edit,
+  graph::Status apply_layout(const std::string& label, const LayoutFn& edit,
                              const std::string& coalesce_key = "");
   // The graph file's text, with the layout: what save() writes and recovery keeps.
   std::string file_text() const;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/frames.hpp"
 #include "editor/canvas/grouping.hpp"
 #include "editor/canvas/node_menu.hpp"
 #include "editor/canvas/reroutes.hpp"
@@ -681,6 +682,84 @@ TEST_F(CanvasHarness, RerouteDotsAddMoveAndDelete) {
   EXPECT_EQ(doc.layout().find(link)->points.size(), 2u) << "Alt+click added no dot";
   EXPECT_NEAR(doc.layout().find(link)->points[0].x, screen_to_canvas(state, near_a).x, 1e-3)
       << "a dot nearer the output comes first";
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Layout: Ctrl+J frames the selection and asks for a title; dragging the frame's title
+// moves it with the nodes inside it (one undo step); its corner resizes it; a click selects it
+// and Delete removes the frame only. The graph's params and links never change.
+TEST_F(CanvasHarness, CommentFramesHoldMoveResizeAndDelete) {
+  state.pan = {80, 160};  // room above the nodes for the frame's title
+  frame();
+  doc.selection() = {"spline", "sweep"};
+  move({900, 600});
+  key('J', true);
+  frame();
+  frame();
+  ASSERT_EQ(doc.layout().frames.size(), 1u) << "Ctrl+J added no frame";
+  const Frame f0 = doc.layout().frames[0];
+  EXPECT_LT(f0.x, 0);
+  EXPECT_GT(f0.x + f0.w, 260 + kNodeWidth) << "the frame holds both nodes";
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput) << "the title field has no keys";
+  ImGui::GetIO().KeysDown[ImGui::GetIO().KeyMap[ImGuiKey_A]] = true;
+  ImGui::GetIO().KeyCtrl = true;
+  frame();
+  ImGui::GetIO().KeyCtrl = false;
+  ImGui::GetIO().AddInputCharactersUTF8("Tube");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  EXPECT_EQ(doc.layout().frames[0].title, "Tube");
+  frame();
+
+  const auto title = state.item_rects.at("frame/0/title");
+  const ImVec2 grab{title[0] + 40, (title[1] + title[3]) / 2};
+  const std::size_t steps = doc.undo_count();
+  const double noise_x = doc.graph().find_node("noise")->ui.x;
+  drag(grab, {grab.x + 100, grab.y + 60});
+  EXPECT_EQ(doc.undo_count(), steps + 1) << "a frame drag is one undo step";
+  EXPECT_NEAR(doc.layout().frames[0].x, f0.x + 100 / state.zoom, 1e-3);
+  EXPECT_NEAR(doc.graph().find_node("spline")->ui.x, 100 / state.zoom, 1e-3);
+  EXPECT_NEAR(doc.graph().find_node("sweep")->ui.y, 60 / state.zoom, 1e-3);
+  EXPECT_EQ(doc.graph().find_node("noise")->ui.x, noise_x) << "a node outside the frame moved";
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.graph().find_node("spline")->ui.x, 0);
+  EXPECT_EQ(doc.layout().frames[0].x, f0.x);
+
+  frame();
+  const auto corner = state.item_rects.at("frame/0/corner");
+  const ImVec2 grip{(corner[0] + corner[2]) / 2, (corner[1] + corner[3]) / 2};
+  drag(grip, {grip.x + 80, grip.y + 40});
+  EXPECT_NEAR(doc.layout().frames[0].w, f0.w + 80 / state.zoom, 2);
+  EXPECT_NEAR(doc.layout().frames[0].h, f0.h + 40 / state.zoom, 2);
+  EXPECT_EQ(doc.graph().find_node("spline")->ui.x, 0) << "a resize moved a node";
+
+  press(grab);
+  release(grab);
+  EXPECT_EQ(state.frame, 0) << "a click on the title did not select the frame";
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_TRUE(doc.layout().frames.empty()) << "Delete left the frame";
+  EXPECT_EQ(doc.graph().nodes().size(), 4u) << "Delete took the frame's nodes";
+}
+
+TEST_F(CanvasHarness, FrameMenuRecoloursAndDeletes) {
+  ASSERT_TRUE(add_frame(doc, {"Noise", 0x3a6ea5, 500, -40, 260, 200}).ok());
+  frame();
+  const auto title = state.item_rects.at("frame/0/title");
+  const ImVec2 at{title[0] + 40, (title[1] + title[3]) / 2};
+  press(at, 1);
+  release(at, 1);
+  frame();
+  ASSERT_TRUE(state.item_rects.count("frame_menu/colour3")) << "right-click opened no menu";
+  const auto c = state.item_rects.at("frame_menu/colour3");
+  press({(c[0] + c[2]) / 2, (c[1] + c[3]) / 2});
+  release({(c[0] + c[2]) / 2, (c[1] + c[3]) / 2});
+  EXPECT_NE(doc.layout().frames[0].rgb, 0x3a6ea5u) << "the colour did not change";
+  EXPECT_EQ(doc.layout().frames[0].title, "Noise");
 }
 
 }  // namespace

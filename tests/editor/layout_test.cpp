@@ -242,5 +242,40 @@ TEST(Layout, ALinkGivenTwiceOrADanglingOneIsHandled) {
   EXPECT_TRUE(l.empty());
 }
 
+TEST(Frames, MovingAFrameMovesItsNodesInOneUndoStep) {
+  Document doc = chain();
+  auto index = add_frame(doc, {"Stages", 0x4f8a4f, -30, -60, 520, 200});
+  ASSERT_TRUE(index.ok());
+  const std::size_t steps = doc.undo_count();
+  for (int i = 0; i < 3; ++i)
+    ASSERT_TRUE(move_frame(doc, index.value(), {"spline", "sweep"}, 10, 5, "frame"));
+  doc.end_coalescing();
+  EXPECT_EQ(doc.undo_count(), steps + 1);
+  EXPECT_EQ(doc.layout().frames[0].x, 0);
+  EXPECT_EQ(doc.graph().find_node("sweep")->ui, (graph::NodeUi{290, 15}));
+  EXPECT_EQ(doc.graph().find_node("noise")->ui, (graph::NodeUi{520, 0}));
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.layout().frames[0].x, -30);
+  EXPECT_EQ(doc.graph().find_node("sweep")->ui, (graph::NodeUi{260, 0}));
+}
+
+TEST(Frames, EditsAreCheckedAndUndoable) {
+  Document doc = chain();
+  ASSERT_TRUE(add_frame(doc, {"a", 0x123456, 0, 0, 10, 10}).ok());
+  EXPECT_EQ(doc.layout().frames[0].w, kMinFrameSize) << "a frame is at least 60 x 60";
+  EXPECT_FALSE(edit_frame(doc, 0, std::string(201, 'x'), 0).ok());
+  EXPECT_FALSE(edit_frame(doc, 1, "b", 0).ok()) << "no frame 1";
+  ASSERT_TRUE(edit_frame(doc, 0, "Tunnels", 0x8a3b3b));
+  EXPECT_EQ(doc.layout().frames[0].title, "Tunnels");
+  ASSERT_TRUE(resize_frame(doc, 0, 300, 20));
+  EXPECT_EQ(doc.layout().frames[0].h, kMinFrameSize);
+  EXPECT_FALSE(remove_frame(doc, 3).ok());
+  ASSERT_TRUE(remove_frame(doc, 0));
+  EXPECT_TRUE(doc.layout().empty());
+  EXPECT_TRUE(doc.is_dirty());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.layout().frames.size(), 1u);
+}
+
 }  // namespace
 }  // namespace grotto::editor
