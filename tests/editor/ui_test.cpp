@@ -781,3 +781,35 @@ TEST_F(EditorUi, DroppingALinkOnEmptyCanvasAddsAConnectedBoolean) {
   }
   EXPECT_EQ(wired, 2) << saved["links"].dump();
 }
+
+// Issue 12, Layout: a comment frame stored in the file's "view"; dragging its title with the
+// real mouse moves it and the nodes inside it, and the saved file has the new positions.
+TEST_F(EditorUi, DraggingAFrameMovesTheNodesInsideIt) {
+  json g = json::parse(read_file(graph_));
+  g["view"] = {{"frames",
+                {{{"color", "#4f8a4f"}, {"title", "Tube"}, {"x", -30}, {"y", -60}, {"w", 510},
+                  {"h", 190}}}}};
+  std::ofstream(graph_, std::ios::binary) << g.dump(2);
+  start();
+  const json s0 = settled_state();
+  ASSERT_TRUE(s0["items"].contains("frame/0/title")) << s0.dump();
+  const double zoom = s0["zoom"].get<double>();
+  const json t = s0["items"]["frame/0/title"];
+  const double x = t[0].get<double>() + 60, y = (t[1].get<double>() + t[3].get<double>()) / 2;
+  move_to(x, y);
+  xdo("mousedown 1");
+  for (int i = 1; i <= 8; ++i) move_to(x + 15 * i, y + 10 * i);
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30)) << state().dump();
+  move_to(x + 120, y + 300);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
+  const json saved = json::parse(read_file(graph_));
+  const double dx = 120 / zoom, dy = 80 / zoom;
+  EXPECT_NEAR(saved["nodes"]["spline"]["ui"]["x"].get<double>(), dx, 2) << saved["nodes"].dump();
+  EXPECT_NEAR(saved["nodes"]["sweep"]["ui"]["x"].get<double>(), 260 + dx, 2);
+  EXPECT_NEAR(saved["nodes"]["sweep"]["ui"]["y"].get<double>(), dy, 2);
+  EXPECT_EQ(saved["nodes"]["noise"]["ui"]["x"].get<double>(), 520) << "a node outside moved";
+  EXPECT_NEAR(saved["view"]["frames"][0]["x"].get<double>(), -30 + dx, 2);
+  EXPECT_EQ(saved["view"]["frames"][0]["title"], "Tube");
+}
