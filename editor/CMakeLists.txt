@@ -22,6 +22,7 @@ add_library(grotto_editor_canvas STATIC
   canvas/frames.cpp
   canvas/grouping.cpp
   canvas/inspector.cpp
+  canvas/minimap.cpp
   canvas/node_menu.cpp
   canvas/number_field.cpp
   canvas/reroutes.cpp

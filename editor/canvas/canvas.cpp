@@ -8,6 +8,7 @@
 
 #include "editor/canvas/frames.hpp"
 #include "editor/canvas/grouping.hpp"
+#include "editor/canvas/minimap.hpp"
 #include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/wiring.hpp"
@@ -482,7 +483,9 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     const bool is_double_click = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
     s.dot_link.reset();
     s.frame = -1;
-    if (auto pin = pin_at(s, g, mouse)) {
+    if (is_on_minimap(s, mouse)) {
+      s.drag = CanvasState::Drag::kMinimap;
+    } else if (auto pin = pin_at(s, g, mouse)) {
       s.drag = CanvasState::Drag::kLink;
       s.link_node = pin->node;
       s.link_port = pin->port;
@@ -637,6 +640,9 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     case CanvasState::Drag::kFrameResize:
       drag_frame(doc, s);
       break;
+    case CanvasState::Drag::kMinimap:
+      drag_minimap(s, mouse);
+      break;
     case CanvasState::Drag::kNone:
       break;
   }
@@ -659,6 +665,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     draw_link(dl, pin_position(s, now, s.add_menu_from.node, s.add_menu_from.port, true),
               canvas_to_screen(s, s.add_menu_canvas_pos), port_color(now, from->type), s.zoom);
   for (const auto& [id, n] : now.nodes()) draw_node(dl, s, doc, id, eval);
+  draw_minimap(dl, s, doc);
   if (!s.hint.empty() && s.drag == CanvasState::Drag::kNone)
     dl->AddText({s.origin.x + 8, end.y - 22}, kErrorColor, s.hint.c_str());
   if (now.nodes().empty())

@@ -60,7 +60,17 @@ struct CanvasState {
   std::map<std::string, std::vector<graph::Vec3>> derived_tangents;
 
   // Interaction in progress.
-  enum class Drag { kNone, kNodes, kLink, kBox, kPan, kReroute, kFrameMove, kFrameResize };
+  enum class Drag {
+    kNone,
+    kNodes,
+    kLink,
+    kBox,
+    kPan,
+    kReroute,
+    kFrameMove,
+    kFrameResize,
+    kMinimap
+  };
   Drag drag = Drag::kNone;
   std::string click_node;  // a selected node pressed without Shift/Ctrl: alone if not dragged
   std::string link_node, link_port;  // the pin a link drag started from
@@ -78,6 +88,10 @@ struct CanvasState {
   int frame_menu = -1;
   std::string frame_title;
   bool is_frame_menu_requested = false;
+  // The minimap drawn last frame (editor/canvas/minimap.hpp): its screen rectangle and the canvas
+  // point at its top-left, canvas units to pixels (0 = not shown).
+  ImVec2 minimap_min{0, 0}, minimap_max{0, 0}, minimap_canvas_min{0, 0};
+  float minimap_scale = 0;
   bool is_add_menu_requested = false;
   // The node context menu (editor/canvas/node_menu.hpp): its node, the id being typed, why a
   // rename was refused, and the node whose help window is open ("" = none).

@@ -10,6 +10,7 @@
 #include "editor/canvas/canvas.hpp"
 #include "editor/canvas/frames.hpp"
 #include "editor/canvas/grouping.hpp"
+#include "editor/canvas/minimap.hpp"
 #include "editor/canvas/node_menu.hpp"
 #include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
@@ -760,6 +761,44 @@ TEST_F(CanvasHarness, FrameMenuRecoloursAndDeletes) {
   release({(c[0] + c[2]) / 2, (c[1] + c[3]) / 2});
   EXPECT_NE(doc.layout().frames[0].rgb, 0x3a6ea5u) << "the colour did not change";
   EXPECT_EQ(doc.layout().frames[0].title, "Noise");
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Layout: a minimap only while the graph is larger than the canvas; a click on it
+// centres the canvas there, a drag pans on, and the graph does not change.
+TEST_F(CanvasHarness, MinimapShowsWhenTheGraphDoesNotFitAndAClickPansThere) {
+  frame();
+  EXPECT_FALSE(state.item_rects.count("minimap")) << "everything fits: no minimap";
+  zoom_about(state, 3.0f, {0, 0});
+  frame();
+  ASSERT_TRUE(state.item_rects.count("minimap")) << "the graph is larger than the canvas";
+  const auto r = state.item_rects.at("minimap");
+  EXPECT_GT(r[0], 1280 - 260);  // in the bottom-right corner
+  EXPECT_GT(r[1], 800 - 190);
+  // Where export_gltf's centre is on the map: click there, the canvas centres on it.
+  const graph::NodeUi ui = doc.graph().find_node("export_gltf")->ui;
+  const ImVec2 target{static_cast<float>(ui.x) + kNodeWidth / 2, static_cast<float>(ui.y) + 30};
+  const ImVec2 on_map{
+      state.minimap_min.x + (target.x - state.minimap_canvas_min.x) * state.minimap_scale,
+      state.minimap_min.y + (target.y - state.minimap_canvas_min.y) * state.minimap_scale};
+  const std::size_t steps = doc.undo_count();
+  press(on_map);
+  release(on_map);
+  const ImVec2 centre = screen_to_canvas(
+      state, {state.origin.x + state.size.x / 2, state.origin.y + state.size.y / 2});
+  EXPECT_NEAR(centre.x, target.x, 2 / state.minimap_scale);
+  EXPECT_NEAR(centre.y, target.y, 2 / state.minimap_scale);
+  EXPECT_EQ(doc.undo_count(), steps) << "panning is no edit";
+  EXPECT_TRUE(doc.selection().empty()) << "a click on the map selected nodes under it";
+  // A drag on the map keeps panning.
+  const ImVec2 pan0 = state.pan;
+  drag(on_map, {on_map.x - 30, on_map.y});
+  EXPECT_GT(state.pan.x, pan0.x) << "dragging left on the map moves the view left";
 }
 
 }  // namespace
