@@ -407,6 +407,13 @@ void frame_nodes(CanvasState& s, const Document& doc, bool is_selection_only) {
     x1 = std::max(x1, static_cast<float>(n.ui.x) + kNodeWidth);
     y1 = std::max(y1, static_cast<float>(n.ui.y) + node_height(g.decl(n)));
   }
+  if (!is_selection_only || doc.selection().empty())
+    for (const auto& f : shown_layout(doc).frames) {  // all: the comment frames too
+      x0 = std::min(x0, static_cast<float>(f.x));
+      y0 = std::min(y0, static_cast<float>(f.y));
+      x1 = std::max(x1, static_cast<float>(f.x + f.w));
+      y1 = std::max(y1, static_cast<float>(f.y + f.h));
+    }
   if (x0 > x1 || s.size.x <= 0 || s.size.y <= 0) return;
   const float margin = 40.0f;
   s.zoom =

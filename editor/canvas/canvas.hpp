@@ -139,7 +139,7 @@ ImVec2 screen_to_canvas(const CanvasState& state, ImVec2 screen);
 
 // Zooms by `factor` keeping the canvas point under `screen_pivot` fixed.
 void zoom_about(CanvasState& state, float factor, ImVec2 screen_pivot);
-// Fits the nodes (the selection, or all when empty) into the canvas area.
+// Fits the nodes (the selection, or all and the comment frames when empty) into the canvas area.
 void frame_nodes(CanvasState& state, const Document& doc, bool is_selection_only);
 
 // Why `from` (an output) cannot feed `to` (an input), or "" if the types match.

@@ -8,6 +8,7 @@ namespace grotto::editor {
 namespace {
 
 constexpr float kMaxWidth = 220.0f, kMaxHeight = 150.0f, kInset = 10.0f;  // screen pixels
+constexpr float kMinCanvasWidth = 240.0f, kMinCanvasHeight = 160.0f;  // smaller: no map
 
 ImVec2 to_map(const CanvasState& s, ImVec2 c) {
   return {s.minimap_min.x + (c.x - s.minimap_canvas_min.x) * s.minimap_scale,
@@ -56,12 +57,16 @@ void draw_minimap(ImDrawList* dl, CanvasState& s, const Document& doc) {
   // move as the view (part of what the map shows) does.
   const bool is_frozen = s.drag == CanvasState::Drag::kMinimap && s.minimap_scale > 0;
   if (!is_frozen) {
-    if (nodes.empty() || is_all_visible || s.size.x < 3 * kMaxWidth || s.size.y < 2 * kMaxHeight) {
+    if (nodes.empty() || is_all_visible || s.size.x < kMinCanvasWidth ||
+        s.size.y < kMinCanvasHeight) {
       s.minimap_scale = 0;
       return;
     }
     grow(view_lo, view_hi);  // the map shows the visible area too
-    const float scale = std::min(kMaxWidth / (hi.x - lo.x), kMaxHeight / (hi.y - lo.y));
+    // At most a third of the canvas each way.
+    const float max_w = std::min(kMaxWidth, s.size.x / 3),
+                max_h = std::min(kMaxHeight, s.size.y / 3);
+    const float scale = std::min(max_w / (hi.x - lo.x), max_h / (hi.y - lo.y));
     const ImVec2 size{(hi.x - lo.x) * scale, (hi.y - lo.y) * scale};
     s.minimap_scale = scale;
     s.minimap_canvas_min = lo;
