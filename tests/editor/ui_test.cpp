@@ -199,6 +199,16 @@ class EditorUi : public ::testing::Test {
     xdo("click 1");
   }
   void key(const std::string& keys) { xdo("key --clearmodifiers " + keys); }
+  // Presses the left button at (x, y) and waits until the editor drew a frame with it down: the
+  // ImGui backend reads the cursor when a frame starts, so moves sent before that frame would
+  // make the press land where the drag already went (a loaded machine batches them).
+  void press_at(double x, double y) {
+    move_to(x, y);
+    const json before = settled_state();
+    const auto f0 = before["frame"].get<long>();
+    xdo("mousedown 1");
+    EXPECT_TRUE(wait_state([&](const json& s) { return s["frame"].get<long>() > f0; }, 20));
+  }
   // A plain click on an inspector number field turns it into a text field; type `value`, Enter.
   void type_param(const std::string& param, const std::string& value) {
     const json r = settled_state()["params"][param];
@@ -757,8 +767,7 @@ TEST_F(EditorUi, DroppingALinkOnEmptyCanvasAddsAConnectedBoolean) {
   const double px = noise[2].get<double>(), py = noise[1].get<double>() + (24 + 11) * zoom;
   // Below the export node: nothing there in paper-default.
   const double dx = exporter[0].get<double>() + 30, dy = exporter[3].get<double>() + 90 * zoom;
-  move_to(px, py);
-  xdo("mousedown 1");
+  press_at(px, py);
   for (int i = 1; i <= 8; ++i) move_to(px + (dx - px) * i / 8, py + (dy - py) * i / 8);
   xdo("mouseup 1");
   ASSERT_TRUE(wait_for_text_field()) << "the drop opened no search\n" << state().dump();
@@ -796,8 +805,7 @@ TEST_F(EditorUi, DraggingAFrameMovesTheNodesInsideIt) {
   const double zoom = s0["zoom"].get<double>();
   const json t = s0["items"]["frame/0/title"];
   const double x = t[0].get<double>() + 60, y = (t[1].get<double>() + t[3].get<double>()) / 2;
-  move_to(x, y);
-  xdo("mousedown 1");
+  press_at(x, y);
   for (int i = 1; i <= 8; ++i) move_to(x + 15 * i, y + 10 * i);
   xdo("mouseup 1");
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30)) << state().dump();
