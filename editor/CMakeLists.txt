@@ -17,6 +17,7 @@ target_link_libraries(grotto_editor_model PUBLIC grotto_graph Threads::Threads
 
 # Node canvas and inspector: Dear ImGui draw lists and widgets only, no GL or window.
 add_library(grotto_editor_canvas STATIC
+  canvas/add_menu.cpp
   canvas/canvas.cpp
   canvas/file_browser.cpp
   canvas/frames.cpp
