@@ -1,4 +1,5 @@
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/add_menu.hpp"
 #include "editor/canvas/node_menu.hpp"
 
 #include <algorithm>
@@ -7,7 +8,10 @@
 #include <cstdio>
 #include <vector>
 
+#include "editor/canvas/frames.hpp"
 #include "editor/canvas/grouping.hpp"
+#include "editor/canvas/minimap.hpp"
+#include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
 #include "graph/compose.hpp"
 
@@ -34,8 +38,7 @@ float node_height(const graph::NodeDecl& decl) {
 }
 
 ImU32 port_color(const graph::Graph& g, const std::string& type) {
-  const auto* info = g.registry().find_port_type(type);
-  return info ? info->color : IM_COL32(170, 170, 170, 255);
+  return port_type_color(g, type);
 }
 
 const graph::PortDecl* find_port(const graph::Graph& g, const std::string& node,
@@ -269,48 +272,6 @@ void make_link(Document& doc, CanvasState& s, const graph::Link& link) {
   if (!st) s.hint = s.message = st.error().to_string();
 }
 
-void add_node_menu(Document& doc, CanvasState& s) {
-  if (s.is_add_menu_requested) {
-    ImGui::OpenPopup("add_node");
-    s.search[0] = '\0';
-    s.is_add_menu_requested = false;
-  }
-  if (!ImGui::BeginPopup("add_node")) return;
-  // The search field swallows Escape (it only reverts the text): close the popup ourselves.
-  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) {
-    ImGui::CloseCurrentPopup();
-    ImGui::EndPopup();
-    return;
-  }
-  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-  const bool is_enter = ImGui::InputTextWithHint(
-      "##search", "search nodes", s.search, sizeof s.search, ImGuiInputTextFlags_EnterReturnsTrue);
-  std::string needle = s.search;
-  std::transform(needle.begin(), needle.end(), needle.begin(), ::tolower);
-  std::string chosen;
-  for (const auto* d : doc.registry().nodes()) {
-    if (d->is_composite) continue;  // made from a selection (Ctrl+G) or a file, not empty
-    std::string hay = d->type_id + " " + d->category + " " + d->doc;
-    std::transform(hay.begin(), hay.end(), hay.begin(), ::tolower);
-    if (!needle.empty() && hay.find(needle) == std::string::npos) continue;
-    if (is_enter && chosen.empty()) chosen = d->type_id;
-    const std::string label = d->type_id + "  [" + d->category + "]";
-    if (ImGui::Selectable(label.c_str())) chosen = d->type_id;
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", d->doc.c_str());
-  }
-  if (!chosen.empty()) {
-    auto id = add_node(doc, chosen, s.add_menu_canvas_pos.x, s.add_menu_canvas_pos.y);
-    if (id) {
-      doc.selection() = {id.value()};
-      s.active_node = id.value();
-    } else {
-      s.message = id.error().to_string();
-    }
-    ImGui::CloseCurrentPopup();
-  }
-  ImGui::EndPopup();
-}
-
 }  // namespace
 
 std::string node_badge(const graph::Graph& graph, const CanvasEval& eval, const std::string& id,
@@ -368,6 +329,13 @@ void frame_nodes(CanvasState& s, const Document& doc, bool is_selection_only) {
     x1 = std::max(x1, static_cast<float>(n.ui.x) + kNodeWidth);
     y1 = std::max(y1, static_cast<float>(n.ui.y) + node_height(g.decl(n)));
   }
+  if (!is_selection_only || doc.selection().empty())
+    for (const auto& f : shown_layout(doc).frames) {  // all: the comment frames too
+      x0 = std::min(x0, static_cast<float>(f.x));
+      y0 = std::min(y0, static_cast<float>(f.y));
+      x1 = std::max(x1, static_cast<float>(f.x + f.w));
+      y1 = std::max(y1, static_cast<float>(f.y + f.h));
+    }
   if (x0 > x1 || s.size.x <= 0 || s.size.y <= 0) return;
   const float margin = 40.0f;
   s.zoom =
@@ -387,6 +355,11 @@ std::string type_refusal(const graph::Graph& g, const graph::Endpoint& from,
     return from.to_string() + " gives " + out->type + " but " + to.to_string() + " takes " +
            in->type;
   return "";
+}
+
+ImU32 port_type_color(const graph::Graph& g, const std::string& type) {
+  const auto* info = g.registry().find_port_type(type);
+  return info ? info->color : IM_COL32(170, 170, 170, 255);
 }
 
 ImU32 category_color(const std::string& category) {
@@ -441,11 +414,17 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
     s.hint.clear();
     s.drag_start = mouse;
     const std::string under = node_at(s, g, mouse);
-    if (auto pin = pin_at(s, g, mouse)) {
+    const bool is_double_click = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
+    s.dot_link.reset();
+    s.frame = -1;
+    if (is_on_minimap(s, mouse)) {
+      s.drag = CanvasState::Drag::kMinimap;
+    } else if (auto pin = pin_at(s, g, mouse)) {
       s.drag = CanvasState::Drag::kLink;
       s.link_node = pin->node;
       s.link_port = pin->port;
       s.is_link_from_output = pin->is_output;
+      s.is_link_detached = false;
       if (!pin->is_output) {
         // Dragging a link off an input takes it off, still attached to its source.
         const auto links = g.links_into(pin->node, pin->port);
@@ -455,14 +434,16 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
             s.link_node = l.from.node;
             s.link_port = l.from.port;
             s.is_link_from_output = true;
+            s.is_link_detached = true;
           }
         }
       }
+    } else if (under.empty() && press_reroute(doc, s, mouse, is_double_click)) {
+      // a dot selected or dragged, or one added on a link
     } else if (!under.empty()) {
       const ImVec2 eye = display_toggle_center(s, g, under);
       const float ex = mouse.x - eye.x, ey = mouse.y - eye.y;
-      if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
-          g.find_node(under)->type == graph::kGroupType) {
+      if (is_double_click && g.find_node(under)->type == graph::kGroupType) {
         enter_group(doc, s, under);  // the canvas shows its inside from the next frame
       } else if (ex * ex + ey * ey <= 64.0f * s.zoom * s.zoom) {
         const std::string shown = scope_prefix(doc) + under;  // as the evaluation names it
@@ -478,6 +459,8 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
         s.active_node = under;
         s.drag = CanvasState::Drag::kNodes;
       }
+    } else if (press_frame(doc, s, mouse, is_double_click)) {
+      doc.selection().clear();  // a frame selected, moved or resized
     } else {
       if (!io.KeyShift && !io.KeyCtrl) doc.selection().clear();
       s.drag = CanvasState::Drag::kBox;
@@ -540,7 +523,11 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
         }
       }
       if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-        if (link) make_link(doc, s, *link);
+        if (link)
+          make_link(doc, s, *link);
+        else if (!target && s.is_link_from_output && !s.is_link_detached && is_hovered &&
+                 node_at(s, g, mouse).empty())
+          request_add_menu(s, screen_to_canvas(s, mouse), {s.link_node, s.link_port});
         s.drag = CanvasState::Drag::kNone;
       }
       break;
@@ -571,31 +558,48 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
           // A right click without a drag: the node's menu on a node, else add a node here.
           if (const std::string on = node_at(s, g, mouse); !on.empty()) {
             open_node_menu(s, doc.scope(), on);
+          } else if (const int f = frame_title_at(s, doc, mouse); f >= 0) {
+            open_frame_menu(s, doc, f);
           } else {
-            s.is_add_menu_requested = true;
-            s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+            request_add_menu(s, screen_to_canvas(s, mouse));
           }
         }
         s.drag = CanvasState::Drag::kNone;
       }
       break;
+    case CanvasState::Drag::kReroute:
+      drag_reroute(doc, s, mouse);
+      break;
+    case CanvasState::Drag::kFrameMove:
+    case CanvasState::Drag::kFrameResize:
+      drag_frame(doc, s);
+      break;
+    case CanvasState::Drag::kMinimap:
+      drag_minimap(s, mouse);
+      break;
     case CanvasState::Drag::kNone:
       break;
   }
   if (is_hovered && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Tab)) && !io.WantTextInput) {
-    s.is_add_menu_requested = true;
-    s.add_menu_canvas_pos = screen_to_canvas(s, mouse);
+    request_add_menu(s, screen_to_canvas(s, mouse));
   }
 
   // --- drawing -----------------------------------------------------------------------------
   const graph::Graph& now = doc.shown();  // after this frame's edits
+  draw_frames(dl, s, doc);
   for (const auto& l : now.links()) {
     const auto* out = find_port(now, l.from.node, l.from.port, true);
-    draw_link(dl, pin_position(s, now, l.from.node, l.from.port, true),
-              pin_position(s, now, l.to.node, l.to.port, false),
-              out ? port_color(now, out->type) : kTextColor, s.zoom);
+    draw_link_path(dl, link_path(s, now, shown_layout(doc), l),
+                   out ? port_color(now, out->type) : kTextColor, s.zoom);
   }
+  draw_reroutes(dl, s, doc);
+  if (const auto* from = s.add_menu_from.node.empty()
+                             ? nullptr
+                             : find_port(now, s.add_menu_from.node, s.add_menu_from.port, true))
+    draw_link(dl, pin_position(s, now, s.add_menu_from.node, s.add_menu_from.port, true),
+              canvas_to_screen(s, s.add_menu_canvas_pos), port_color(now, from->type), s.zoom);
   for (const auto& [id, n] : now.nodes()) draw_node(dl, s, doc, id, eval);
+  draw_minimap(dl, s, doc);
   if (!s.hint.empty() && s.drag == CanvasState::Drag::kNone)
     dl->AddText({s.origin.x + 8, end.y - 22}, kErrorColor, s.hint.c_str());
   if (now.nodes().empty())
@@ -604,6 +608,7 @@ void draw_canvas(Document& doc, CanvasState& s, const CanvasEval& eval) {
   dl->PopClipRect();
   add_node_menu(doc, s);
   draw_node_menu(doc, s);
+  draw_frame_menu(doc, s);
 }
 
 void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
@@ -637,6 +642,22 @@ void run_canvas_command(Document& doc, CanvasState& s, CanvasCommand command) {
       for (const auto& [id, n] : doc.shown().nodes()) doc.selection().insert(id);
       break;
     case CanvasCommand::kDelete:
+      if (s.dot_link) {
+        const graph::Link link = *s.dot_link;
+        const std::size_t index = s.dot_index;
+        s.dot_link.reset();
+        (void)doc.apply_layout("Delete reroute dot", [&](Layout& layout) {
+          return remove_reroute(layout, link, index)
+                     ? graph::ok_status()
+                     : graph::Error{"", "", "", "the reroute dot is gone"};
+        });
+        break;
+      }
+      if (s.frame >= 0) {
+        (void)remove_frame(doc, static_cast<std::size_t>(s.frame));
+        s.frame = -1;
+        break;
+      }
       if (auto st = remove_nodes(doc, selected); !st) s.message = st.error().to_string();
       break;
     case CanvasCommand::kFrameSelected:
@@ -668,6 +689,8 @@ void handle_shortcuts(Document& doc, CanvasState& s, bool is_canvas_focused) {
     run(CanvasCommand::kDuplicate);
   } else if (ctrl && pressed('G')) {
     handle_group_key(doc, s, {doc.selection().begin(), doc.selection().end()}, io.KeyShift);
+  } else if (ctrl && pressed('J')) {
+    frame_selection(doc, s, screen_to_canvas(s, io.MousePos));
   } else if (ctrl && pressed(ImGui::GetKeyIndex(ImGuiKey_A))) {
     run(CanvasCommand::kSelectAll);
   } else if (!ctrl && (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete)) ||

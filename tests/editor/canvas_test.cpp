@@ -8,8 +8,11 @@
 #include <string>
 
 #include "editor/canvas/canvas.hpp"
+#include "editor/canvas/frames.hpp"
 #include "editor/canvas/grouping.hpp"
+#include "editor/canvas/minimap.hpp"
 #include "editor/canvas/node_menu.hpp"
+#include "editor/canvas/reroutes.hpp"
 #include "editor/model/commands.hpp"
 #include "editor/model/document.hpp"
 #include "editor/model/grouping.hpp"
@@ -556,6 +559,246 @@ TEST_F(CanvasHarness, NodeMenuBypassTogglesWhereATypeHasAPassThrough) {
   frame();
   click_bypass("noise");
   EXPECT_FALSE(doc.graph().find_node("noise")->is_bypassed);
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Wiring: a link dragged from an output and dropped on empty canvas opens the add-node
+// search there, listing only types that take it; the node chosen comes connected. A Boolean
+// dropped after Noise takes both its mesh (solid) and its tunnel (cut): one undo step.
+TEST_F(CanvasHarness, DroppingALinkOnEmptyCanvasAddsAConnectedNode) {
+  ASSERT_TRUE(disconnect(doc, {{"noise", "mesh"}, {"export_gltf", "mesh"}}).ok());
+  ASSERT_TRUE(connect(doc, {{"sweep", "tunnel"}, {"noise", "tunnel"}}).ok());
+  frame();
+  const std::size_t steps = doc.undo_count(), nodes = doc.graph().nodes().size();
+  const ImVec2 drop{700, 500};
+  drag(pin("noise", "mesh", true), drop);
+  frame();  // the search field takes keyboard focus
+  frame();
+  EXPECT_TRUE(ImGui::GetIO().WantTextInput) << "the drop opened no search";
+  EXPECT_EQ(doc.graph().nodes().size(), nodes) << "a drop adds nothing until a type is chosen";
+  ImGui::GetIO().AddInputCharactersUTF8("boolean");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  ASSERT_NE(doc.graph().find_node("boolean"), nullptr);
+  EXPECT_EQ(doc.graph().links_into("boolean", "solid"),
+            (std::vector<graph::Link>{{{"noise", "mesh"}, {"boolean", "solid"}}}));
+  EXPECT_EQ(doc.graph().links_into("boolean", "cut"),
+            (std::vector<graph::Link>{{{"noise", "tunnel"}, {"boolean", "cut"}}}));
+  EXPECT_EQ(doc.undo_count(), steps + 1) << "adding and wiring is one undo step";
+  EXPECT_EQ(doc.selection(), Selection{"boolean"});
+  // The new node's first input sits at the drop point.
+  frame();
+  const ImVec2 solid = pin("boolean", "solid", false);
+  EXPECT_NEAR(solid.x, drop.x, 1.0);
+  EXPECT_NEAR(solid.y, drop.y, 1.0);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.graph().find_node("boolean"), nullptr);
+  EXPECT_EQ(doc.graph().nodes().size(), nodes);
+}
+
+TEST_F(CanvasHarness, DropSearchListsOnlyTypesTakingTheOutputAndEscapeCancels) {
+  const std::size_t steps = doc.undo_count(), nodes = doc.graph().nodes().size();
+  drag(pin("spline", "curve", true), {700, 500});
+  frame();
+  frame();
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput);
+  ImGui::GetIO().AddInputCharactersUTF8("export");  // ExportGltf takes no Curve
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  EXPECT_EQ(doc.graph().find_node("export_gltf_2"), nullptr) << "a type taking no Curve was added";
+  EXPECT_EQ(doc.graph().nodes().size(), nodes);
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Escape]);
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "Escape closed the search";
+  EXPECT_EQ(doc.undo_count(), steps) << "Escape changed nothing";
+  EXPECT_EQ(doc.graph().nodes().size(), nodes);
+  // Dragging a link off an input and dropping it on empty canvas only takes it off.
+  const ImVec2 in = pin("sweep", "curve", false);
+  drag(in, {in.x - 40, in.y + 150});
+  frame();
+  EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "a detached link opened the search";
+  EXPECT_TRUE(doc.graph().links_into("sweep", "curve").empty());
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Layout: a double-click on a link adds a reroute dot there, the link's path goes
+// through it, a drag moves it (one undo step), a click selects it and Delete removes it (not the
+// nodes). The graph never changes.
+TEST_F(CanvasHarness, RerouteDotsAddMoveAndDelete) {
+  const graph::Link link{{"noise", "mesh"}, {"export_gltf", "mesh"}};
+  const ImVec2 a = pin("noise", "mesh", true), b = pin("export_gltf", "mesh", false);
+  const ImVec2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2};
+  ASSERT_TRUE(link_at(state, doc.graph(), doc.layout(), mid).has_value());
+  const std::string before = graph::save_graph(doc.graph());
+  const std::size_t steps = doc.undo_count();
+  press(mid);
+  release(mid);
+  press(mid);
+  release(mid);
+  ASSERT_NE(doc.layout().find(link), nullptr) << "a double-click on the link added no dot";
+  ASSERT_EQ(doc.layout().find(link)->points.size(), 1u);
+  EXPECT_EQ(doc.undo_count(), steps + 1);
+
+  const ImVec2 low{mid.x, mid.y + 120};
+  drag(mid, low);
+  const CanvasPoint moved = doc.layout().find(link)->points[0];
+  const ImVec2 at = screen_to_canvas(state, low);
+  EXPECT_NEAR(moved.x, at.x, 1e-3);
+  EXPECT_NEAR(moved.y, at.y, 1e-3);
+  EXPECT_EQ(doc.undo_count(), steps + 2) << "a drag is one undo step";
+  // The drawn path goes through the dot, and no longer along the straight line.
+  EXPECT_EQ(link_path(state, doc.graph(), doc.layout(), link).size(), 3u);
+  EXPECT_TRUE(link_at(state, doc.graph(), doc.layout(), {low.x, low.y}).has_value());
+  EXPECT_FALSE(link_at(state, doc.graph(), doc.layout(), mid).has_value());
+
+  press(low);
+  release(low);
+  ASSERT_TRUE(state.dot_link.has_value()) << "a click did not select the dot";
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_EQ(doc.layout().find(link), nullptr) << "Delete left the dot";
+  EXPECT_EQ(doc.graph().nodes().size(), 4u) << "Delete removed nodes with the dot";
+  EXPECT_EQ(graph::save_graph(doc.graph()), before) << "a reroute changed the graph";
+  ASSERT_TRUE(doc.undo());
+  EXPECT_NE(doc.layout().find(link), nullptr);
+
+  ASSERT_TRUE(doc.undo());  // the move: the dot is back on the straight line
+  EXPECT_EQ(doc.layout().find(link)->points[0], (CanvasPoint{745, 35}));
+
+  // Alt+click adds one too, between the output and the first dot.
+  const ImVec2 near_a{a.x + 18, a.y};
+  ImGui::GetIO().KeyAlt = true;
+  press(near_a);
+  release(near_a);
+  ImGui::GetIO().KeyAlt = false;
+  EXPECT_EQ(doc.layout().find(link)->points.size(), 2u) << "Alt+click added no dot";
+  EXPECT_NEAR(doc.layout().find(link)->points[0].x, screen_to_canvas(state, near_a).x, 1e-3)
+      << "a dot nearer the output comes first";
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Layout: Ctrl+J frames the selection and asks for a title; dragging the frame's title
+// moves it with the nodes inside it (one undo step); its corner resizes it; a click selects it
+// and Delete removes the frame only. The graph's params and links never change.
+TEST_F(CanvasHarness, CommentFramesHoldMoveResizeAndDelete) {
+  state.pan = {80, 160};  // room above the nodes for the frame's title
+  frame();
+  doc.selection() = {"spline", "sweep"};
+  move({900, 600});
+  key('J', true);
+  frame();
+  frame();
+  ASSERT_EQ(doc.layout().frames.size(), 1u) << "Ctrl+J added no frame";
+  const Frame f0 = doc.layout().frames[0];
+  EXPECT_LT(f0.x, 0);
+  EXPECT_GT(f0.x + f0.w, 260 + kNodeWidth) << "the frame holds both nodes";
+  ASSERT_TRUE(ImGui::GetIO().WantTextInput) << "the title field has no keys";
+  ImGui::GetIO().KeysDown[ImGui::GetIO().KeyMap[ImGuiKey_A]] = true;
+  ImGui::GetIO().KeyCtrl = true;
+  frame();
+  ImGui::GetIO().KeyCtrl = false;
+  ImGui::GetIO().AddInputCharactersUTF8("Tube");
+  frame();
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Enter]);
+  EXPECT_EQ(doc.layout().frames[0].title, "Tube");
+  frame();
+
+  const auto title = state.item_rects.at("frame/0/title");
+  const ImVec2 grab{title[0] + 40, (title[1] + title[3]) / 2};
+  const std::size_t steps = doc.undo_count();
+  const double noise_x = doc.graph().find_node("noise")->ui.x;
+  drag(grab, {grab.x + 100, grab.y + 60});
+  EXPECT_EQ(doc.undo_count(), steps + 1) << "a frame drag is one undo step";
+  EXPECT_NEAR(doc.layout().frames[0].x, f0.x + 100 / state.zoom, 1e-3);
+  EXPECT_NEAR(doc.graph().find_node("spline")->ui.x, 100 / state.zoom, 1e-3);
+  EXPECT_NEAR(doc.graph().find_node("sweep")->ui.y, 60 / state.zoom, 1e-3);
+  EXPECT_EQ(doc.graph().find_node("noise")->ui.x, noise_x) << "a node outside the frame moved";
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.graph().find_node("spline")->ui.x, 0);
+  EXPECT_EQ(doc.layout().frames[0].x, f0.x);
+
+  frame();
+  const auto corner = state.item_rects.at("frame/0/corner");
+  const ImVec2 grip{(corner[0] + corner[2]) / 2, (corner[1] + corner[3]) / 2};
+  drag(grip, {grip.x + 80, grip.y + 40});
+  EXPECT_NEAR(doc.layout().frames[0].w, f0.w + 80 / state.zoom, 2);
+  EXPECT_NEAR(doc.layout().frames[0].h, f0.h + 40 / state.zoom, 2);
+  EXPECT_EQ(doc.graph().find_node("spline")->ui.x, 0) << "a resize moved a node";
+
+  press(grab);
+  release(grab);
+  EXPECT_EQ(state.frame, 0) << "a click on the title did not select the frame";
+  key(ImGui::GetIO().KeyMap[ImGuiKey_Delete]);
+  EXPECT_TRUE(doc.layout().frames.empty()) << "Delete left the frame";
+  EXPECT_EQ(doc.graph().nodes().size(), 4u) << "Delete took the frame's nodes";
+}
+
+TEST_F(CanvasHarness, FrameMenuRecoloursAndDeletes) {
+  ASSERT_TRUE(add_frame(doc, {"Noise", 0x3a6ea5, 500, -40, 260, 200}).ok());
+  frame();
+  const auto title = state.item_rects.at("frame/0/title");
+  const ImVec2 at{title[0] + 40, (title[1] + title[3]) / 2};
+  press(at, 1);
+  release(at, 1);
+  frame();
+  ASSERT_TRUE(state.item_rects.count("frame_menu/colour3")) << "right-click opened no menu";
+  const auto c = state.item_rects.at("frame_menu/colour3");
+  press({(c[0] + c[2]) / 2, (c[1] + c[3]) / 2});
+  release({(c[0] + c[2]) / 2, (c[1] + c[3]) / 2});
+  EXPECT_NE(doc.layout().frames[0].rgb, 0x3a6ea5u) << "the colour did not change";
+  EXPECT_EQ(doc.layout().frames[0].title, "Noise");
+}
+
+}  // namespace
+}  // namespace grotto::editor
+
+namespace grotto::editor {
+namespace {
+
+// Issue 12, Layout: a minimap only while the graph is larger than the canvas; a click on it
+// centres the canvas there, a drag pans on, and the graph does not change.
+TEST_F(CanvasHarness, MinimapShowsWhenTheGraphDoesNotFitAndAClickPansThere) {
+  frame();
+  EXPECT_FALSE(state.item_rects.count("minimap")) << "everything fits: no minimap";
+  zoom_about(state, 3.0f, {0, 0});
+  frame();
+  ASSERT_TRUE(state.item_rects.count("minimap")) << "the graph is larger than the canvas";
+  const auto r = state.item_rects.at("minimap");
+  EXPECT_GT(r[0], 1280 - 260);  // in the bottom-right corner
+  EXPECT_GT(r[1], 800 - 190);
+  // Where export_gltf's centre is on the map: click there, the canvas centres on it.
+  const graph::NodeUi ui = doc.graph().find_node("export_gltf")->ui;
+  const ImVec2 target{static_cast<float>(ui.x) + kNodeWidth / 2, static_cast<float>(ui.y) + 30};
+  const ImVec2 on_map{
+      state.minimap_min.x + (target.x - state.minimap_canvas_min.x) * state.minimap_scale,
+      state.minimap_min.y + (target.y - state.minimap_canvas_min.y) * state.minimap_scale};
+  const std::size_t steps = doc.undo_count();
+  press(on_map);
+  release(on_map);
+  const ImVec2 centre = screen_to_canvas(
+      state, {state.origin.x + state.size.x / 2, state.origin.y + state.size.y / 2});
+  EXPECT_NEAR(centre.x, target.x, 2 / state.minimap_scale);
+  EXPECT_NEAR(centre.y, target.y, 2 / state.minimap_scale);
+  EXPECT_EQ(doc.undo_count(), steps) << "panning is no edit";
+  EXPECT_TRUE(doc.selection().empty()) << "a click on the map selected nodes under it";
+  // A drag on the map keeps panning.
+  const ImVec2 pan0 = state.pan;
+  drag(on_map, {on_map.x - 30, on_map.y});
+  EXPECT_GT(state.pan.x, pan0.x) << "dragging left on the map moves the view left";
 }
 
 }  // namespace

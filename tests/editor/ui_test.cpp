@@ -199,6 +199,16 @@ class EditorUi : public ::testing::Test {
     xdo("click 1");
   }
   void key(const std::string& keys) { xdo("key --clearmodifiers " + keys); }
+  // Presses the left button at (x, y) and waits until the editor drew a frame with it down: the
+  // ImGui backend reads the cursor when a frame starts, so moves sent before that frame would
+  // make the press land where the drag already went (a loaded machine batches them).
+  void press_at(double x, double y) {
+    move_to(x, y);
+    const json before = settled_state();
+    const auto f0 = before["frame"].get<long>();
+    xdo("mousedown 1");
+    EXPECT_TRUE(wait_state([&](const json& s) { return s["frame"].get<long>() > f0; }, 20));
+  }
   // A plain click on an inspector number field turns it into a text field; type `value`, Enter.
   void type_param(const std::string& param, const std::string& value) {
     const json r = settled_state()["params"][param];
@@ -899,3 +909,69 @@ TEST_F(EditorUi, TheTablesPlusInsertsAPointHalfwayToTheNext) {
 
 }  // namespace
 }  // namespace grotto::editor
+
+// Issue 12, Wiring: drag a link from Noise's mesh output, drop it on empty canvas, type a
+// type's name, Enter: the node comes connected, Boolean taking both solid and cut.
+TEST_F(EditorUi, DroppingALinkOnEmptyCanvasAddsAConnectedBoolean) {
+  start();
+  const json s0 = settled_state();
+  const double zoom = s0["zoom"].get<double>();
+  const json noise = s0["nodes"]["noise"], exporter = s0["nodes"]["export"];
+  // Noise's first output row (mesh): the pin on its right edge, half a row below the title.
+  const double px = noise[2].get<double>(), py = noise[1].get<double>() + (24 + 11) * zoom;
+  // Below the export node: nothing there in paper-default.
+  const double dx = exporter[0].get<double>() + 30, dy = exporter[3].get<double>() + 90 * zoom;
+  press_at(px, py);
+  for (int i = 1; i <= 8; ++i) move_to(px + (dx - px) * i / 8, py + (dy - py) * i / 8);
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_for_text_field()) << "the drop opened no search\n" << state().dump();
+  EXPECT_EQ(state()["node_count"], 8) << "a drop adds nothing until a type is chosen";
+  xdo("type --delay 20 boolean");
+  key("Return");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["nodes"].contains("boolean_2"); }, 30))
+      << state().dump();
+  EXPECT_EQ(state()["undo_count"], 1) << "adding and wiring is one undo step";
+  const json r = state()["nodes"]["boolean_2"];
+  EXPECT_NEAR(r[0].get<double>(), dx, 3) << "the node is placed at the drop point";
+  move_to(dx, dy + 200 * zoom);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
+  const json saved = json::parse(read_file(graph_));
+  int wired = 0;
+  for (const auto& l : saved["links"]) {
+    if (l["from"] == "noise.mesh" && l["to"] == "boolean_2.solid") ++wired;
+    if (l["from"] == "noise.tunnel" && l["to"] == "boolean_2.cut") ++wired;
+  }
+  EXPECT_EQ(wired, 2) << saved["links"].dump();
+}
+
+// Issue 12, Layout: a comment frame stored in the file's "view"; dragging its title with the
+// real mouse moves it and the nodes inside it, and the saved file has the new positions.
+TEST_F(EditorUi, DraggingAFrameMovesTheNodesInsideIt) {
+  json g = json::parse(read_file(graph_));
+  g["view"] = {{"frames",
+                {{{"color", "#4f8a4f"}, {"title", "Tube"}, {"x", -30}, {"y", -60}, {"w", 510},
+                  {"h", 190}}}}};
+  std::ofstream(graph_, std::ios::binary) << g.dump(2);
+  start();
+  const json s0 = settled_state();
+  ASSERT_TRUE(s0["items"].contains("frame/0/title")) << s0.dump();
+  const double zoom = s0["zoom"].get<double>();
+  const json t = s0["items"]["frame/0/title"];
+  const double x = t[0].get<double>() + 60, y = (t[1].get<double>() + t[3].get<double>()) / 2;
+  press_at(x, y);
+  for (int i = 1; i <= 8; ++i) move_to(x + 15 * i, y + 10 * i);
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30)) << state().dump();
+  move_to(x + 120, y + 300);
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
+  const json saved = json::parse(read_file(graph_));
+  const double dx = 120 / zoom, dy = 80 / zoom;
+  EXPECT_NEAR(saved["nodes"]["spline"]["ui"]["x"].get<double>(), dx, 2) << saved["nodes"].dump();
+  EXPECT_NEAR(saved["nodes"]["sweep"]["ui"]["x"].get<double>(), 260 + dx, 2);
+  EXPECT_NEAR(saved["nodes"]["sweep"]["ui"]["y"].get<double>(), dy, 2);
+  EXPECT_EQ(saved["nodes"]["noise"]["ui"]["x"].get<double>(), 520) << "a node outside moved";
+  EXPECT_NEAR(saved["view"]["frames"][0]["x"].get<double>(), -30 + dx, 2);
+  EXPECT_EQ(saved["view"]["frames"][0]["title"], "Tube");
+}
