@@ -104,7 +104,9 @@ int run(EditorWindow& window, const Options& opt) {
   constexpr int kSettleFrames = 3;
   // A frame aims at 25 ms in all: the picture's slices get what the rest of the frame (UI,
   // ImGui's drawing, the swap; measured, smoothed) leaves, 2 to 12 ms.
-  constexpr double kFrameTargetMs = 25, kMinSliceMs = 2, kMaxSliceMs = 12;
+  // While an evaluation runs it takes its share of the cores and frames vary more: aim lower.
+  constexpr double kFrameTargetMs = 25, kBusyFrameTargetMs = 20, kMinSliceMs = 2,
+                   kMaxSliceMs = 12;
   double rest_of_frame_ms = 10;
   int settle_frames = kSettleFrames, ready_frames = 0, exit_code = 0;
   bool is_framed = false;
@@ -185,7 +187,9 @@ int run(EditorWindow& window, const Options& opt) {
       const double rest_ms = (now_s() - frame_start) * 1000 - app.viewport().picture_ms();
       rest_of_frame_ms = 0.8 * rest_of_frame_ms + 0.2 * rest_ms;
       app.viewport().set_frame_budget_ms(
-          std::clamp(kFrameTargetMs - rest_of_frame_ms, kMinSliceMs, kMaxSliceMs));
+          std::clamp((app.live().status().is_busy ? kBusyFrameTargetMs : kFrameTargetMs) -
+                         rest_of_frame_ms,
+                     kMinSliceMs, kMaxSliceMs));
     }
   }
   if (measure && measure->has_frames()) std::printf("%s\n", measure->json().c_str());
