@@ -194,9 +194,14 @@ class EditorUi : public ::testing::Test {
     xdo("mousemove --window " + window_ + " " + std::to_string(static_cast<int>(x)) + " " +
         std::to_string(static_cast<int>(y)));
   }
+  // Clicks at (x, y), then waits (up to 10 s) until the editor has drawn two more frames: the
+  // ImGui backend reads the cursor when a frame starts, so a move sent right after the click
+  // could otherwise reach the same frame and put the click where the mouse went next.
   void click(double x, double y) {
     move_to(x, y);
+    const long f0 = state().value("frame", 0L);
     xdo("click 1");
+    (void)wait_state([&](const json& s) { return s.value("frame", 0L) > f0 + 1; }, 10);
   }
   void key(const std::string& keys) { xdo("key --clearmodifiers " + keys); }
   // Presses the left button at (x, y) and waits until the editor drew a frame with it down: the
