@@ -38,15 +38,13 @@ class Renderer {
   // Pictures are drawn in slices, so that a big cave (hundreds of thousands of triangles, a
   // third of a second on software GL) never holds up a frame: start() begins a picture of size
   // (w, h) pixels into a back target, each step() draws slices of it for about `budget_ms`, and
-  // when the last slice is drawn the back target becomes the front one, texture(). A small scene
-  // is drawn whole by the first step. start() abandons a picture in progress.
+  // when the last slice is drawn the back target becomes the front one, which blit() copies. A
+  // small scene is drawn whole by the first step. start() abandons a picture in progress.
   void start(int width, int height, const Camera& camera, const ViewOptions& options);
-  // Returns true when the picture is finished (then texture() shows it), false while slices
+  // Returns true when the picture is finished (then blit() copies it), false while slices
   // remain or when no picture is in progress.
   bool step(double budget_ms);
   bool is_drawing() const { return is_drawing_; }
-  // The colour texture of the last finished picture (0 before the first).
-  unsigned texture() const { return targets_[front_].color; }
   // Copies the last finished picture into the bound draw framebuffer, its lower-left corner at
   // (x, y) and scaled to (width, height) framebuffer pixels (both rows start at the bottom). On
   // software GL a blit is a copy, much cheaper than the textured, blended quad of an ImGui image
