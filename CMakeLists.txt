@@ -44,6 +44,7 @@ add_subdirectory(cli)
 if(GROTTO_BUILD_EDITOR)
   find_package(glfw3 3.3 REQUIRED)
   find_package(OpenGL REQUIRED)
+  find_package(meshoptimizer REQUIRED)  # the viewport's coarse meshes while the camera moves
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   add_subdirectory(editor)

@@ -20,6 +20,10 @@ double max_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
 }
 
+long count_over(const std::vector<double>& v, double limit) {
+  return std::count_if(v.begin(), v.end(), [&](double x) { return x > limit; });
+}
+
 }  // namespace
 
 std::vector<MeasureEdit> choose_measure_edits(const graph::Graph& graph) {
@@ -99,10 +103,11 @@ std::string EditorMeasure::json() const {
   std::snprintf(buf, sizeof buf,
                 "{\"frame_ms_median\": %.2f, \"frame_ms_max\": %.2f, \"busy_frame_ms_median\": "
                 "%.2f, \"busy_frame_ms_max\": %.2f, \"latency_ms_median\": %.1f, "
-                "\"latency_ms_max\": %.1f, \"edits\": %zu}",
+                "\"latency_ms_max\": %.1f, \"edits\": %zu, \"busy_frames\": %zu, "
+                "\"busy_frames_over_33ms\": %ld}",
                 median(frame_ms_), max_of(frame_ms_), median(busy_frame_ms_),
                 max_of(busy_frame_ms_), median(latency_ms_), max_of(latency_ms_),
-                latency_ms_.size());
+                latency_ms_.size(), busy_frame_ms_.size(), count_over(busy_frame_ms_, 33.0));
   return buf;
 }
 

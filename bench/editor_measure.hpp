@@ -51,7 +51,8 @@ class EditorMeasure {
   // All edits are made and the last one's picture is on screen.
   bool is_done(bool is_current) const;
   // One JSON line: frame_ms_median, frame_ms_max, busy_frame_ms_median, busy_frame_ms_max,
-  // latency_ms_median, latency_ms_max, edits (latencies measured).
+  // latency_ms_median, latency_ms_max, edits (latencies measured), busy_frames (frames timed
+  // while evaluating), busy_frames_over_33ms.
   std::string json() const;
   bool has_frames() const { return !frame_ms_.empty(); }
 

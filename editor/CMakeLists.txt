@@ -51,6 +51,7 @@ target_link_libraries(grotto_editor_platform PUBLIC OpenGL::GL PRIVATE glfw PkgC
 # kernel library.
 add_library(grotto_editor_viewport STATIC
   viewport/camera.cpp
+  viewport/coarse_mesh.cpp
   viewport/nav_overlay.cpp
   viewport/output_stats.cpp
   viewport/renderer.cpp
@@ -63,7 +64,8 @@ add_library(grotto_editor_viewport STATIC
 )
 target_link_libraries(grotto_editor_viewport PUBLIC grotto_editor_model grotto_editor_platform
                                              PkgConfig::IMGUI glm::glm
-                                             PRIVATE grotto_warnings nlohmann_json::nlohmann_json)
+                                             PRIVATE grotto_warnings nlohmann_json::nlohmann_json
+                                                     meshoptimizer::meshoptimizer)
 
 # The app controller: panels and their layout, menus, modal popups, files and recovery, the
 # spreadsheet tab and the --test-dir hook.

@@ -36,7 +36,7 @@ struct Options {
   int frames = 3;
   bool is_orbit = false;  // --measure --orbit: turn the camera by 1 degree every frame
   // Test hook: write DIR/state.json whenever the visible state changes, and DIR/shot.png when
-  // F12 is pressed (for the real-input UI test).
+  // F12 is pressed, with DIR/shot.json: the state of that frame (for the real-input UI test).
   std::string test_dir;
 };
 
@@ -156,7 +156,10 @@ int run(EditorWindow& window, const Options& opt) {
     }
     window.end_frame(w, h);
     if (!opt.test_dir.empty()) {
-      if (app.take_shot_request() && !write_framebuffer_png(opt.test_dir + "/shot.png", w, h))
+      // shot.json, written after the picture, is the state of the frame shot.png shows.
+      if (app.take_shot_request() &&
+          (!write_framebuffer_png(opt.test_dir + "/shot.png", w, h) ||
+           !graph::write_file_atomic(opt.test_dir + "/shot.json", app.state_json()).ok()))
         std::fprintf(stderr, "error: could not write %s/shot.png\n", opt.test_dir.c_str());
       if (std::string state = app.state_json(); state != written_state) {
         (void)graph::write_file_atomic(opt.test_dir + "/state.json", state);

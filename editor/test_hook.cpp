@@ -49,6 +49,8 @@ std::string test_hook_state(const TestHookView& v) {
   j += ", \"undo_count\": " + std::to_string(v.doc.undo_count());
   j += ", \"is_busy\": " + std::string(v.is_busy ? "true" : "false");
   j += ", \"shown_revision\": " + std::to_string(v.viewport.picture_revision());
+  // The picture on screen is the coarse one drawn while the camera moves over a big scene.
+  j += ", \"is_picture_coarse\": " + std::string(v.viewport.is_picture_coarse() ? "true" : "false");
   j += ", \"triangles\": " + std::to_string(sc.triangle_count);
   j += ", \"instances\": " + std::to_string(sc.instance_count);
   j += ", \"curves\": " + std::to_string(sc.curves.size());  // guide curves and Curve outputs
@@ -104,8 +106,7 @@ std::string test_hook_state(const TestHookView& v) {
   }
   j += "}";
   auto items = v.item_rects;
-  const auto& nav_rect = v.viewport.state().nav_toggle_rect;
-  items["viewport.navmesh"] = {nav_rect[0], nav_rect[1], nav_rect[2], nav_rect[3]};
+  for (const auto& [key, r] : v.viewport.state().toggle_rects) items[key] = r;
   for (const auto& [key, r] : v.canvas.item_rects) items[key] = r;
   rects("items", items);
   j += ", \"spreadsheet\": ";

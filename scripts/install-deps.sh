@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake ninja-build pkg-config
-  libcgal-dev libembree-dev libglm-dev libgmp-dev libmpfr-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev libstb-dev libtbb-dev librecast-dev
+  libcgal-dev libembree-dev libglm-dev libgmp-dev libmpfr-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev libstb-dev libtbb-dev librecast-dev libmeshoptimizer-dev
   libgtest-dev libbenchmark-dev parallel
   libglfw3-dev libimgui-dev libgl-dev xvfb xauth libgl1-mesa-dri xdotool
 )

@@ -121,6 +121,7 @@ if(GROTTO_BUILD_EDITOR)
   grotto_test(grotto_editor_tests
     editor/app_test.cpp
     editor/canvas_test.cpp
+    editor/coarse_mesh_test.cpp
     editor/export_test.cpp
     editor/file_browser_test.cpp
     editor/grouping_test.cpp

@@ -21,16 +21,6 @@ double now_ms() {
   return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
-// Evaluation threads run at a lower priority than the UI thread and the GL driver's threads
-// (nice +5: the UI wins ~3 of 4 time slices it competes for), so that a frame never waits for
-// the cores while an evaluation runs. Linux sets nice per thread; elsewhere this does nothing.
-constexpr int kEvaluationNice = 5;
-void lower_this_thread_priority() {
-#if defined(__linux__)
-  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kEvaluationNice);
-#endif
-}
-
 // TBB's worker threads run the evaluation's parallel loops: each is lowered when it joins the
 // arena of the thread that creates this (an observer sees the arena of its creator's thread).
 class WorkerPriority final : public tbb::task_scheduler_observer {
@@ -43,6 +33,12 @@ class WorkerPriority final : public tbb::task_scheduler_observer {
 };
 
 }  // namespace
+
+void lower_this_thread_priority() {
+#if defined(__linux__)
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kBackgroundNice);
+#endif
+}
 
 std::shared_ptr<const graph::Graph> with_provenance(
     const std::shared_ptr<const graph::Graph>& graph) {

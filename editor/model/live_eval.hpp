@@ -21,6 +21,16 @@
 
 namespace grotto::editor {
 
+// Background threads (the evaluation, TBB's threads helping it, the viewport's coarse meshes)
+// run at a lower priority than the UI thread and the GL driver's threads, so that a frame never
+// waits for the cores. At nice +10 the UI wins ~9 of 10 time slices it competes for; at +5 a
+// frame orbiting long-cave-128 during an evaluation still reached 35-54 ms now and then (docs/
+// benchmarks.md). An evaluation beside another busy program (a build) still gets a tenth of a
+// core, where nice +19 or SCHED_IDLE would starve it. Lowers the calling thread; Linux sets nice
+// per thread, elsewhere this does nothing.
+constexpr int kBackgroundNice = 10;
+void lower_this_thread_priority();
+
 struct LiveResult {
   std::uint64_t revision = 0;  // the Document revision that was evaluated
   std::shared_ptr<const graph::Graph> graph;  // the snapshot that was evaluated

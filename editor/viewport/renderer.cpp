@@ -164,6 +164,7 @@ void Renderer::release(GpuMesh& m) {
   gl::DeleteBuffers(1, &m.vbo);
   gl::DeleteBuffers(1, &m.ibo);
   if (m.instance_vbo) gl::DeleteBuffers(1, &m.instance_vbo);
+  if (m.coarse_ibo) gl::DeleteBuffers(1, &m.coarse_ibo);
   m = {};
 }
 
@@ -195,6 +196,9 @@ void Renderer::set_scene(const Scene& scene) {
     }
     const void* key = sm.mesh.get();
     if (auto it = meshes_.find(key); it != meshes_.end()) {
+      if (it->second.coarse_ibo) gl::DeleteBuffers(1, &it->second.coarse_ibo);
+      it->second.coarse_ibo = 0;
+      it->second.coarse_index_count = 0;
       kept[key] = it->second;
       meshes_.erase(it);
       continue;
@@ -206,6 +210,7 @@ void Renderer::set_scene(const Scene& scene) {
   }
   for (auto& [k, m] : meshes_) release(m);
   meshes_ = std::move(kept);
+  has_coarse_ = false;
   // Debug lines, then curves as line strips, in one buffer: position + colour.
   std::vector<float> lines;
   for (std::size_t i = 0; i < scene.line_positions.size(); ++i) {
@@ -230,6 +235,34 @@ void Renderer::set_scene(const Scene& scene) {
   gl::EnableVertexAttribArray(1);
   gl::VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 24, reinterpret_cast<void*>(12));
   gl::BindVertexArray(0);
+}
+
+void Renderer::set_coarse(const Scene& scene,
+                          const std::vector<std::vector<std::uint32_t>>& indices) {
+  if (is_coarse_) is_drawing_ = false;  // its slices are counted in the buffers replaced here
+  std::size_t instanced = 0;
+  for (std::size_t i = 0; i < scene.meshes.size() && i < indices.size(); ++i) {
+    const SceneMesh& sm = scene.meshes[i];
+    if (!sm.mesh) continue;
+    GpuMesh* g = nullptr;
+    if (!sm.transforms.empty()) {
+      if (instanced < instanced_.size()) g = &instanced_[instanced];
+      ++instanced;
+    } else if (auto it = meshes_.find(sm.mesh.get()); it != meshes_.end()) {
+      g = &it->second;
+    }
+    if (!g || indices[i].empty()) continue;
+    // Uploaded through a target that is no vertex array's state (the element buffer binding
+    // is, and in a core context there is none without one); draw_slice binds it.
+    if (!g->coarse_ibo) gl::GenBuffers(1, &g->coarse_ibo);
+    gl::BindBuffer(GL_COPY_WRITE_BUFFER, g->coarse_ibo);
+    gl::BufferData(GL_COPY_WRITE_BUFFER,
+                   static_cast<GLsizeiptr>(indices[i].size() * sizeof(std::uint32_t)),
+                   indices[i].data(), GL_STATIC_DRAW);
+    gl::BindBuffer(GL_COPY_WRITE_BUFFER, 0);
+    g->coarse_index_count = static_cast<int>(indices[i].size());
+  }
+  has_coarse_ = true;
 }
 
 void Renderer::resize(Target& t, int w, int h) {
@@ -265,8 +298,9 @@ void Renderer::blit(int x, int y, int w, int h) const {
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
 }
 
-void Renderer::start(int w, int h, const Camera& camera, const ViewOptions& o) {
+void Renderer::start(int w, int h, const Camera& camera, const ViewOptions& o, bool is_coarse) {
   is_drawing_ = false;
+  is_coarse_ = is_coarse && has_coarse_;
   if (w < 1 || h < 1 || !ok()) return;
   Target& back = targets_[1 - front_];
   resize(back, w, h);
@@ -320,7 +354,10 @@ long Renderer::draw_slice(long triangles) {
   }
   gl::Uniform1i(gl::GetUniformLocation(program_, "u_is_instanced"), m.is_instanced ? 1 : 0);
   gl::BindVertexArray(m.vao);
-  const long mesh_triangles = m.index_count / 3;
+  // The element buffer is the vertex array's state: bind the one this picture draws.
+  const bool is_coarse = is_coarse_ && m.coarse_ibo != 0;
+  gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, is_coarse ? m.coarse_ibo : m.ibo);
+  const long mesh_triangles = (is_coarse ? m.coarse_index_count : m.index_count) / 3;
   long drawn = 0;
   if (!m.is_instanced) {
     const long n = std::min(std::max(triangles, 1L), mesh_triangles - offset_);
@@ -338,7 +375,8 @@ long Renderer::draw_slice(long triangles) {
       gl::VertexAttribPointer(
           3 + c, 4, GL_FLOAT, GL_FALSE, 64,
           reinterpret_cast<void*>(static_cast<std::uintptr_t>(offset_ * 64 + 16 * c)));
-    gl::DrawElementsInstanced(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr,
+    gl::DrawElementsInstanced(GL_TRIANGLES, static_cast<int>(mesh_triangles * 3), GL_UNSIGNED_INT,
+                              nullptr,
                               static_cast<int>(n));
     offset_ += n;
     drawn = n * mesh_triangles;
@@ -385,6 +423,7 @@ bool Renderer::step(double budget_ms) {
   };
   bind_picture();
   const int pass_count = options_.is_wireframe ? 2 : 1;
+  double& rate = triangles_per_ms_[is_coarse_ ? 1 : 0];
   long drawn = 0;
   while (pass_ < pass_count && !items_.empty()) {
     const double left_ms = budget_ms - elapsed_ms();
@@ -392,13 +431,13 @@ bool Renderer::step(double budget_ms) {
     // Three quarters of what the time left holds at the measured rate, so that a misjudged
     // rate (a new camera, the first slice's clear) seldom overshoots; stop when what is left
     // would hold less than 2,000 triangles.
-    if (drawn > 0 && left_ms * triangles_per_ms_ < 2000) break;
-    drawn += draw_slice(static_cast<long>(std::max(1000.0, 0.75 * left_ms * triangles_per_ms_)));
+    if (drawn > 0 && left_ms * rate < 2000) break;
+    drawn += draw_slice(static_cast<long>(std::max(1000.0, 0.75 * left_ms * rate)));
     // Software GL draws asynchronously: finish, so that the time measured is the slices'.
     gl::Finish();
   }
   if (const double ms = elapsed_ms(); ms > 1 && drawn > 0)
-    triangles_per_ms_ = std::clamp(0.5 * triangles_per_ms_ + 0.5 * drawn / ms, 100.0, 1e7);
+    rate = std::clamp(0.5 * rate + 0.5 * drawn / ms, 100.0, 1e7);
   bool is_finished = pass_ >= pass_count || items_.empty();
   if (is_finished) {
     draw_lines();

@@ -40,11 +40,18 @@ class Renderer {
   // (w, h) pixels into a back target, each step() draws slices of it for about `budget_ms`, and
   // when the last slice is drawn the back target becomes the front one, which blit() copies. A
   // small scene is drawn whole by the first step. start() abandons a picture in progress.
-  void start(int width, int height, const Camera& camera, const ViewOptions& options);
+  // `is_coarse`: draw the coarse index buffers (set_coarse) where a mesh has one.
+  void start(int width, int height, const Camera& camera, const ViewOptions& options,
+             bool is_coarse = false);
   // Returns true when the picture is finished (then blit() copies it), false while slices
   // remain or when no picture is in progress.
   bool step(double budget_ms);
   bool is_drawing() const { return is_drawing_; }
+  // Uploads coarse index buffers for the meshes of `scene`, the scene last given to
+  // set_scene(): `indices` has one buffer per scene mesh (empty = draw it whole). set_scene()
+  // drops them. A full picture in progress goes on; a coarse one is abandoned.
+  void set_coarse(const Scene& scene, const std::vector<std::vector<std::uint32_t>>& indices);
+  bool has_coarse() const { return has_coarse_; }
   // Copies the last finished picture into the bound draw framebuffer, its lower-left corner at
   // (x, y) and scaled to (width, height) framebuffer pixels (both rows start at the bottom). On
   // software GL a blit is a copy, much cheaper than the textured, blended quad of an ImGui image
@@ -55,6 +62,8 @@ class Renderer {
   struct GpuMesh {
     unsigned vao = 0, vbo = 0, ibo = 0, instance_vbo = 0;
     int index_count = 0, instance_count = 0;
+    unsigned coarse_ibo = 0;  // over the same vertices; 0 = none
+    int coarse_index_count = 0;
     bool is_instanced = false;
   };
   struct Target {
@@ -77,14 +86,15 @@ class Renderer {
   // The picture in progress: its camera and options, and how far the mesh passes got. Pass 0
   // fills, pass 1 draws the wireframe (when shown); each pass walks the plain meshes, then the
   // instanced ones, by triangles (plain) or by instances (instanced).
-  bool is_drawing_ = false;
+  bool is_drawing_ = false, is_coarse_ = false, has_coarse_ = false;
   Camera camera_;
   ViewOptions options_;
   int pass_ = 0;
   std::size_t item_ = 0;
   long offset_ = 0;  // triangles (plain) or instances (instanced) of item_ already drawn
   std::vector<const GpuMesh*> items_;
-  double triangles_per_ms_ = 2000;  // measured, for sizing slices
+  // Measured, for sizing slices: full pictures and coarse ones (mostly small instances) apart.
+  double triangles_per_ms_[2] = {2000, 2000};
   std::map<const void*, GpuMesh> meshes_;  // plain meshes by mesh identity
   std::vector<GpuMesh> instanced_;  // rebuilt on every scene change
   unsigned line_vao_ = 0, line_vbo_ = 0;

@@ -9,6 +9,7 @@
 
 #include "editor/platform/draw_callbacks.hpp"
 #include "editor/platform/gl.hpp"
+#include "editor/viewport/coarse_mesh.hpp"
 
 namespace grotto::editor {
 
@@ -16,6 +17,16 @@ void Viewport::update(const Document& doc, const std::shared_ptr<const LiveResul
                       const std::string& display_node) {
   (void)doc;
   if (!result || (result == shown_ && display_node == shown_display_)) return;
+  // Its time comes out of this frame's picture budget (draw_picture).
+  const auto begin = std::chrono::steady_clock::now();
+  struct AddTime {
+    double& total;
+    std::chrono::steady_clock::time_point begin;
+    ~AddTime() {
+      total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
+                   .count();
+    }
+  } add_time{update_ms_, begin};
   std::vector<std::string> curve_nodes;
   for (const auto& t : control_tables(*result->graph)) curve_nodes.push_back(t.node);
   Scene next = build_scene(*result->graph, result->result,
@@ -69,21 +80,53 @@ bool Viewport::draw_picture(ImVec2 size) {
                                      size.x,
                                      size.y,
                                      static_cast<float>(scene_generation_)};
-  // A picture in progress is finished (in slices, a few milliseconds a frame) before the next
-  // one starts: while orbiting a big cave the view lags by one picture but never freezes.
-  if ((key != drawn_key_ || !has_picture_) && !renderer_->is_drawing()) {
-    renderer_->start(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options);
+  // While the camera moves over a big scene, a coarse picture follows it in every frame (its
+  // buffers are built in the background the first time the camera moves after a new scene);
+  // once the camera rests, the full picture is drawn in slices over the coarse one.
+  const bool is_moving =
+      has_picture_ && !std::equal(key.begin(), key.end() - 1, previous_key_.begin());
+  previous_key_ = key;
+  if (is_moving && coarse_requested_ != scene_generation_) {
+    coarse_requested_ = scene_generation_;
+    if (auto targets = coarse_targets(scene_, kCoarseTriangleBudget); !targets.empty())
+      coarse_builder_.request(scene_, std::move(targets), scene_generation_);
+  }
+  if (auto coarse = coarse_builder_.take(); coarse && coarse->generation == scene_generation_) {
+    renderer_->set_coarse(scene_, coarse->indices);
+    coarse_generation_ = scene_generation_;
+  }
+  const bool is_coarse =
+      is_moving && coarse_generation_ == scene_generation_ && renderer_->has_coarse();
+  auto start = [&](bool coarse) {
+    renderer_->start(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options,
+                     coarse);
     drawn_key_ = key;
     drawn_revision_ = shown_revision_;
+    is_drawing_coarse_ = coarse;
+  };
+  if (is_coarse) {
+    start(true);
+  } else if ((key != drawn_key_ || !has_picture_ || is_picture_coarse_) &&
+             !renderer_->is_drawing()) {
+    // A full picture in progress is finished (in slices, a few milliseconds a frame) before the
+    // next one starts: while the camera moves over a big scene without coarse buffers yet, the
+    // view lags by one picture but never freezes.
+    start(false);
   }
   const auto step_begin = std::chrono::steady_clock::now();
-  const bool is_finished = renderer_->step(frame_budget_ms_);
+  // A coarse picture is drawn whole: it is small by construction.
+  constexpr double kWholePictureMs = 1e9;
+  // A frame that uploaded a new scene has spent part of its budget already.
+  const bool is_finished = renderer_->step(
+      is_coarse ? kWholePictureMs : std::max(frame_budget_ms_ - update_ms_, kMinSliceMs));
+  update_ms_ = 0;
   picture_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - step_begin)
           .count();
   if (is_finished) {
     has_picture_ = true;
     picture_revision_ = drawn_revision_;
+    is_picture_coarse_ = is_drawing_coarse_;
   }
   // A failed evaluation keeps the scene: the picture on screen is that revision's.
   if (has_picture_ && !renderer_->is_drawing() && key == drawn_key_)

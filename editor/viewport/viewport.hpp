@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "editor/model/live_eval.hpp"
 #include "editor/model/picked_point.hpp"
 #include "editor/viewport/camera.hpp"
+#include "editor/viewport/coarse_mesh.hpp"
 #include "editor/viewport/nav_overlay.hpp"
 #include "editor/viewport/output_stats.hpp"
 #include "editor/viewport/renderer.hpp"
@@ -33,11 +35,13 @@ struct ViewportState {
   glm::vec3 drag_grab_offset{0};
   int axis = -1;  // -1 free (view plane), 0 X, 1 Y, 2 Z
   std::string message;
-  // The navigation overlay: shown, the Navigation node the editor adds to what it evaluates
-  // (set by whoever submits the graph), and the toggle's screen rectangle (for --test-dir).
+  // The navigation overlay: shown, and the Navigation node the editor adds to what it
+  // evaluates (set by whoever submits the graph).
   bool is_nav_shown = false;
   std::string nav_node;
-  std::array<float, 4> nav_toggle_rect{};
+  // The toolbar's toggles' screen rectangles, by name ("viewport.curve", "viewport.navmesh"),
+  // for --test-dir.
+  std::map<std::string, std::array<float, 4>> toggle_rects;
 };
 
 // A control point or tangent handle on screen.
@@ -80,6 +84,8 @@ class Viewport {
   std::uint64_t picture_revision() const { return picture_revision_; }
   // A picture is being drawn in slices: keep drawing frames.
   bool is_drawing() const { return renderer_ && renderer_->is_drawing(); }
+  // The picture on screen is a coarse one, drawn while the camera moves (coarse_mesh.hpp).
+  bool is_picture_coarse() const { return is_picture_coarse_; }
   // How long each frame may spend drawing the picture (--screenshot draws it whole).
   void set_frame_budget_ms(double ms) { frame_budget_ms_ = ms; }
   // How long the last draw() spent drawing the picture's slices, in ms.
@@ -117,10 +123,18 @@ class Viewport {
   mutable OutputStats stats_;  // of scene_outputs_, as of stats_generation_
   mutable std::uint64_t stats_generation_ = ~std::uint64_t{0};
   std::array<float, 16> drawn_key_{};  // camera, options, size, scene of the last picture started
+  std::array<float, 16> previous_key_{};  // the same, as of the last frame
+  bool is_drawing_coarse_ = false;  // the picture in progress is a coarse one
+  bool is_picture_coarse_ = false;  // the finished picture on screen is a coarse one
+  CoarseBuilder coarse_builder_;
+  std::uint64_t coarse_requested_ = 0;  // scene_generation_ coarse buffers were requested for
+  std::uint64_t coarse_generation_ = 0;  // scene_generation_ the renderer's coarse buffers are of
   bool has_picture_ = false;  // a picture was finished
   std::uint64_t drawn_revision_ = 0;  // shown_revision_ when the picture in progress started
   std::uint64_t picture_revision_ = 0;  // the revision whose scene the finished picture shows
   double frame_budget_ms_ = 12;
+  double update_ms_ = 0;  // spent in update() since the last picture step
+  static constexpr double kMinSliceMs = 1;
   double picture_ms_ = 0;
   std::array<float, 4> blit_rect_{};  // where the picture goes: x, y, width, height (ImGui px)
 };

@@ -15,15 +15,19 @@ void Viewport::draw_toolbar(bool is_busy) {
   ImGui::SameLine();
   ImGui::Checkbox("wireframe", &s.options.is_wireframe);
   ImGui::SameLine();
+  auto keep_rect = [&](const char* name) {
+    s.toggle_rects[name] = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
+                            ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y};
+  };
   ImGui::Checkbox("curve", &s.options.is_curve_shown);
+  keep_rect("viewport.curve");
   ImGui::SameLine();
   ImGui::Checkbox("navmesh", &s.is_nav_shown);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip(
         "Can a 40 cm agent walk the cave? Draws the navmesh, the paths between "
         "the passage ends and where the walk is blocked (as `grotto check`)");
-  s.nav_toggle_rect = {ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
-                       ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y};
+  keep_rect("viewport.navmesh");
   ImGui::SameLine();
   bool is_fly = s.camera.is_fly;
   if (ImGui::Checkbox("fly (WASD)", &is_fly)) s.camera.set_fly(is_fly);

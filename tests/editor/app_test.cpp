@@ -117,11 +117,15 @@ TEST(EditorMeasure, HarnessTimesFramesThenEditsUntilEachPictureIsCurrent) {
   EXPECT_FALSE(m.after_frame(doc, false));
   EXPECT_FALSE(m.has_frames());
   int edits = 0;
-  bool is_current = true;
+  bool is_current = true, is_slow_frame_made = false;
   for (int frame = 0; frame < 1000 && !m.is_done(is_current); ++frame) {
     clock += 0.090;  // waiting for input or pacing: not part of the frame
     m.begin_frame();
     clock += 0.008;
+    if (!is_current && !is_slow_frame_made) {
+      clock += 0.030;  // one busy frame of 40 ms
+      is_slow_frame_made = true;
+    }
     if (m.after_frame(doc, is_current)) {
       ++edits;
       is_current = false;  // the edit's picture arrives two frames later
@@ -137,6 +141,9 @@ TEST(EditorMeasure, HarnessTimesFramesThenEditsUntilEachPictureIsCurrent) {
   const std::string json = m.json();
   EXPECT_NE(json.find("\"frame_ms_median\": 10.00"), std::string::npos) << json;
   EXPECT_NE(json.find("\"edits\": 10"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"busy_frame_ms_max\": 40.00"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"busy_frames_over_33ms\": 1}"), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"busy_frames\": 0,"), std::string::npos) << json;
   EXPECT_GT(finishes, EditorMeasure::kFrameCount);
 }
 

@@ -423,7 +423,7 @@ TEST(EditorLiveEval, EvaluationThreadsRunBelowTheUiThreadsPriority) {
   ASSERT_TRUE(nice.count(self));
   EXPECT_EQ(nice.at(self), 0) << "the UI thread keeps its priority";
   std::size_t lowered = 0;
-  for (const auto& [tid, value] : nice) lowered += value == 5;
+  for (const auto& [tid, value] : nice) lowered += value == kBackgroundNice;
   // The evaluator's worker, and TBB's workers when the machine has more than one core.
   EXPECT_GE(lowered, std::thread::hardware_concurrency() > 1 ? 2u : 1u);
 }

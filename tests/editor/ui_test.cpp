@@ -912,6 +912,54 @@ TEST_F(EditorUi, TheTablesPlusInsertsAPointHalfwayToTheNext) {
   EXPECT_EQ(after[3], before[2]) << "the rows after it moved down by one";
 }
 
+// Issue 16: orbiting a big cave with the real mouse (right-drag) shows coarse pictures that follow
+// the camera in every frame, of the document's revision and with the cave in them; once the
+// button is released and the camera rests, the full picture replaces them.
+TEST_F(EditorUi, OrbitingABigCaveDrawsCoarsePicturesThenTheFullOne) {
+  fs::copy_file(source_dir() + "/graphs/long-cave-128.json", graph_,
+                fs::copy_options::overwrite_existing);
+  start();
+  ASSERT_GT(state()["triangles"].get<int>(), 200000) << "not the long cave";
+  EXPECT_FALSE(state()["is_picture_coarse"].get<bool>()) << "the camera has not moved yet";
+  // Closer, so that the passage is wider than the guide curve drawn over it; then hide the
+  // curve.
+  move_to(1150, 300);
+  for (int i = 0; i < 30; ++i) xdo("click 4");
+  ASSERT_TRUE(wait_idle());
+  click_widget("items", "viewport.curve");
+  // The cave's shaded wall: warm grey (the curve is yellow, the background blue-grey).
+  auto is_wall = [](int r, int g, int b) { return r > 70 && r > b + 8 && b * 10 > r * 6 && g > b; };
+  const fs::path shot = dir_ / "hook" / "shot.png", shot_state = dir_ / "hook" / "shot.json";
+  move_to(1300, 300);
+  const long f0 = settled_state()["frame"].get<long>();
+  xdo("mousedown 3");
+  ASSERT_TRUE(wait_state([&](const json& s) { return s["frame"].get<long>() > f0; }, 20));
+  int coarse_wall_pixels = -1;
+  bool is_revision_kept = true;
+  for (int step = 0; step < 40 && coarse_wall_pixels < 0; ++step) {
+    fs::remove(shot);
+    fs::remove(shot_state);
+    // F12 between two moves: the frame that takes it has the camera moving (no
+    // --clearmodifiers: it would let go of the mouse button).
+    move_to(1300 - 3 * step, 300);
+    xdo("key F12");
+    move_to(1299 - 3 * step, 301);
+    if (!poll([&] { return fs::exists(shot_state); }, 10)) continue;
+    const json s = json::parse(read_file(shot_state), nullptr, false);
+    if (!s.is_object() || !s["is_picture_coarse"].get<bool>()) continue;
+    is_revision_kept = s["shown_revision"] == s["revision"];
+    coarse_wall_pixels = shot_pixels(is_wall, "orbit-coarse.png");
+  }
+  xdo("mouseup 3");
+  EXPECT_GE(coarse_wall_pixels, 0) << "no coarse picture while orbiting the long cave\n" << log();
+  EXPECT_GT(coarse_wall_pixels, 2000) << "the coarse picture has no cave in it";
+  EXPECT_TRUE(is_revision_kept) << "the coarse picture was not of the document's revision";
+  EXPECT_TRUE(wait_state([](const json& s) { return !s["is_picture_coarse"].get<bool>(); }, 20))
+      << "the full picture did not come back once the camera rested";
+  EXPECT_GT(shot_pixels(is_wall, "orbit-full.png"), 2000);
+  EXPECT_TRUE(wait_idle());
+}
+
 }  // namespace
 }  // namespace grotto::editor
 
