@@ -348,8 +348,9 @@ bool round_to_float(SurfaceMesh& m) {
 // keep: its longest edge is flipped when the triangle across it comes from the same input
 // triangle (the two are coplanar, so the flip changes no geometry) and the flip gives two
 // triangles facing the same way. True when it flipped.
-bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin) {
-  const double height = std::max(0.005, float_step_near(m, f));  // cm
+bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin, bool is_step_scaled) {
+  const double height =
+      is_step_scaled ? std::max(0.005, float_step_near(m, f)) : 0.005;  // cm
   const double kMaxSliverHeightSquared = height * height;
   SurfaceMesh::Halfedge_index longest = m.halfedge(f);
   double best = -1;
@@ -385,18 +386,20 @@ bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin) {
   return true;
 }
 
+enum class Rounding { kClean, kUnclean, kBroken };
+
 // Rounds to float32 (round_to_float), and where that makes triangles intersect or go flat —
 // slivers thinner than a float step flip over — collapses the shortest edge of each offending
 // triangle in the double-precision mesh and rounds again, up to 4 times. Only edges shorter than
-// 0.1 mm, or two float steps where those are coarser (far from the origin), are collapsed, and
-// none at a vertex of a temporary cap (the rings the carved spans are
-// sewn back on). What cannot be snapped this way is left for the caller's checks to report.
-// Returns false when rounding breaks the manifold; counts the collapsed edges in `snapped`.
-bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
+// 0.1 mm are collapsed (with `is_step_scaled`, two float steps where those are coarser: far from
+// the origin), and none at a vertex of a temporary cap (the rings the carved spans are sewn back
+// on). kUnclean: rounded, but what could not be snapped this way is left; kBroken: rounding
+// broke the manifold. Counts the collapsed edges in `snapped`.
+Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_scaled) {
   for (int pass = 0; pass < 4; ++pass) {
     m.collect_garbage();
     SurfaceMesh trial = m;
-    if (!round_to_float(trial)) return false;
+    if (!round_to_float(trial)) return Rounding::kBroken;
     // Face indices of `m` survive in `trial` until its own garbage collection: keep them.
     auto source = trial.add_property_map<FaceIndex, std::uint32_t>("f:snap_source", 0).first;
     for (FaceIndex f : trial.faces()) source[f] = static_cast<std::uint32_t>(f);
@@ -414,7 +417,7 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
     if (pairs.empty() && faces.empty()) {
       trial.remove_property_map(source);
       m = std::move(trial);
-      return true;
+      return Rounding::kClean;
     }
     for (const auto& [f, g] : pairs) {
       faces.push_back(source[f]);
@@ -433,7 +436,8 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
       const FaceIndex f(i);
       if (m.is_removed(f)) continue;
       SurfaceMesh::Halfedge_index shortest;
-      const double snap = std::max(0.01, 2 * float_step_near(m, f));  // cm
+      const double snap =
+          is_step_scaled ? std::max(0.01, 2 * float_step_near(m, f)) : 0.01;  // cm
       double best = snap * snap;
       for (auto h : m.halfedges_around_face(m.halfedge(f))) {
         const double d = CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)));
@@ -443,7 +447,7 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
         }
       }
       if (shortest == SurfaceMesh::null_halfedge()) {
-        if (flip_sliver(m, f, origin)) {
+        if (flip_sliver(m, f, origin, is_step_scaled)) {
           ++snapped;
           is_changed = true;
         }
@@ -459,11 +463,34 @@ bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
     if (!is_changed) {
       trial.remove_property_map(source);
       m = std::move(trial);
+      return Rounding::kUnclean;
+    }
+  }
+  return round_to_float(m) ? Rounding::kUnclean : Rounding::kBroken;
+}
+
+// round_with_snapping with thresholds scaled to the float32 step, and where that leaves
+// intersecting or flat triangles, from the same double-precision mesh with the fixed 0.1 mm ones:
+// neither is clean everywhere (the looping cave's crossings 2 km out need the fixed ones, a
+// crossing 3 km out the scaled ones). False when rounding breaks the manifold either way.
+bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
+  SurfaceMesh original = m;
+  std::size_t scaled_snaps = 0;
+  const Rounding scaled = round_with_snapping(m, scaled_snaps, true);
+  if (scaled != Rounding::kClean) {
+    std::size_t fixed_snaps = 0;
+    const Rounding fixed = round_with_snapping(original, fixed_snaps, false);
+    if (fixed == Rounding::kClean || (scaled == Rounding::kBroken && fixed != Rounding::kBroken)) {
+      m = std::move(original);
+      snapped += fixed_snaps;
       return true;
     }
   }
-  return round_to_float(m);
+  snapped += scaled_snaps;
+  return scaled != Rounding::kBroken;
 }
+
+
 
 std::string place_of(const SurfaceMesh& m) {
   CGAL::Bbox_3 box;

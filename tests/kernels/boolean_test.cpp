@@ -524,3 +524,49 @@ TEST(BooleanLocalised, CrossingFarFromTheOriginIsRefusedBeforeCarving) {
   auto carved = grotto::kernels::subtract_meshes(near.tube, near.tunnel, params);
   EXPECT_TRUE(carved.ok()) << carved.error().message;
 }
+
+TEST(BooleanLocalised, CrossingsOutToTheRefusalDistanceCarve) {
+  // Between 655 m and 5.2 km from the origin float32 steps are 0.008 to 0.06 cm. The looping
+  // cave at N = 512 crosses itself out to 2 km and carves; so do these.
+  for (const float offset : {100000.0f, 206000.0f, 300000.0f, 450000.0f}) {
+    const SweepResult near = noisy(swept(kCrossing), 60);
+    SweepResult s = near;
+    for (Mesh* m : {&s.tube, &s.tunnel})
+      for (glm::vec3& p : m->positions) p.x += offset;
+    auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+    ASSERT_TRUE(r.ok()) << offset << ": " << r.error().message;
+    expect_guarantees(r.value());
+  }
+}
+
+TEST(BooleanLocalised, LoopingCaveAtN512CarvesAllItsCrossings) {
+  // Issue 14's looping cave at N = 512 (Y-up) with the shipped graph's sweep and noise: 64
+  // crossings out to 3.2 km. The one 2 km out rounded cleanly only with the fixed snapping
+  // thresholds, one 3 km out (CrossingsOutToTheRefusalDistanceCarve) only with the scaled ones.
+  // The whole path: the sweep's frames, so its triangles at a crossing, depend on all of it.
+  constexpr int kCount = 512;
+  grotto::kernels::SplineParams sp;
+  for (int i = 0; i < kCount; ++i) {
+    const double t = -M_PI + i * 2.0 * M_PI * (kCount / 8.0) / (kCount - 1);
+    const double x = 800.0 * t - 2400.0 * std::sin(t), y = 2400.0 * std::cos(t),
+                 z = 500.0 * std::cos(t) - 30.0 * t;
+    sp.points.push_back({glm::dvec3(x, z, -y), std::nullopt, 1.0});
+  }
+  sp.subdivisions = 16;
+  auto curve = grotto::kernels::sample_spline(sp);
+  ASSERT_TRUE(curve.ok());
+  grotto::kernels::SweepParams params;
+  auto swept_cave = grotto::kernels::sweep_annulus(curve.value(), params);
+  ASSERT_TRUE(swept_cave.ok());
+  grotto::kernels::NoiseParams np;
+  np.amplitude = 20;
+  np.scale = 0.004;
+  auto tube = grotto::kernels::displace_mesh(swept_cave.value().tube, np);
+  auto tunnel = grotto::kernels::displace_mesh(swept_cave.value().tunnel, np);
+  ASSERT_TRUE(tube.ok() && tunnel.ok());
+  auto r = grotto::kernels::subtract_meshes(tube.value(), tunnel.value(), {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().stats.rounding_self_intersections, 0u);
+  EXPECT_GT(r.value().mesh.triangle_count(), tube.value().triangle_count());
+  EXPECT_TRUE(grotto::tests::is_closed_manifold(r.value().mesh));
+}
