@@ -212,10 +212,17 @@ int run_nodes(bool is_json) {
   return kExitOk;
 }
 
+// The restart for huge pages (graph/memory.hpp) runs from the executable's .preinit_array: after
+// the shared libraries are mapped and relocated but before any of their constructors (Embree's,
+// libstdc++'s, TBB's), so the first process does as little as it can before the exec: 5.7 ms
+// instead of 8.8 ms from main(), of a ~90 ms N = 8 cave (docs/benchmarks.md).
+void restart_early(int, char** argv, char** envp) { graph::restart_with_huge_pages(argv, envp); }
+__attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int, char**,
+                                                                            char**) = &restart_early;
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  graph::restart_with_huge_pages(argv);
   graph::keep_freed_memory_for_reuse();
   CLI::App app{"Grotto: procedural 3D caves from node graphs"};
   app.set_version_flag("--version", std::string(GROTTO_VERSION));

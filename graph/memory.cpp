@@ -2,42 +2,65 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <string>
+#include <string_view>
+
+#include <unistd.h>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
-#include <unistd.h>
 #endif
 
 namespace grotto::graph {
+namespace {
+
+constexpr std::string_view kTunables = "GLIBC_TUNABLES=";
+
+}  // namespace
 
 void keep_freed_memory_for_reuse() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // serve buffers up to 32 MB (glibc's maximum) from the heap
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and keep up to 1 GB of freed heap for reuse
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);  // and keep up to 1 GB of freed heap for reuse
 #endif
 }
 
-void restart_with_huge_pages(char** argv) {
-#if defined(__GLIBC__)
-  const char* choice = std::getenv("GROTTO_HUGE_PAGES");
-  if (choice && std::strcmp(choice, "0") == 0) return;
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;  // set: by us or the user
-  std::string value = "glibc.malloc.hugetlb=1";
-  if (tunables && *tunables) value = std::string(tunables) + ":" + value;
-  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  ::execv("/proc/self/exe", argv);
-  // Still here: the exec failed (no /proc, say). Go on without, and do not leave the tunable
-  // for child processes that would then differ from this one.
-  if (tunables) {
-    ::setenv("GLIBC_TUNABLES", tunables, 1);
-  } else {
-    ::unsetenv("GLIBC_TUNABLES");
+std::vector<std::string> huge_page_environment(const char* const* envp) {
+  std::vector<std::string> env;
+  bool has_tunables = false;
+  for (const char* const* e = envp; e && *e; ++e) {
+    const std::string_view entry(*e);
+    if (entry == "GROTTO_HUGE_PAGES=0") return {};
+    if (entry.substr(0, kTunables.size()) == kTunables) {
+      const std::string_view value = entry.substr(kTunables.size());
+      if (value.find("glibc.malloc.hugetlb") != std::string_view::npos) return {};
+      has_tunables = true;
+      env.push_back(std::string(entry) + (value.empty() ? "" : ":") + "glibc.malloc.hugetlb=1");
+      continue;
+    }
+    env.emplace_back(entry);
   }
+  if (!has_tunables) env.push_back(std::string(kTunables) + "glibc.malloc.hugetlb=1");
+  return env;
+}
+
+void restart_with_huge_pages(char** argv, char** envp) {
+#if defined(__GLIBC__)
+  // Environment variables are read from `envp`, not getenv: before the C library's own
+  // constructors have run (a .preinit_array entry), `environ` is not set yet.
+  const std::vector<std::string> env = huge_page_environment(envp);
+  if (env.empty()) return;
+  std::vector<char*> pointers;
+  pointers.reserve(env.size() + 1);
+  for (const auto& e : env) pointers.push_back(const_cast<char*>(e.c_str()));
+  pointers.push_back(nullptr);
+  ::execve("/proc/self/exe", argv, pointers.data());
+  // Still here: the exec failed (no /proc, say). Go on without; nothing was changed.
 #else
   (void)argv;
+  (void)envp;
 #endif
 }
+
+void restart_with_huge_pages(char** argv) { restart_with_huge_pages(argv, environ); }
 
 }  // namespace grotto::graph

@@ -1,6 +1,9 @@
 // Process-wide memory settings for programs that evaluate graphs (CLI, editor, benchmarks).
 #pragma once
 
+#include <string>
+#include <vector>
+
 namespace grotto::graph {
 
 // Node outputs are large, short-lived buffers (tens of MB per evaluation). By default glibc
@@ -11,11 +14,24 @@ void keep_freed_memory_for_reuse();
 
 // The page faults left are the first touch of each 4 KB page of the heap (~20% of a 128-point
 // cave's CPU time here). glibc backs its heaps with transparent huge pages when the tunable
-// glibc.malloc.hugetlb=1 is set, but it reads tunables only when a process starts. So, called
-// first thing in main: when the tunable is not set (and GROTTO_HUGE_PAGES is not "0"), this
-// execs the same program again with it added to GLIBC_TUNABLES, once (the new process sees the
-// tunable and goes on). Returns only when no restart happened (already set, opted out, not
-// glibc, or the exec failed); the output never depends on it.
+// glibc.malloc.hugetlb=1 is set, but it reads tunables only when a process starts. So this
+// execs the same program again (/proc/self/exe, same argv) with the tunable added to
+// GLIBC_TUNABLES, once: the new process sees the tunable and goes on. Returns only when no
+// restart happened (already set, GROTTO_HUGE_PAGES is "0", not glibc, or the exec failed); the
+// process's own environment is never changed, and the output never depends on it.
+// `envp` is the environment to pass on (`environ` in main). Call it as early as possible: the
+// first process's work is lost. From main() a restart cost 8.8 ms (`grotto --version`: 19.8 ms
+// against 11.0 ms with GROTTO_HUGE_PAGES=0, most of it the shared libraries' constructors,
+// Embree's above all); from a `.preinit_array` entry, before those constructors, 5.7 ms
+// (cli/main.cpp).
+void restart_with_huge_pages(char** argv, char** envp);
+// The same with the process's `environ`, for a call from main().
 void restart_with_huge_pages(char** argv);
+
+// The environment restart_with_huge_pages execs with: `envp` with glibc.malloc.hugetlb=1 added
+// to GLIBC_TUNABLES (appended after the tunables already there, or a new entry at the end).
+// Empty when no restart is wanted: GROTTO_HUGE_PAGES=0, or GLIBC_TUNABLES already names
+// glibc.malloc.hugetlb (set by us or by the user, who then chooses).
+std::vector<std::string> huge_page_environment(const char* const* envp);
 
 }  // namespace grotto::graph

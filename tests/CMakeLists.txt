@@ -46,6 +46,7 @@ grotto_test(grotto_graph_tests
   graph/compose_test.cpp
   graph/disk_cache_test.cpp
   graph/graph_test.cpp
+  graph/memory_test.cpp
   graph/param_test.cpp
   graph/serialize_test.cpp
 )

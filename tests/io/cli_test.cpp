@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -82,6 +83,40 @@ TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
   ASSERT_EQ(tests::run_grotto("--threads 1 eval graphs/paper-default.json -o '" + c.string() + "'").exit_code, 0);
   EXPECT_EQ(tests::read_text(a), tests::read_text(b));
   EXPECT_EQ(tests::read_text(a), tests::read_text(c));
+  std::filesystem::remove_all(dir);
+}
+
+// The CLI execs itself once for huge pages (graph/memory.hpp) from its .preinit_array, before
+// main(): with it, without it, and under tunables the user set, the same arguments give the same
+// file and exit code.
+TEST(Cli, SameBytesWithAndWithoutTheHugePageRestart) {
+  const auto dir = tests::scratch_dir("huge_pages");
+  const char* saved = std::getenv("GLIBC_TUNABLES");
+  const std::string saved_value = saved ? saved : "";
+  auto eval = [&](const char* name, const char* huge, const char* tunables) {
+    ::setenv("GROTTO_HUGE_PAGES", huge, 1);
+    if (tunables) {
+      ::setenv("GLIBC_TUNABLES", tunables, 1);
+    } else {
+      ::unsetenv("GLIBC_TUNABLES");
+    }
+    const auto r =
+        tests::run_grotto("eval graphs/paper-default.json -o '" + (dir / name).string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    return tests::read_text(dir / name);
+  };
+  const std::string restarted = eval("restarted.glb", "1", nullptr);
+  const std::string plain = eval("plain.glb", "0", nullptr);
+  const std::string user = eval("user.glb", "1", "glibc.malloc.arena_max=2");
+  ::unsetenv("GROTTO_HUGE_PAGES");
+  if (saved) {
+    ::setenv("GLIBC_TUNABLES", saved_value.c_str(), 1);
+  } else {
+    ::unsetenv("GLIBC_TUNABLES");
+  }
+  EXPECT_GT(restarted.size(), 100000u);
+  EXPECT_EQ(restarted, plain);
+  EXPECT_EQ(restarted, user);
   std::filesystem::remove_all(dir);
 }
 

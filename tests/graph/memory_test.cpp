@@ -1,0 +1,51 @@
+#include "graph/memory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+using grotto::graph::huge_page_environment;
+
+namespace {
+
+// A null-terminated environment block, as main()'s envp.
+struct Env {
+  explicit Env(std::vector<std::string> e) : entries(std::move(e)) {
+    for (auto& s : entries) pointers.push_back(s.data());
+    pointers.push_back(nullptr);
+  }
+  const char* const* get() const { return pointers.data(); }
+  std::vector<std::string> entries;
+  std::vector<char*> pointers;
+};
+
+const std::string kAdded = "glibc.malloc.hugetlb=1";
+
+}  // namespace
+
+TEST(HugePageRestart, AddsTheTunablesAndKeepsEveryOtherVariableInOrder) {
+  const Env env({"HOME=/root", "PATH=/usr/bin", "GROTTO_HUGE_PAGES=1"});
+  EXPECT_EQ(huge_page_environment(env.get()),
+            (std::vector<std::string>{"HOME=/root", "PATH=/usr/bin", "GROTTO_HUGE_PAGES=1",
+                                      "GLIBC_TUNABLES=" + kAdded}));
+}
+
+TEST(HugePageRestart, AppendsToTunablesTheUserSet) {
+  const Env other({"GLIBC_TUNABLES=glibc.malloc.arena_max=2", "A=b"});
+  EXPECT_EQ(huge_page_environment(other.get()),
+            (std::vector<std::string>{"GLIBC_TUNABLES=glibc.malloc.arena_max=2:" + kAdded, "A=b"}));
+  const Env empty({"GLIBC_TUNABLES="});
+  EXPECT_EQ(huge_page_environment(empty.get()),
+            (std::vector<std::string>{"GLIBC_TUNABLES=" + kAdded}));
+}
+
+TEST(HugePageRestart, NoRestartWhenOptedOutOrTheTunableIsAlreadySet) {
+  // Already set: by the restart itself (so it happens once) or by the user, who then chooses.
+  EXPECT_TRUE(huge_page_environment(Env({"A=b", "GROTTO_HUGE_PAGES=0"}).get()).empty());
+  EXPECT_TRUE(huge_page_environment(Env({"GLIBC_TUNABLES=" + kAdded}).get()).empty());
+  EXPECT_TRUE(huge_page_environment(Env({"GLIBC_TUNABLES=glibc.malloc.hugetlb=0"}).get()).empty());
+  // Only the exact name counts: a variable that merely starts like it is passed on.
+  EXPECT_EQ(huge_page_environment(Env({"GLIBC_TUNABLES_X=1"}).get()),
+            (std::vector<std::string>{"GLIBC_TUNABLES_X=1", "GLIBC_TUNABLES=" + kAdded}));
+}
