@@ -14,6 +14,23 @@ namespace grotto::graph {
 namespace {
 
 constexpr std::string_view kTunables = "GLIBC_TUNABLES=";
+// Each heap grows by at least this much at a time. With huge pages, glibc madvises each growth
+// of the heap as a whole, and only the 2 MB-aligned pages inside one growth can be huge: grown a
+// few hundred KB at a time (the default pad is 128 KB), most of the first megabytes of the heap
+// and of each worker thread's arena stay 4 KB pages, whose first touch costs ~10 us on the
+// development VM (1650 page faults in an N = 8 looping cave; 540-950 with this pad). The pad is
+// address space, not memory: only the pages touched are backed.
+constexpr int kTopPad = 32 << 20;
+
+// What restart_with_huge_pages adds to GLIBC_TUNABLES (whose value is `set`): huge pages, and
+// the same pad as keep_freed_memory_for_reuse from the first allocation on (before main(); a
+// pad the user set is kept).
+std::string huge_page_tunables(std::string_view set) {
+  std::string added = "glibc.malloc.hugetlb=1";
+  if (set.find("glibc.malloc.top_pad") == std::string_view::npos)
+    added += ":glibc.malloc.top_pad=" + std::to_string(kTopPad);
+  return added;
+}
 
 }  // namespace
 
@@ -21,6 +38,7 @@ void keep_freed_memory_for_reuse() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // serve buffers up to 32 MB (glibc's maximum) from the heap
   mallopt(M_TRIM_THRESHOLD, 1 << 30);  // and keep up to 1 GB of freed heap for reuse
+  mallopt(M_TOP_PAD, kTopPad);  // and grow each heap by 32 MB at a time (below)
 #endif
 }
 
@@ -34,12 +52,12 @@ std::vector<std::string> huge_page_environment(const char* const* envp) {
       const std::string_view value = entry.substr(kTunables.size());
       if (value.find("glibc.malloc.hugetlb") != std::string_view::npos) return {};
       has_tunables = true;
-      env.push_back(std::string(entry) + (value.empty() ? "" : ":") + "glibc.malloc.hugetlb=1");
+      env.push_back(std::string(entry) + (value.empty() ? "" : ":") + huge_page_tunables(value));
       continue;
     }
     env.emplace_back(entry);
   }
-  if (!has_tunables) env.push_back(std::string(kTunables) + "glibc.malloc.hugetlb=1");
+  if (!has_tunables) env.push_back(std::string(kTunables) + huge_page_tunables(""));
   return env;
 }
 

@@ -9,7 +9,9 @@ namespace grotto::graph {
 // Node outputs are large, short-lived buffers (tens of MB per evaluation). By default glibc
 // serves each from a fresh mmap and returns it on free, so the next evaluation page-faults every
 // 4 KB again (measured: ~60% of a 128-point cave's evaluation time on this 2-core VM). This keeps
-// freed memory in the process for reuse instead. Call once at start-up; harmless elsewhere.
+// freed memory in the process for reuse instead, and grows each heap 32 MB at a time (address
+// space, not memory) so that with huge pages (below) its first megabytes are huge pages too.
+// Call once at start-up; harmless elsewhere.
 void keep_freed_memory_for_reuse();
 
 // The page faults left are the first touch of each 4 KB page of the heap (~20% of a 128-point
@@ -28,7 +30,8 @@ void restart_with_huge_pages(char** argv, char** envp);
 // The same with the process's `environ`, for a call from main().
 void restart_with_huge_pages(char** argv);
 
-// The environment restart_with_huge_pages execs with: `envp` with glibc.malloc.hugetlb=1 added
+// The environment restart_with_huge_pages execs with: `envp` with glibc.malloc.hugetlb=1 and
+// the pad of keep_freed_memory_for_reuse (glibc.malloc.top_pad, unless the user set one) added
 // to GLIBC_TUNABLES (appended after the tunables already there, or a new entry at the end).
 // Empty when no restart is wanted: GROTTO_HUGE_PAGES=0, or GLIBC_TUNABLES already names
 // glibc.malloc.hugetlb (set by us or by the user, who then chooses).

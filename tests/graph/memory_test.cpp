@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstddef>
+#include <cstdlib>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 using grotto::graph::huge_page_environment;
 
@@ -20,7 +24,7 @@ struct Env {
   std::vector<char*> pointers;
 };
 
-const std::string kAdded = "glibc.malloc.hugetlb=1";
+const std::string kAdded = "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=33554432";
 
 }  // namespace
 
@@ -31,10 +35,14 @@ TEST(HugePageRestart, AddsTheTunablesAndKeepsEveryOtherVariableInOrder) {
                                       "GLIBC_TUNABLES=" + kAdded}));
 }
 
-TEST(HugePageRestart, AppendsToTunablesTheUserSet) {
+TEST(HugePageRestart, AppendsToTunablesTheUserSetAndKeepsTheirPad) {
   const Env other({"GLIBC_TUNABLES=glibc.malloc.arena_max=2", "A=b"});
   EXPECT_EQ(huge_page_environment(other.get()),
             (std::vector<std::string>{"GLIBC_TUNABLES=glibc.malloc.arena_max=2:" + kAdded, "A=b"}));
+  const Env pad({"GLIBC_TUNABLES=glibc.malloc.top_pad=4096"});
+  EXPECT_EQ(huge_page_environment(pad.get()),
+            (std::vector<std::string>{"GLIBC_TUNABLES=glibc.malloc.top_pad=4096:"
+                                      "glibc.malloc.hugetlb=1"}));
   const Env empty({"GLIBC_TUNABLES="});
   EXPECT_EQ(huge_page_environment(empty.get()),
             (std::vector<std::string>{"GLIBC_TUNABLES=" + kAdded}));
@@ -49,3 +57,21 @@ TEST(HugePageRestart, NoRestartWhenOptedOutOrTheTunableIsAlreadySet) {
   EXPECT_EQ(huge_page_environment(Env({"GLIBC_TUNABLES_X=1"}).get()),
             (std::vector<std::string>{"GLIBC_TUNABLES_X=1", "GLIBC_TUNABLES=" + kAdded}));
 }
+
+#if defined(__GLIBC__)
+// With the default pad (128 KB) the heap grows by about what is asked; a heap that grows a few
+// hundred KB at a time stays in 4 KB pages even with huge pages on.
+TEST(KeptMemory, TheHeapGrowsAtLeast32MbAtATime) {
+  grotto::graph::keep_freed_memory_for_reuse();
+  std::vector<void*> blocks;
+  const char* before = static_cast<char*>(::sbrk(0));
+  const char* after = before;
+  while (after == before && blocks.size() < 200) {  // 1 MB blocks until the heap must grow
+    blocks.push_back(std::malloc(1 << 20));
+    after = static_cast<char*>(::sbrk(0));
+  }
+  for (void* b : blocks) std::free(b);
+  ASSERT_NE(after, before) << "200 MB of 1 MB blocks did not grow the heap";
+  EXPECT_GE(after - before, std::ptrdiff_t{32} << 20);
+}
+#endif
