@@ -91,12 +91,10 @@ bool Viewport::draw_picture(ImVec2 size) {
     if (auto targets = coarse_targets(scene_, kCoarseTriangleBudget); !targets.empty())
       coarse_builder_.request(scene_, std::move(targets), scene_generation_);
   }
-  if (auto coarse = coarse_builder_.take(); coarse && coarse->generation == scene_generation_) {
+  // The renderer drops coarse buffers with each new scene (set_scene).
+  if (auto coarse = coarse_builder_.take(); coarse && coarse->generation == scene_generation_)
     renderer_->set_coarse(scene_, coarse->indices);
-    coarse_generation_ = scene_generation_;
-  }
-  const bool is_coarse =
-      is_moving && coarse_generation_ == scene_generation_ && renderer_->has_coarse();
+  const bool is_coarse = is_moving && renderer_->has_coarse();
   auto start = [&](bool coarse) {
     renderer_->start(static_cast<int>(size.x), static_cast<int>(size.y), s.camera, s.options,
                      coarse);

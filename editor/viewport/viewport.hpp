@@ -128,7 +128,6 @@ class Viewport {
   bool is_picture_coarse_ = false;  // the finished picture on screen is a coarse one
   CoarseBuilder coarse_builder_;
   std::uint64_t coarse_requested_ = 0;  // scene_generation_ coarse buffers were requested for
-  std::uint64_t coarse_generation_ = 0;  // scene_generation_ the renderer's coarse buffers are of
   bool has_picture_ = false;  // a picture was finished
   std::uint64_t drawn_revision_ = 0;  // shown_revision_ when the picture in progress started
   std::uint64_t picture_revision_ = 0;  // the revision whose scene the finished picture shows
