@@ -38,7 +38,9 @@ add_library(grotto_editor_platform STATIC
   platform/gl.cpp
   platform/draw_callbacks.cpp
   platform/editor_window.cpp
+  platform/frame_damage.cpp
   platform/screenshot.cpp
+  platform/sub_buffer.cpp
   platform/window_events.cpp
 )
 target_include_directories(grotto_editor_platform PUBLIC ${PROJECT_SOURCE_DIR})

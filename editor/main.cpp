@@ -35,6 +35,7 @@ struct Options {
   std::string screenshot_path;
   int frames = 3;
   bool is_orbit = false;  // --measure --orbit: turn the camera by 1 degree every frame
+  bool is_full_frames = false;  // --full-frames: redraw and swap the whole window every frame
   // Test hook: write DIR/state.json whenever the visible state changes, and DIR/shot.png when
   // F12 is pressed, with DIR/shot.json: the state of that frame (for the real-input UI test).
   std::string test_dir;
@@ -60,12 +61,14 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.app.is_measure = true;
     } else if (a == "--orbit") {
       o.is_orbit = true;
+    } else if (a == "--full-frames") {
+      o.is_full_frames = true;
     } else if (a == "--help" || a == "-h" || (!a.empty() && a[0] == '-') ||
                !o.app.graph_path.empty()) {
       std::fprintf(stderr,
                    "usage: grotto-editor [GRAPH.json] [--screenshot OUT.png [--frames N] "
                    "[--measure [--orbit]] [--select NODE]] [--cache DIR] [--asset-root DIR]... "
-                   "[--test-dir DIR]\n");
+                   "[--test-dir DIR] [--full-frames]\n");
       return false;
     } else {
       o.app.graph_path = a;
@@ -114,6 +117,7 @@ int run(EditorWindow& window, const Options& opt) {
   double frame_start = 0;
   std::shared_ptr<const LiveResult> drawn_result;
   std::string written_state;
+  FrameStats frames;
   WindowEvents& events = window.events();
   while (true) {
     if (app.is_screenshot() && !measure) {
@@ -154,14 +158,20 @@ int run(EditorWindow& window, const Options& opt) {
       frame_nodes(app.canvas(), app.doc(), false);
       is_framed = true;
     }
-    window.end_frame(w, h);
+    // A screenshot (F12) is of the whole frame, redrawn; the screen still gets only what
+    // changed, so a test can tell whether the screen shows the frame.
+    const bool is_shot = !opt.test_dir.empty() && app.take_shot_request();
+    window.end_frame(w, h, {app.viewport().take_changed_picture()}, is_shot);
+    frames.is_partial = window.is_partial();
+    frames.redrawn_fraction = window.redrawn_fraction();
+    if (frames.redrawn_fraction < 1) ++frames.partial_frames;
     if (!opt.test_dir.empty()) {
       // shot.json, written after the picture, is the state of the frame shot.png shows.
-      if (app.take_shot_request() &&
+      if (is_shot &&
           (!write_framebuffer_png(opt.test_dir + "/shot.png", w, h) ||
-           !graph::write_file_atomic(opt.test_dir + "/shot.json", app.state_json()).ok()))
+           !graph::write_file_atomic(opt.test_dir + "/shot.json", app.state_json(frames)).ok()))
         std::fprintf(stderr, "error: could not write %s/shot.png\n", opt.test_dir.c_str());
-      if (std::string state = app.state_json(); state != written_state) {
+      if (std::string state = app.state_json(frames); state != written_state) {
         (void)graph::write_file_atomic(opt.test_dir + "/state.json", state);
         written_state = std::move(state);
       }
@@ -209,7 +219,10 @@ int main(int argc, char** argv) {
   graph::keep_freed_memory_for_reuse();
   Options opt;
   if (!parse_args(argc, argv, opt)) return 2;
-  EditorWindow window(1600, 900, opt.screenshot_path.empty());
+  // --screenshot alone writes its last frame: whole frames, each redrawn in full.
+  const bool is_full_frames =
+      opt.is_full_frames || (!opt.screenshot_path.empty() && !opt.app.is_measure);
+  EditorWindow window(1600, 900, opt.screenshot_path.empty(), is_full_frames);
   if (!window.ok()) {
     std::fprintf(stderr, "error: %s\n", window.error().c_str());
     return 1;

@@ -121,6 +121,12 @@ std::string test_hook_state(const TestHookView& v) {
   } else {
     j += "null";
   }
+  char frames[160];
+  std::snprintf(frames, sizeof frames,
+                ", \"frames\": {\"is_partial\": %s, \"partial\": %ld, \"redrawn_fraction\": %.4f}",
+                v.frames.is_partial ? "true" : "false", v.frames.partial_frames,
+                v.frames.redrawn_fraction);
+  j += frames;
   return j + "}\n";
 }
 

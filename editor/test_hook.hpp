@@ -12,6 +12,13 @@
 
 namespace grotto::editor {
 
+// How the window shows its frames (EditorWindow, partial frames).
+struct FrameStats {
+  bool is_partial = false;      // frames redraw and show only what changed
+  long partial_frames = 0;      // frames so far that redrew less than the whole window
+  double redrawn_fraction = 1;  // the part of the window the last frame redrew
+};
+
 // What state.json is made from, as the editor's frame left it.
 struct TestHookView {
   const Document& doc;
@@ -22,6 +29,7 @@ struct TestHookView {
   const std::string& status;  // the menu bar's message (the canvas's message wins)
   const std::map<std::string, std::array<float, 4>>& item_rects;  // menu items, popup buttons
   const OutputStats* spreadsheet = nullptr;  // the Spreadsheet tab's numbers, when it is shown
+  FrameStats frames{};
 };
 
 // One JSON object: frame number (a test sees the editor went idle), revision, dirty flag, path,
@@ -30,7 +38,7 @@ struct TestHookView {
 // modal, whether a text field has the keys, the message, active and displayed node, zoom,
 // selection, screen rectangles of the nodes shown, the inspector's params and the items, and the
 // active node's param values as `grotto nodes` writes them; with the Spreadsheet tab shown, its
-// counts and attribute names (`spreadsheet`, else null).
+// counts and attribute names (`spreadsheet`, else null); how frames are shown (`frames`).
 std::string test_hook_state(const TestHookView& view);
 
 }  // namespace grotto::editor

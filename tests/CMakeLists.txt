@@ -125,6 +125,7 @@ if(GROTTO_BUILD_EDITOR)
     editor/coarse_mesh_test.cpp
     editor/export_test.cpp
     editor/file_browser_test.cpp
+    editor/frame_damage_test.cpp
     editor/grouping_test.cpp
     editor/inspector_test.cpp
     editor/layout_test.cpp

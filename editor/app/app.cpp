@@ -283,10 +283,10 @@ void App::splitters(const PanelRects& r, float width, float height) {
   is_splitter_dragged_ = is_dragged;
 }
 
-std::string App::state_json() const {
+std::string App::state_json(const FrameStats& frames) const {
   return test_hook_state({doc_, canvas_, viewport_, live_.status().is_busy, drawn_modal_, status_,
                           item_rects_,
-                          is_spreadsheet_shown_ ? &viewport_.output_stats() : nullptr});
+                          is_spreadsheet_shown_ ? &viewport_.output_stats() : nullptr, frames});
 }
 
 }  // namespace grotto::editor

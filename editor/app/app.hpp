@@ -18,6 +18,7 @@
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/recovery.hpp"
+#include "editor/test_hook.hpp"
 #include "editor/viewport/viewport.hpp"
 
 namespace grotto::editor {
@@ -91,8 +92,8 @@ class App {
   bool may_quit();
   // F12 was pressed (with --test-dir): true once per press.
   bool take_shot_request();
-  // The test hook's state.json (docs/editor.md, Test hook).
-  std::string state_json() const;
+  // The test hook's state.json (docs/editor.md, Test hook), with how the window shows frames.
+  std::string state_json(const FrameStats& frames = {}) const;
   // The editor is quitting: a clean document's recovery file goes.
   void finish();
 

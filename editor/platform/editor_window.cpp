@@ -6,11 +6,14 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <algorithm>
+
+#include "editor/platform/draw_callbacks.hpp"
 #include "editor/platform/gl.hpp"
 
 namespace grotto::editor {
 
-EditorWindow::EditorWindow(int width, int height, bool is_vsync) {
+EditorWindow::EditorWindow(int width, int height, bool is_vsync, bool is_full_frames) {
   if (!glfwInit()) {
     error_ = "could not initialise GLFW (no display?)";
     return;
@@ -39,6 +42,7 @@ EditorWindow::EditorWindow(int width, int height, bool is_vsync) {
   ImGui_ImplOpenGL3_Init("#version 330 core");
   is_imgui_ = true;
   events_ = std::make_unique<WindowEvents>(window_);
+  if (!is_full_frames) copy_sub_buffer_ = sub_buffer_copy(window_);
 }
 
 EditorWindow::~EditorWindow() {
@@ -69,16 +73,62 @@ void EditorWindow::begin_frame(int& width, int& height) {
   glfwGetFramebufferSize(window_, &width, &height);
 }
 
-void EditorWindow::end_frame(int width, int height) {
+void EditorWindow::end_frame(int width, int height, const std::vector<ScreenRect>& changed,
+                             bool is_whole) {
   ImGui::Render();
+  ImDrawData* const data = ImGui::GetDrawData();
   gl::Viewport(0, 0, width, height);
   // The window background's colour: the panels draw none of their own (editor/app/app.cpp).
   const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
-  gl::ClearColor(bg.x, bg.y, bg.z, 1.0f);
-  gl::Clear(GL_COLOR_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  auto draw_whole = [&] {
+    gl::ClearColor(bg.x, bg.y, bg.z, 1.0f);
+    gl::Clear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(data);
+  };
+  if (!is_partial()) {
+    draw_whole();
+    return;
+  }
+  // Pixels shown before an expose may be gone from the screen: show the whole frame again.
+  if (events_->take_exposed()) damage_.invalidate();
+  redrawn_ = damage_.update(*data, changed);
+  const float window_area = data->DisplaySize.x * data->DisplaySize.y;
+  float area = 0;
+  for (const ScreenRect& r : redrawn_) area += r.area();
+  redrawn_fraction_ = window_area > 0 ? std::min(1.0, double(area) / window_area) : 0;
+  if (is_whole) {
+    draw_whole();  // swap() still shows only redrawn_
+    return;
+  }
+  // Each rectangle is drawn with every command clipped to it, from the frame's own clip
+  // rectangles each time.
+  std::vector<ImVec4> clips;
+  for (int i = 0; i < data->CmdListsCount; ++i)
+    for (const ImDrawCmd& c : data->CmdLists[i]->CmdBuffer) clips.push_back(c.ClipRect);
+  for (const ScreenRect& rect : redrawn_) {
+    std::size_t k = 0;
+    for (int i = 0; i < data->CmdListsCount; ++i)
+      for (ImDrawCmd& c : data->CmdLists[i]->CmdBuffer) c.ClipRect = clips[k++];
+    clip_draw_data(*data, rect);
+    const gl::PixelRect r = gl::framebuffer_rect({rect.x0, rect.y0, rect.x1, rect.y1});
+    gl::Enable(GL_SCISSOR_TEST);
+    gl::Scissor(r.x, r.y, r.width, r.height);
+    gl::ClearColor(bg.x, bg.y, bg.z, 1.0f);  // a draw callback may have set another
+    gl::Clear(GL_COLOR_BUFFER_BIT);
+    gl::Disable(GL_SCISSOR_TEST);
+    ImGui_ImplOpenGL3_RenderDrawData(data);
+  }
 }
 
-void EditorWindow::swap() { glfwSwapBuffers(window_); }
+void EditorWindow::swap() {
+  if (!is_partial()) {
+    glfwSwapBuffers(window_);
+    return;
+  }
+  for (const ScreenRect& rect : redrawn_) {
+    const gl::PixelRect r = gl::framebuffer_rect({rect.x0, rect.y0, rect.x1, rect.y1});
+    copy_sub_buffer_(r.x, r.y, r.width, r.height);
+  }
+}
 
 }  // namespace grotto::editor

@@ -39,7 +39,10 @@ WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
                            [](GLFWwindow* w, double, double) { from(w)->has_event_ = true; });
   glfwSetFramebufferSizeCallback(window,
                                  [](GLFWwindow* w, int, int) { from(w)->has_event_ = true; });
-  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { from(w)->has_event_ = true; });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) {
+    from(w)->has_event_ = true;
+    from(w)->is_exposed_ = true;
+  });
   glfwSetWindowCloseCallback(window, [](GLFWwindow* w) { from(w)->has_event_ = true; });
   glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
     WindowEvents* self = from(w);

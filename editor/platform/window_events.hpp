@@ -32,6 +32,12 @@ class WindowEvents {
   static void wake_up();
   // Key releases are waiting for the next pump(): the loop must not sleep.
   bool has_deferred() const { return !deferred_.empty(); }
+  // The window was exposed (its pixels on screen may be lost) since the last call.
+  bool take_exposed() {
+    const bool was = is_exposed_;
+    is_exposed_ = false;
+    return was;
+  }
   // Paths dropped on the window since the last call.
   std::vector<std::string> take_dropped();
 
@@ -49,6 +55,7 @@ class WindowEvents {
 
   GLFWwindow* window_;
   bool has_event_ = false;
+  bool is_exposed_ = false;
   bool has_press_this_pump_ = false;  // a key or button went down since the last pump() began
   std::vector<Deferred> deferred_;  // releases (and what came after them) for the next frame
   std::vector<std::string> dropped_;

@@ -134,7 +134,14 @@ bool Viewport::draw_picture(ImVec2 size) {
   // a third of a frame's cost). The panel has no background of its own to draw under it.
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImGui::Dummy(size);
-  blit_rect_ = {origin.x, origin.y, size.x, size.y};
+  const std::array<float, 4> rect = {origin.x, origin.y, size.x, size.y};
+  if (is_finished || rect != blit_rect_) {
+    auto screen = [](const std::array<float, 4>& r) {
+      return ScreenRect{r[0], r[1], r[0] + r[2], r[1] + r[3]};
+    };
+    changed_picture_ = united(changed_picture_, united(screen(blit_rect_), screen(rect)));
+  }
+  blit_rect_ = rect;
   ImDrawList* const list = ImGui::GetWindowDrawList();
   list->AddCallback(
       [](const ImDrawList*, const ImDrawCmd* cmd) {

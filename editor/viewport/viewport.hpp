@@ -14,6 +14,7 @@
 #include "editor/model/document.hpp"
 #include "editor/model/live_eval.hpp"
 #include "editor/model/picked_point.hpp"
+#include "editor/platform/frame_damage.hpp"
 #include "editor/viewport/camera.hpp"
 #include "editor/viewport/coarse_mesh.hpp"
 #include "editor/viewport/nav_overlay.hpp"
@@ -86,6 +87,14 @@ class Viewport {
   bool is_drawing() const { return renderer_ && renderer_->is_drawing(); }
   // The picture on screen is a coarse one, drawn while the camera moves (coarse_mesh.hpp).
   bool is_picture_coarse() const { return is_picture_coarse_; }
+  // Where the picture on screen changed since the last call (a new picture finished, or the
+  // panel moved or resized), else empty: its pixels change without its draw list changing
+  // (EditorWindow::end_frame).
+  ScreenRect take_changed_picture() {
+    const ScreenRect r = changed_picture_;
+    changed_picture_ = {};
+    return r;
+  }
   // How long each frame may spend drawing the picture (--screenshot draws it whole).
   void set_frame_budget_ms(double ms) { frame_budget_ms_ = ms; }
   // How long the last draw() spent drawing the picture's slices, in ms.
@@ -136,6 +145,7 @@ class Viewport {
   static constexpr double kMinSliceMs = 1;
   double picture_ms_ = 0;
   std::array<float, 4> blit_rect_{};  // where the picture goes: x, y, width, height (ImGui px)
+  ScreenRect changed_picture_;
 };
 
 }  // namespace grotto::editor

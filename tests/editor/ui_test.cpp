@@ -77,7 +77,7 @@ class EditorUi : public ::testing::Test {
         (dir_ / "state").string() + "' exec " + GROTTO_EDITOR_PATH + " --test-dir '" +
         (dir_ / "hook").string() + "' " + args + " '" + graph_.string() + "'";
     const std::string cmd = "cd '" + dir_.string() +
-                            "' && xvfb-run -a -s '-screen 0 1600x900x24' sh -c \"" + escape(inner) +
+                            "' && xvfb-run -a -s '" + server_args_ + "' sh -c \"" + escape(inner) +
                             "\" >'" + (dir_ / "editor.log").string() + "' 2>&1 &";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     ASSERT_TRUE(poll([&] { return fs::exists(dir_ / "env"); }, 30)) << log();
@@ -308,6 +308,7 @@ class EditorUi : public ::testing::Test {
   }
 
   fs::path dir_, graph_;
+  std::string server_args_ = "-screen 0 1600x900x24";  // Xvfb's, set before start()
   std::string display_, xauth_, window_;
   int pid_ = 0;  // the editor
   int xvfb_run_pid_ = 0;  // the xvfb-run script that started it and its X server
@@ -1027,4 +1028,122 @@ TEST_F(EditorUi, DraggingAFrameMovesTheNodesInsideIt) {
   EXPECT_EQ(saved["nodes"]["noise"]["ui"]["x"].get<double>(), 520) << "a node outside moved";
   EXPECT_NEAR(saved["view"]["frames"][0]["x"].get<double>(), -30 + dx, 2);
   EXPECT_EQ(saved["view"]["frames"][0]["title"], "Tube");
+}
+
+namespace {
+
+// Xvfb's screen as the X server holds it (`-fbdir DIR` keeps it in DIR/Xvfb_screen0, an XWD
+// file): what a user sees, as opposed to the editor's back buffer (shot.png). RGB, rows from the
+// top; false when the file is not a 32-bit XWD.
+bool read_xvfb_screen(const fs::path& file, int& width, int& height,
+                      std::vector<unsigned char>& rgb) {
+  const std::string bytes = read_file(file);
+  if (bytes.size() < 100) return false;
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  auto be = [&](std::size_t at) {
+    return std::uint32_t{b[at]} << 24 | std::uint32_t{b[at + 1]} << 16 |
+           std::uint32_t{b[at + 2]} << 8 | b[at + 3];
+  };
+  auto field = [&](int i) { return be(static_cast<std::size_t>(4 * i)); };  // header: big-endian
+  if (field(1) != 7 || field(11) != 32) return false;  // XWD version 7, 32 bits per pixel
+  width = static_cast<int>(field(4));
+  height = static_cast<int>(field(5));
+  const bool is_lsb_first = field(7) == 0;
+  const std::uint32_t masks[3] = {field(14), field(15), field(16)}, line = field(12);
+  const std::size_t data = field(0) + std::size_t{field(19)} * 12;  // header, then colours
+  if (bytes.size() < data + std::size_t{line} * static_cast<std::size_t>(height)) return false;
+  rgb.assign(static_cast<std::size_t>(width) * height * 3, 0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const unsigned char* p = b + data + std::size_t{line} * y + 4 * static_cast<std::size_t>(x);
+      const std::uint32_t v = is_lsb_first ? std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 |
+                                                 std::uint32_t{p[2]} << 16 |
+                                                 std::uint32_t{p[3]} << 24
+                                           : be(static_cast<std::size_t>(p - b));
+      for (int c = 0; c < 3; ++c)
+        rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] =
+            static_cast<unsigned char>((v & masks[c]) >> __builtin_ctz(masks[c]));
+    }
+  return true;
+}
+
+}  // namespace
+
+// Issue 16, big caves: frames redraw and show only what changed (GLX_MESA_copy_sub_buffer), so
+// the screen must always be the whole frame. After each thing a designer does (orbiting the
+// long cave, the full picture coming back once the camera rests, selecting a node, opening and
+// closing a menu), the X server's screen is compared, pixel for pixel, with the editor's back
+// buffer (F12's shot.png).
+TEST_F(EditorUi, TheScreenShowsTheWholeFrameAfterPartialRedraws) {
+  fs::copy_file(source_dir() + "/graphs/long-cave-128.json", graph_,
+                fs::copy_options::overwrite_existing);
+  const fs::path screen_dir = dir_ / "screen";
+  fs::create_directories(screen_dir);
+  // A screen bigger than the window, so that the pointer can rest outside it (Xvfb draws the
+  // cursor into its screen).
+  server_args_ = "-screen 0 1700x1000x24 -fbdir " + screen_dir.string();
+  start();
+  ASSERT_TRUE(state()["frames"]["is_partial"].get<bool>())
+      << "Mesa's GLX has GLX_MESA_copy_sub_buffer: frames should be partial";
+  const fs::path shot = dir_ / "hook" / "shot.png";
+  auto compare = [&](const std::string& what) {
+    move_to(1650, 950);  // outside the window
+    (void)settled_state();
+    fs::remove(shot);
+    xdo("key F12");
+    ASSERT_TRUE(poll([&] { return fs::exists(shot); }, 20)) << what;
+    (void)settled_state();
+    int w = 0, h = 0, n = 0, sw = 0, sh = 0;
+    std::vector<unsigned char> screen;
+    ASSERT_TRUE(read_xvfb_screen(screen_dir / "Xvfb_screen0", sw, sh, screen)) << what;
+    unsigned char* px = stbi_load(shot.string().c_str(), &w, &h, &n, 3);
+    ASSERT_NE(px, nullptr) << what;
+    ASSERT_TRUE(w <= sw && h <= sh) << what;
+    long differing = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c)
+          if (px[(static_cast<std::size_t>(y) * w + x) * 3 + c] !=
+              screen[(static_cast<std::size_t>(y) * sw + x) * 3 + c]) {
+            ++differing;
+            break;
+          }
+    if (const char* dump = std::getenv("GROTTO_TEST_DUMP"); dump && *dump && differing > 0) {
+      fs::copy_file(shot, fs::path(dump) / "partial-back-buffer.png",
+                    fs::copy_options::overwrite_existing);
+      fs::copy_file(screen_dir / "Xvfb_screen0", fs::path(dump) / "partial-screen.xwd",
+                    fs::copy_options::overwrite_existing);
+    }
+    stbi_image_free(px);
+    EXPECT_EQ(differing, 0) << "pixels on screen that are not the frame's, " << what;
+  };
+  compare("after the first cave");
+  const long partial_before = state()["frames"]["partial"].get<long>();
+  // Orbit: right-drag across the viewport; coarse pictures follow the camera.
+  move_to(1300, 300);
+  xdo("mousedown 3");
+  for (int i = 1; i <= 12; ++i) move_to(1300 - 20 * i, 300 + 4 * i);
+  // Let go outside the window: then nothing under the pointer changes afterwards, and the full
+  // picture comes back once the camera rests with no draw list changing (only the picture).
+  move_to(1650, 950);
+  xdo("mouseup 3");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_picture_coarse"].get<bool>(); }, 30));
+  compare("after orbiting, with the full picture back");
+  EXPECT_GT(state()["frames"]["partial"].get<long>(), partial_before)
+      << "orbiting redrew the whole window every frame";
+  // Hide the guide curve: the checkbox and the picture change.
+  click_widget("items", "viewport.curve");
+  compare("after hiding the curve");
+  // Select a node: the canvas and the inspector change.
+  const json nodes = settled_state()["nodes"];
+  ASSERT_TRUE(nodes.contains("noise")) << nodes.dump();
+  auto [nx, ny] = centre_of(nodes["noise"]);
+  click(nx, ny);
+  compare("after selecting a node");
+  // A menu over the canvas, opened and closed.
+  click_widget("items", "menu/File");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 10));
+  compare("with the File menu open");
+  key("Escape");
+  compare("after the File menu closed");
 }
