@@ -173,6 +173,19 @@ void Renderer::set_scene(const Scene& scene) {
   std::map<const void*, GpuMesh> kept;
   for (auto& m : instanced_) release(m);
   instanced_.clear();
+  // Meshes that are not in the new scene go first: the new buffers then reuse their memory
+  // (kept by the allocator) instead of faulting in fresh pages, 10-15 us each on a VM.
+  for (auto it = meshes_.begin(); it != meshes_.end();) {
+    const bool is_shown = std::any_of(scene.meshes.begin(), scene.meshes.end(), [&](const SceneMesh& sm) {
+      return sm.mesh && sm.transforms.empty() && sm.mesh.get() == it->first;
+    });
+    if (is_shown) {
+      ++it;
+    } else {
+      release(it->second);
+      it = meshes_.erase(it);
+    }
+  }
   for (const auto& sm : scene.meshes) {
     if (!sm.mesh) continue;
     if (!sm.transforms.empty()) {
@@ -310,8 +323,8 @@ void Renderer::start(int w, int h, const Camera& camera, const ViewOptions& o, b
   item_ = 0;
   offset_ = 0;
   items_.clear();
-  for (const auto& [k, m] : meshes_) items_.push_back(&m);
-  for (const auto& m : instanced_) items_.push_back(&m);
+  for (auto& [k, m] : meshes_) items_.push_back(&m);
+  for (auto& m : instanced_) items_.push_back(&m);
   gl::BindFramebuffer(GL_FRAMEBUFFER, back.fbo);
   gl::Viewport(0, 0, w, h);
   gl::Disable(GL_SCISSOR_TEST);
@@ -423,21 +436,31 @@ bool Renderer::step(double budget_ms) {
   };
   bind_picture();
   const int pass_count = options_.is_wireframe ? 2 : 1;
-  double& rate = triangles_per_ms_[is_coarse_ ? 1 : 0];
+  const int kind = is_coarse_ ? 1 : 0;
+  double& overall = triangles_per_ms_[kind];
   long drawn = 0;
   while (pass_ < pass_count && !items_.empty()) {
     const double left_ms = budget_ms - elapsed_ms();
     if (left_ms <= 0) break;
-    // Three quarters of what the time left holds at the measured rate, so that a misjudged
-    // rate (a new camera, the first slice's clear) seldom overshoots; stop when what is left
-    // would hold less than 2,000 triangles.
+    GpuMesh& item = *items_[item_];
+    double& rate = item.triangles_per_ms[kind] > 0 ? item.triangles_per_ms[kind] : overall;
+    // Three quarters of what the time left holds at the mesh's measured rate, so that a
+    // misjudged rate (a new camera, the first slice's clear) seldom overshoots; stop when what
+    // is left would hold less than 2,000 triangles.
     if (drawn > 0 && left_ms * rate < 2000) break;
-    drawn += draw_slice(static_cast<long>(std::max(1000.0, 0.75 * left_ms * rate)));
-    // Software GL draws asynchronously: finish, so that the time measured is the slices'.
+    const double slice_begin_ms = elapsed_ms();
+    const long n = draw_slice(static_cast<long>(std::max(1000.0, 0.75 * left_ms * rate)));
+    drawn += n;
+    // Software GL draws asynchronously: finish, so that the time measured is the slice's.
     gl::Finish();
+    if (const double ms = elapsed_ms() - slice_begin_ms; ms > 0.5 && n > 0) {
+      const double measured = std::clamp(n / ms, 100.0, 1e7);
+      item.triangles_per_ms[kind] =
+          item.triangles_per_ms[kind] > 0 ? 0.5 * item.triangles_per_ms[kind] + 0.5 * measured
+                                          : measured;
+      overall = 0.5 * overall + 0.5 * measured;
+    }
   }
-  if (const double ms = elapsed_ms(); ms > 1 && drawn > 0)
-    rate = std::clamp(0.5 * rate + 0.5 * drawn / ms, 100.0, 1e7);
   bool is_finished = pass_ >= pass_count || items_.empty();
   if (is_finished) {
     draw_lines();

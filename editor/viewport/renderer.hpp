@@ -65,6 +65,10 @@ class Renderer {
     unsigned coarse_ibo = 0;  // over the same vertices; 0 = none
     int coarse_index_count = 0;
     bool is_instanced = false;
+    // Measured for this mesh, full and coarse (0: not yet, the renderer's rate stands in). A
+    // cave's big triangles cost far more than an asset's small ones: one rate for all made
+    // slices overrun their budget two- or threefold.
+    double triangles_per_ms[2] = {0, 0};
   };
   struct Target {
     unsigned fbo = 0, color = 0, depth = 0;
@@ -92,7 +96,7 @@ class Renderer {
   int pass_ = 0;
   std::size_t item_ = 0;
   long offset_ = 0;  // triangles (plain) or instances (instanced) of item_ already drawn
-  std::vector<const GpuMesh*> items_;
+  std::vector<GpuMesh*> items_;
   // Measured, for sizing slices: full pictures and coarse ones (mostly small instances) apart.
   double triangles_per_ms_[2] = {2000, 2000};
   std::map<const void*, GpuMesh> meshes_;  // plain meshes by mesh identity
