@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -92,15 +93,24 @@ KernelResult<bool> embree_pairs(
 // hold, go to the BVH instead.
 
 // A box in one cell; in a cell, entries run by the box's low x, so the pair loop sweeps along x
-// and stops at the first box that starts past the current one's end.
+// and stops at the first box that starts past the current one's end. `tag` holds the box index
+// in its low kBoxBits bits and, above them, one bit per axis: whether the box's low corner lies
+// in this cell's slab on that axis. A pair is reported only in the cell of its overlap's low
+// corner; as the cell index is monotone in the coordinate, that cell's index on an axis is the
+// larger of the two boxes' low indices, so it is this cell's exactly when one of the two boxes
+// has its low corner in this cell's slab: the OR of the two tags' axis bits is all three.
+constexpr int kBoxBits = 29;
+constexpr std::uint32_t kBoxMask = (std::uint32_t{1} << kBoxBits) - 1;
+constexpr std::uint32_t kAllAxes = 7u << kBoxBits;
 struct Entry {
   std::uint64_t cell;
   float lo_x;
-  std::uint32_t box;
+  std::uint32_t tag;
+  std::uint32_t box() const { return tag & kBoxMask; }
   bool operator<(const Entry& o) const {
     if (cell != o.cell) return cell < o.cell;
     if (lo_x != o.lo_x) return lo_x < o.lo_x;
-    return box < o.box;
+    return tag < o.tag;
   }
 };
 
@@ -134,13 +144,23 @@ struct Grid {
            static_cast<std::uint64_t>(hi[1] - lo[1] + 1) *
            static_cast<std::uint64_t>(hi[2] - lo[2] + 1);
   }
+  // Calls f(cell key, axes) for each cell the box enters; axes: on which axes the cell holds
+  // the box's low corner, as Entry::tag's bits.
   template <typename F>
-  void for_each_cell(const Box3& b, F&& f) const {
+  void for_each_cell_with_axes(const Box3& b, F&& f) const {
     std::int64_t lo[3], hi[3];
     range(b, lo, hi);
     for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-        for (std::int64_t k = lo[2]; k <= hi[2]; ++k) f(key(i, j, k));
+        for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
+          const std::uint32_t axes =
+              (i == lo[0] ? 1u : 0u) | (j == lo[1] ? 2u : 0u) | (k == lo[2] ? 4u : 0u);
+          f(key(i, j, k), axes << kBoxBits);
+        }
+  }
+  template <typename F>
+  void for_each_cell(const Box3& b, F&& f) const {
+    for_each_cell_with_axes(b, [&](std::uint64_t c, std::uint32_t) { f(c); });
   }
 };
 
@@ -178,11 +198,19 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
 std::optional<KernelResult<bool>> grid_pairs(
     const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
     const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
+  if (boxes.size() > kBoxMask) return std::nullopt;  // past what an Entry's tag holds
   const auto grid = make_grid(boxes);
   if (!grid) return std::nullopt;
   const std::size_t n = boxes.size();
   std::vector<char> is_among;
   std::vector<std::uint64_t> among_cells;  // sorted, unique: the cells an `among` box touches
+  // A bit per hashed cell key, set for every cell in among_cells: a clear bit proves a cell is
+  // not among them without the binary search (most cells, when `among` is a small part).
+  std::vector<std::uint64_t> among_filter;
+  int filter_bits = 0;
+  auto filter_slot = [&](std::uint64_t c) {
+    return (c * 0x9E3779B97F4A7C15ull) >> (64 - filter_bits);
+  };
   if (among) {
     is_among.assign(n, 0);
     for (std::uint32_t i : *among) is_among[i] = 1;
@@ -192,6 +220,12 @@ std::optional<KernelResult<bool>> grid_pairs(
     }
     tbb::parallel_sort(among_cells.begin(), among_cells.end());
     among_cells.erase(std::unique(among_cells.begin(), among_cells.end()), among_cells.end());
+    filter_bits = std::clamp<int>(std::bit_width(8 * among_cells.size()), 10, 24);
+    among_filter.assign((std::size_t{1} << filter_bits) / 64, 0);
+    for (std::uint64_t c : among_cells) {
+      const std::uint64_t h = filter_slot(c);
+      among_filter[h / 64] |= std::uint64_t{1} << (h % 64);
+    }
   }
   // Crowding, estimated from every 16th box before any full pass: the pairs in a cell grow
   // with the square of its boxes, so a sample's pair count times 16^2 estimates the whole.
@@ -213,7 +247,10 @@ std::optional<KernelResult<bool>> grid_pairs(
   }
   // With `among`, a box enters only the cells an `among` box touches.
   auto is_wanted = [&](std::uint64_t c) {
-    return !among || std::binary_search(among_cells.begin(), among_cells.end(), c);
+    if (!among) return true;
+    const std::uint64_t h = filter_slot(c);
+    return (among_filter[h / 64] >> (h % 64) & 1) != 0 &&
+           std::binary_search(among_cells.begin(), among_cells.end(), c);
   };
   std::vector<std::uint32_t> offsets(n + 1, 0);
   std::atomic<bool> is_too_spread{false};
@@ -222,6 +259,10 @@ std::optional<KernelResult<bool>> grid_pairs(
       if (grid->count(boxes[i]) > kMaxCellsPerBox) {
         is_too_spread.store(true, std::memory_order_relaxed);
         return;
+      }
+      if (!among) {
+        offsets[i + 1] = static_cast<std::uint32_t>(grid->count(boxes[i]));
+        continue;
       }
       std::uint32_t count = 0;
       grid->for_each_cell(boxes[i], [&](std::uint64_t c) { count += is_wanted(c) ? 1 : 0; });
@@ -239,8 +280,9 @@ std::optional<KernelResult<bool>> grid_pairs(
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       std::uint32_t at = offsets[i];
-      grid->for_each_cell(boxes[i], [&](std::uint64_t c) {
-        if (is_wanted(c)) entries[at++] = Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i)};
+      grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
+        if (is_wanted(c))
+          entries[at++] = Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes};
       });
     }
   });
@@ -260,41 +302,33 @@ std::optional<KernelResult<bool>> grid_pairs(
       continue;
     }
     std::uint64_t chosen = 0;
-    for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) chosen += is_among[entries[x].box];
+    for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) chosen += is_among[entries[x].box()];
     checks += chosen * length;
   }
   if (checks > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20)) return std::nullopt;
-  auto report = [&](std::uint64_t cell, std::uint32_t s, std::uint32_t t) {
-    const Box3& a = boxes[s];
-    const Box3& b = boxes[t];
-    if (!boxes_touch(a, b)) return;
-    // Reported only in the cell of the overlap's low corner, which both boxes enter.
-    const std::uint64_t corner =
-        grid->key(grid->index(std::max(a.lo.x, b.lo.x), 0),
-                  grid->index(std::max(a.lo.y, b.lo.y), 1), grid->index(std::max(a.lo.z, b.lo.z), 2));
-    if (corner == cell) pair(s, t);
+  // Reported only in the cell of the overlap's low corner, which both boxes enter (Entry::tag).
+  auto report = [&](const Entry& a, const Entry& b) {
+    if (((a.tag | b.tag) & kAllAxes) != kAllAxes) return;
+    const std::uint32_t s = a.box(), t = b.box();
+    if (boxes_touch(boxes[s], boxes[t])) pair(s, t);
   };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      const std::uint64_t cell = entries[runs[k]].cell;
       if (among) {
         // Each chosen box against every other in the cell; two chosen ones once (x < y).
         for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
-          const std::uint32_t s = entries[x].box;
-          if (!is_among[s]) continue;
+          if (!is_among[entries[x].box()]) continue;
           for (std::uint32_t y = runs[k]; y < runs[k + 1]; ++y) {
-            const std::uint32_t t = entries[y].box;
-            if (y == x || (is_among[t] && y < x)) continue;
-            report(cell, s, t);
+            if (y == x || (is_among[entries[y].box()] && y < x)) continue;
+            report(entries[x], entries[y]);
           }
         }
         continue;
       }
       for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
-        const std::uint32_t s = entries[x].box;
-        const float hi_x = boxes[s].hi.x;
+        const float hi_x = boxes[entries[x].box()].hi.x;
         for (std::uint32_t y = x + 1; y < runs[k + 1] && entries[y].lo_x <= hi_x; ++y)
-          report(cell, s, entries[y].box);
+          report(entries[x], entries[y]);
       }
     }
   });

@@ -62,6 +62,19 @@ std::vector<Box3> small_boxes(std::size_t count, std::uint32_t seed) {
   return boxes;
 }
 
+// A 12 x 12 x 3 lattice of unit cubes: neighbours touch along faces, edges and corners only,
+// exactly on cell boundaries wherever the grid puts them.
+std::vector<Box3> unit_cubes() {
+  std::vector<Box3> boxes;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const glm::vec3 lo(static_cast<float>(i), static_cast<float>(j), static_cast<float>(k));
+        boxes.push_back(Box3{lo, lo + glm::vec3(1.0f)});
+      }
+  return boxes;
+}
+
 TEST(Overlap, ReportsEveryTouchingPairOfSmallBoxes) {
   const auto boxes = small_boxes(3000, 1);
   const auto expected = brute_force(boxes, nullptr);
@@ -72,15 +85,7 @@ TEST(Overlap, ReportsEveryTouchingPairOfSmallBoxes) {
 }
 
 TEST(Overlap, ReportsPairsThatOnlyShareAFaceOrACorner) {
-  // A lattice of unit cubes: neighbours touch along faces, edges and corners only, exactly on
-  // cell boundaries wherever the grid puts them.
-  std::vector<Box3> boxes;
-  for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 12; ++j)
-      for (int k = 0; k < 3; ++k) {
-        const glm::vec3 lo(static_cast<float>(i), static_cast<float>(j), static_cast<float>(k));
-        boxes.push_back(Box3{lo, lo + glm::vec3(1.0f)});
-      }
+  const std::vector<Box3> boxes = unit_cubes();
   const auto expected = brute_force(boxes, nullptr);
   ASSERT_EQ(expected.size(), 3830u);  // neighbours along the 13 directions of a half-space
   EXPECT_EQ(reported(boxes, nullptr), expected);
@@ -93,6 +98,20 @@ TEST(Overlap, AmongLimitsPairsToTheChosenBoxes) {
   const auto expected = brute_force(boxes, &among);
   ASSERT_GT(expected.size(), 50u);
   EXPECT_EQ(reported(boxes, &among), expected);
+}
+
+TEST(Overlap, AmongReportsEachPairOnceAlsoOnCellBoundaries) {
+  // The unit cubes (pairs touching only on cell boundaries), with every fifth cube chosen: pairs
+  // of two chosen cubes must come once, and cells no chosen cube enters must be skipped without
+  // losing a pair.
+  const std::vector<Box3> boxes = unit_cubes();
+  std::vector<std::uint32_t> among;
+  for (std::uint32_t i = 0; i < boxes.size(); i += 5) among.push_back(i);
+  const auto expected = brute_force(boxes, &among);
+  ASSERT_GT(expected.size(), 900u);
+  std::size_t repeats = 0;
+  EXPECT_EQ(reported(boxes, &among, &repeats), expected);
+  EXPECT_EQ(repeats, 0u);
 }
 
 TEST(Overlap, BoxesOfVeryDifferentSizesAreAllFound) {
