@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,48 @@ TEST(BooleanChecks, TrianglesMeetingOnlyAtSharedCornersDoNotIntersect) {
   EXPECT_FALSE(do_triangles_intersect(p, {0, 1, 2}, {1, 6, 2}));  // a shared edge, flat
   EXPECT_TRUE(do_triangles_intersect(p, {0, 1, 2}, {3, 4, 5}));  // pierced through the middle
   EXPECT_TRUE(do_triangles_intersect(p, {0, 1, 2}, {0, 1, 2}));  // the same triangle twice
+}
+
+TEST(BooleanChecks, PlaneSideAgreesWithTheExactOrientationNextToThePlane) {
+  // Points on a tilted plane far from the origin, rounded to doubles: each lies within a few
+  // ulps of the plane on either side or exactly on it, where the filter's bound must not be
+  // trusted and the exact predicate decides. Also points exactly on it and far off it.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> along(-3.0, 3.0);
+  const Point p(52341.125, -8123.75, 611.5), q(52391.3, -8090.1, 640.7), r(52310.9, -8050.6, 590.2);
+  const PlaneSide side(p, q, r);
+  int coplanar = 0, positive = 0, negative = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double a = along(rng), b = along(rng);
+    const Point s(p.x() + a * (q.x() - p.x()) + b * (r.x() - p.x()),
+                  p.y() + a * (q.y() - p.y()) + b * (r.y() - p.y()),
+                  p.z() + a * (q.z() - p.z()) + b * (r.z() - p.z()));
+    const CGAL::Orientation expected = CGAL::orientation(p, q, r, s);
+    ASSERT_EQ(side.of(s), expected) << i;
+    coplanar += expected == CGAL::COPLANAR ? 1 : 0;
+    positive += expected == CGAL::POSITIVE ? 1 : 0;
+    negative += expected == CGAL::NEGATIVE ? 1 : 0;
+  }
+  EXPECT_GT(positive, 1000);  // the rounded points fall on both sides
+  EXPECT_GT(negative, 1000);
+  for (const Point& s :
+       {p, q, r, Point(p.x() + (q.x() - p.x()), p.y() + (q.y() - p.y()), p.z() + (q.z() - p.z()))})
+    EXPECT_EQ(side.of(s), CGAL::COPLANAR);
+  const Point up(52341.125, -8123.75, 611.5 + 1e-9), down(52341.125, -8123.75, 611.5 - 1e-9);
+  EXPECT_EQ(side.of(up), CGAL::orientation(p, q, r, up));
+  EXPECT_EQ(side.of(down), CGAL::orientation(p, q, r, down));
+  EXPECT_NE(side.of(up), side.of(down));
+  (void)coplanar;
+}
+
+TEST(BooleanChecks, CoplanarTrianglesAreTestedExactly) {
+  // In one plane, so no side test can separate them: apart by a hair, touching at a corner of
+  // one inside the other's edge, and overlapping.
+  const std::vector<Point> p = {{0, 0, 0}, {1, 0, 0},   {0, 1, 0},     {0.5000001, 0.5, 0},
+                                {1, 1, 0}, {2, 0.5, 0}, {0.5, 0.5, 0}, {0.2, 0.2, 0}};
+  EXPECT_FALSE(do_triangles_intersect(p, {0, 1, 2}, {3, 4, 5}));  // apart by 1e-7
+  EXPECT_TRUE(do_triangles_intersect(p, {0, 1, 2}, {6, 4, 5}));  // (0.5, 0.5) on the edge
+  EXPECT_TRUE(do_triangles_intersect(p, {0, 1, 2}, {7, 4, 5}));  // overlapping
 }
 
 TEST(BooleanChecks, MarkingFindsExactlyTheTrianglesThatCross) {

@@ -154,6 +154,38 @@ Combined combine(const Mesh& solid, const Mesh& cut) {
 // oriented 2-manifold: every directed edge once and its reverse once, one umbrella of
 // triangles per vertex. Linear time. Fills `table` (twins valid only on success).
 
+PlaneSide::PlaneSide(const Point& p, const Point& q, const Point& r) : p_(p), q_(q), r_(r) {
+  const double pqx = q.x() - p.x(), pqy = q.y() - p.y(), pqz = q.z() - p.z();
+  const double prx = r.x() - p.x(), pry = r.y() - p.y(), prz = r.z() - p.z();
+  nx_ = pqy * prz - pqz * pry;
+  ny_ = pqz * prx - pqx * prz;
+  nz_ = pqx * pry - pqy * prx;
+  max_x_ = std::max(std::abs(pqx), std::abs(prx));
+  max_y_ = std::max(std::abs(pqy), std::abs(pry));
+  max_z_ = std::max(std::abs(pqz), std::abs(prz));
+}
+
+CGAL::Orientation PlaneSide::of(const Point& s) const {
+  const double psx = s.x() - p_.x(), psy = s.y() - p_.y(), psz = s.z() - p_.z();
+  const double det = (psx * nx_ + psy * ny_) + psz * nz_;
+  const double mx = std::max(max_x_, std::abs(psx));
+  const double my = std::max(max_y_, std::abs(psy));
+  const double mz = std::max(max_z_, std::abs(psz));
+  // Each of the determinant's six products of three differences goes through at most 8
+  // roundings (3 differences, 2 in the cross product, 1 product, 2 sums), so the computed value
+  // is within 6 * 8u / (1 - 8u) * mx * my * mz / (1 - u)^3 <= 5.33e-15 * mx * my * mz of the
+  // exact one (u = 2^-53; Higham, "Accuracy and Stability of Numerical Algorithms", 3.1); the
+  // bound below has margin for its own rounding. Like CGAL's own filter, it is not used where
+  // products could underflow or overflow.
+  const double smallest = std::min({mx, my, mz}), largest = std::max({mx, my, mz});
+  if (smallest >= 1e-97 && largest < 1e102) {
+    const double eps = 5.4e-15 * mx * my * mz;
+    if (det > eps) return CGAL::POSITIVE;
+    if (det < -eps) return CGAL::NEGATIVE;
+  }
+  return CGAL::orientation(p_, q_, r_, s);
+}
+
 // Whether triangles a and b (on one point array; shared corners are shared indices) intersect
 // anywhere but in the corners they share. Exact predicates.
 bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri& b) {
@@ -167,6 +199,14 @@ bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri
         ib = j;
       }
   if (shared == 0) {
+    // Disjoint when one triangle lies strictly on one side of the other's plane (most pairs of
+    // nearby triangles): that is CGAL's first test too, here with each plane computed once.
+    auto is_apart = [&](const Tri& x, const Tri& y) {
+      const PlaneSide side(p[x[0]], p[x[1]], p[x[2]]);
+      const CGAL::Orientation o = side.of(p[y[0]]);
+      return o != CGAL::COPLANAR && side.of(p[y[1]]) == o && side.of(p[y[2]]) == o;
+    };
+    if (is_apart(a, b) || is_apart(b, a)) return false;
     return CGAL::do_intersect(K::Triangle_3(p[a[0]], p[a[1]], p[a[2]]),
                               K::Triangle_3(p[b[0]], p[b[1]], p[b[2]]));
   }
@@ -196,10 +236,12 @@ bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri
   const Point& b1 = p[b[(ib + 1) % 3]];
   const Point& b2 = p[b[(ib + 2) % 3]];
   const Point& v = p[a[ia]];
-  const CGAL::Orientation s1 = CGAL::orientation(v, a1, a2, b1);
-  if (s1 != CGAL::COPLANAR && s1 == CGAL::orientation(v, a1, a2, b2)) return false;
-  const CGAL::Orientation s2 = CGAL::orientation(v, b1, b2, a1);
-  if (s2 != CGAL::COPLANAR && s2 == CGAL::orientation(v, b1, b2, a2)) return false;
+  const PlaneSide side_a(v, a1, a2);
+  const CGAL::Orientation s1 = side_a.of(b1);
+  if (s1 != CGAL::COPLANAR && s1 == side_a.of(b2)) return false;
+  const PlaneSide side_b(v, b1, b2);
+  const CGAL::Orientation s2 = side_b.of(a1);
+  if (s2 != CGAL::COPLANAR && s2 == side_b.of(a2)) return false;
   const K::Segment_3 opposite_a(p[a[(ia + 1) % 3]], p[a[(ia + 2) % 3]]);
   const K::Segment_3 opposite_b(p[b[(ib + 1) % 3]], p[b[(ib + 2) % 3]]);
   return CGAL::do_intersect(opposite_a, K::Triangle_3(p[b[0]], p[b[1]], p[b[2]])) ||

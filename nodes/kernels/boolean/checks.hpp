@@ -68,6 +68,23 @@ Combined combine(const Mesh& solid, const Mesh& cut);
 
 // ---- Checks on plain triangle arrays -----------------------------------------------------
 
+// CGAL::orientation(p, q, r, s) for several points s against one plane (p, q, r), exact, with
+// the plane's cross product computed once: a semi-static filter (the sign of (q - p) x (r - p)
+// . (s - p) in doubles, trusted only beyond a bound on its rounding error) decides almost
+// every point; the others, such as points on the plane, go to CGAL's exact predicate.
+class PlaneSide {
+ public:
+  PlaneSide(const Point& p, const Point& q, const Point& r);
+  CGAL::Orientation of(const Point& s) const;
+
+ private:
+  const Point& p_;
+  const Point& q_;
+  const Point& r_;
+  double nx_, ny_, nz_;  // (q - p) x (r - p), rounded
+  double max_x_, max_y_, max_z_;  // the largest |q - p|, |r - p| per axis, rounded
+};
+
 // Whether triangles a and b (on one point array; shared corners are shared indices) intersect
 // anywhere but in the corners they share. Exact predicates.
 bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri& b);
