@@ -24,6 +24,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/parallel_sort.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
@@ -929,18 +930,23 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       auto position = [&](std::uint32_t group) { return position_bits(c.group_position[group]); };
       for (const auto& [u, v] : *hull_border) expected.emplace_back(position(u), position(v));
       for (const auto& [u, v] : *cut_border) expected.emplace_back(position(v), position(u));
-      std::map<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>, int> edges;
-      for (const CornerTriangle& t : pieces.carved) {
+      // The carved triangles' directed edges (by position), sorted and unique; a border edge is
+      // one whose reverse is not among them.
+      std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> edges(
+          3 * pieces.carved.size());
+      tbb::parallel_for(std::size_t{0}, pieces.carved.size(), [&](std::size_t t) {
         for (int j = 0; j < 3; ++j) {
-          const Corner& e0 = t[j];
-          const Corner& e1 = t[(j + 1) % 3];
-          ++edges[{{e0[0], e0[1], e0[2]}, {e1[0], e1[1], e1[2]}}];
+          const Corner& e0 = pieces.carved[t][j];
+          const Corner& e1 = pieces.carved[t][(j + 1) % 3];
+          edges[3 * t + j] = {{e0[0], e0[1], e0[2]}, {e1[0], e1[1], e1[2]}};
         }
-      }
-      for (const auto& [edge, count] : edges)
-        if (edges.count({edge.second, edge.first}) == 0) found.push_back(edge);
+      });
+      tbb::parallel_sort(edges.begin(), edges.end());
+      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+      for (const auto& edge : edges)
+        if (!std::binary_search(edges.begin(), edges.end(), std::pair{edge.second, edge.first}))
+          found.push_back(edge);
       std::sort(expected.begin(), expected.end());
-      std::sort(found.begin(), found.end());
       if (expected != found) return std::nullopt;
       for (const auto* border : {&*hull_border, &*cut_border})
         for (const auto& [u, v] : *border) pieces.seam.push_back(u);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 #include <unordered_map>
 
 #include <tbb/blocked_range.h>
@@ -118,78 +119,85 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
     if (g == kNoStation) g = s;
     if (g != s || s == kNoStation) return std::nullopt;
   }
-  // Components over both meshes: a tube and its tunnel share the tunnel wall's vertices.
-  UnionFind connected(groups);
-  auto find = [&](std::uint32_t x) { return connected.find(x); };
-  auto unite = [&](const Tri& t) {
-    connected.unite(t[0], t[1]);
-    connected.unite(t[0], t[2]);
-  };
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t) unite(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t) unite(c.corners(cut, t, true));
-  // Per component: station range, and the stations that must be carved.
-  std::unordered_map<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> range;
-  for (std::uint32_t g = 0; g < groups; ++g) {
-    auto [it, is_new] = range.try_emplace(find(g), station[g], station[g]);
-    it->second.first = std::min(it->second.first, station[g]);
-    it->second.second = std::max(it->second.second, station[g]);
+  // Components over both meshes: a tube and its tunnel share the tunnel wall's vertices. Each
+  // group's component is its set's root, read once so that what follows only reads.
+  std::vector<std::uint32_t> component(groups);
+  {
+    UnionFind connected(groups);
+    auto unite = [&](const Tri& t) {
+      connected.unite(t[0], t[1]);
+      connected.unite(t[0], t[2]);
+    };
+    for (std::size_t t = 0; t < solid.triangle_count(); ++t) unite(c.corners(solid, t, false));
+    for (std::size_t t = 0; t < cut.triangle_count(); ++t) unite(c.corners(cut, t, true));
+    for (std::uint32_t g = 0; g < groups; ++g) component[g] = connected.find(g);
   }
-  std::unordered_map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> wanted;
+  // Per component (by its root): station range.
+  std::vector<std::uint32_t> first(groups, kNoStation), last(groups, 0);
+  for (std::uint32_t g = 0; g < groups; ++g) {
+    const std::uint32_t k = component[g];
+    first[k] = std::min(first[k], station[g]);
+    last[k] = std::max(last[k], station[g]);
+  }
   auto stations_of = [&](const Tri& t) {
     return std::pair{std::min({station[t[0]], station[t[1]], station[t[2]]}),
                      std::max({station[t[0]], station[t[1]], station[t[2]]})};
   };
+  // The stations that must be carved, as (component, first, last), in component order.
+  struct Interval {
+    std::uint32_t component, lo, hi;
+    bool operator<(const Interval& o) const {
+      return std::tie(component, lo, hi) < std::tie(o.component, o.lo, o.hi);
+    }
+  };
+  std::vector<Interval> wanted;
   auto want = [&](const Tri& t) {
-    const std::uint32_t k = find(t[0]);
+    const std::uint32_t k = component[t[0]];
     const auto [lo, hi] = stations_of(t);
-    const auto [first, last] = range[k];
-    wanted[k].emplace_back(lo - std::min(margin, lo - first), std::min(hi + margin, last));
+    wanted.push_back({k, lo - std::min(margin, lo - first[k]), std::min(hi + margin, last[k])});
   };
   for (std::size_t t = 0; t < solid.triangle_count(); ++t)
     if (solid_dirty[t]) want(c.corners(solid, t, false));
   for (std::size_t t = 0; t < cut.triangle_count(); ++t)
     if (cut_dirty[t]) want(c.corners(cut, t, true));
-  // Merge overlapping or nearly touching intervals into spans.
-  std::unordered_map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> spans;
-  Localisation out;
-  for (auto& [k, intervals] : wanted) {
-    std::sort(intervals.begin(), intervals.end());
-    auto& merged = spans[k];
-    for (const auto& i : intervals) {
-      if (!merged.empty() && i.first <= merged.back().second + margin) {
-        merged.back().second = std::max(merged.back().second, i.second);
-      } else {
-        merged.push_back(i);
-      }
+  std::sort(wanted.begin(), wanted.end());
+  // Merge overlapping or nearly touching intervals into spans, numbered in component order, then
+  // along the component; a component's spans are spans[span_begin[k], span_begin[k] + count).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> spans;
+  std::vector<std::uint32_t> span_component;
+  for (const Interval& i : wanted) {
+    if (!spans.empty() && span_component.back() == i.component &&
+        i.lo <= spans.back().second + margin) {
+      spans.back().second = std::max(spans.back().second, i.hi);
+    } else {
+      spans.emplace_back(i.lo, i.hi);
+      span_component.push_back(i.component);
     }
-    out.span_count += merged.size();
   }
-  // Spans numbered in component order, then along the component.
-  std::vector<std::uint32_t> components;
-  for (const auto& [k, unused] : spans) components.push_back(k);
-  std::sort(components.begin(), components.end());
-  std::unordered_map<std::uint32_t, std::int32_t> first_span;
-  std::int32_t next = 0;
-  for (std::uint32_t k : components) {
-    first_span[k] = next;
-    next += static_cast<std::int32_t>(spans[k].size());
-  }
+  Localisation out;
+  out.span_count = spans.size();
+  constexpr std::uint32_t kNoSpan = ~std::uint32_t{0};
+  std::vector<std::uint32_t> span_begin(groups, kNoSpan);
+  for (std::size_t i = spans.size(); i-- > 0;)
+    span_begin[span_component[i]] = static_cast<std::uint32_t>(i);
   auto span_of = [&](const Tri& t) -> std::int32_t {
-    const std::uint32_t k = find(t[0]);
-    auto it = spans.find(k);
-    if (it == spans.end()) return -1;
+    const std::uint32_t k = component[t[0]];
+    if (span_begin[k] == kNoSpan) return -1;
     const auto [lo, hi] = stations_of(t);
-    for (std::size_t i = 0; i < it->second.size(); ++i)
-      if (it->second[i].first <= lo && hi <= it->second[i].second)
-        return first_span[k] + static_cast<std::int32_t>(i);
+    for (std::size_t i = span_begin[k]; i < spans.size() && span_component[i] == k; ++i)
+      if (spans[i].first <= lo && hi <= spans[i].second) return static_cast<std::int32_t>(i);
     return -1;
   };
   out.solid_span.resize(solid.triangle_count());
   out.cut_span.resize(cut.triangle_count());
-  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    out.solid_span[t] = span_of(c.corners(solid, t, false));
-  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
-    out.cut_span[t] = span_of(c.corners(cut, t, true));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, solid.triangle_count()), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t)
+      out.solid_span[t] = span_of(c.corners(solid, t, false));
+  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cut.triangle_count()), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t)
+      out.cut_span[t] = span_of(c.corners(cut, t, true));
+  });
   return out;
 }
 
