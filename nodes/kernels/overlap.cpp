@@ -94,14 +94,16 @@ KernelResult<bool> embree_pairs(
 
 // A box in one cell; in a cell, entries run by the box's low x, so the pair loop sweeps along x
 // and stops at the first box that starts past the current one's end. `tag` holds the box index
-// in its low kBoxBits bits and, above them, one bit per axis: whether the box's low corner lies
-// in this cell's slab on that axis. A pair is reported only in the cell of its overlap's low
-// corner; as the cell index is monotone in the coordinate, that cell's index on an axis is the
-// larger of the two boxes' low indices, so it is this cell's exactly when one of the two boxes
-// has its low corner in this cell's slab: the OR of the two tags' axis bits is all three.
-constexpr int kBoxBits = 29;
+// in its low kBoxBits bits; above them, whether the box is in `among` (kAmong), and one bit per
+// axis: whether the box's low corner lies in this cell's slab on that axis. A pair is reported
+// only in the cell of its overlap's low corner; as the cell index is monotone in the
+// coordinate, that cell's index on an axis is the larger of the two boxes' low indices, so it
+// is this cell's exactly when one of the two boxes has its low corner in this cell's slab: the
+// OR of the two tags' axis bits is all three.
+constexpr int kBoxBits = 28;
 constexpr std::uint32_t kBoxMask = (std::uint32_t{1} << kBoxBits) - 1;
-constexpr std::uint32_t kAllAxes = 7u << kBoxBits;
+constexpr std::uint32_t kAmong = std::uint32_t{1} << kBoxBits;
+constexpr std::uint32_t kAllAxes = 7u << (kBoxBits + 1);
 struct Entry {
   std::uint64_t cell;
   float lo_x;
@@ -155,7 +157,7 @@ struct Grid {
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
           const std::uint32_t axes =
               (i == lo[0] ? 1u : 0u) | (j == lo[1] ? 2u : 0u) | (k == lo[2] ? 4u : 0u);
-          f(key(i, j, k), axes << kBoxBits);
+          f(key(i, j, k), axes << (kBoxBits + 1));
         }
   }
   template <typename F>
@@ -281,8 +283,10 @@ std::optional<KernelResult<bool>> grid_pairs(
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       std::uint32_t at = offsets[i];
       grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
-        if (is_wanted(c))
-          entries[at++] = Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes};
+        if (is_wanted(c)) {
+          const std::uint32_t chosen = among && is_among[i] ? kAmong : 0;
+          entries[at++] = Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes | chosen};
+        }
       });
     }
   });
@@ -312,23 +316,15 @@ std::optional<KernelResult<bool>> grid_pairs(
     const std::uint32_t s = a.box(), t = b.box();
     if (boxes_touch(boxes[s], boxes[t])) pair(s, t);
   };
+  // Each pair in a cell once (x < y), swept along x; with `among`, only pairs with a chosen box.
+  const std::uint32_t needed = among ? kAmong : 0;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      if (among) {
-        // Each chosen box against every other in the cell; two chosen ones once (x < y).
-        for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
-          if (!is_among[entries[x].box()]) continue;
-          for (std::uint32_t y = runs[k]; y < runs[k + 1]; ++y) {
-            if (y == x || (is_among[entries[y].box()] && y < x)) continue;
-            report(entries[x], entries[y]);
-          }
-        }
-        continue;
-      }
       for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
         const float hi_x = boxes[entries[x].box()].hi.x;
         for (std::uint32_t y = x + 1; y < runs[k + 1] && entries[y].lo_x <= hi_x; ++y)
-          report(entries[x], entries[y]);
+          if (((entries[x].tag | entries[y].tag) & needed) == needed)
+            report(entries[x], entries[y]);
       }
     }
   });
