@@ -53,6 +53,25 @@ Pieces pieces_of(const Mesh& small, const std::vector<int>& order, int turn) {
   return p;
 }
 
+TEST(BooleanAssemble, BitsIndexKeepsTheFirstIdOfEachKeyThroughGrowth) {
+  // Sized for 2 keys and given 5,000: it grows many times, and keys that differ in one word
+  // only (the hash's last input) must stay apart.
+  BitsIndex<3> index(2);
+  for (std::uint32_t i = 0; i < 5000; ++i) {
+    const auto [id, is_new] = index.try_emplace({7, 9, i}, 100 + i);
+    EXPECT_TRUE(is_new);
+    EXPECT_EQ(id, 100 + i);
+  }
+  for (std::uint32_t i = 0; i < 5000; i += 499) {
+    const auto [id, is_new] = index.try_emplace({7, 9, i}, 1);  // an id offered again is ignored
+    EXPECT_FALSE(is_new);
+    EXPECT_EQ(id, 100 + i);
+  }
+  const auto [id, is_new] = index.try_emplace({9, 7, 0}, 42);  // the words in another order
+  EXPECT_TRUE(is_new);
+  EXPECT_EQ(id, 42u);
+}
+
 TEST(BooleanAssemble, FinishKeepsCopiedTrianglesAndGivesOneOrderForAnyCarvedOrder) {
   const Mesh solid = tetrahedron(10, glm::vec3(0));
   const Mesh small = tetrahedron(1, glm::vec3(20, 0, 0));

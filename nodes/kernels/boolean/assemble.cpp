@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
 
 #include <tbb/parallel_invoke.h>
 #include <glm/geometric.hpp>
@@ -26,15 +25,6 @@ float as_float(std::uint32_t b) {
   std::memcpy(&f, &b, sizeof f);
   return f;
 }
-
-struct BitsHash {
-  template <std::size_t N>
-  std::size_t operator()(const std::array<std::uint32_t, N>& c) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (std::uint32_t x : c) h = (h ^ x) * 0x100000001b3ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
 
 }  // namespace
 
@@ -106,18 +96,17 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   std::vector<Point> points;
   points.reserve(c.weld.group_count + carved_count);
   for (const glm::vec3& q : c.group_position) points.emplace_back(q.x, q.y, q.z);
-  std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, BitsHash> ids;
-  ids.reserve(pieces.seam.size() + carved_count);
-  for (std::uint32_t g : pieces.seam) ids.emplace(position_bits(c.group_position[g]), g);
+  BitsIndex<3> ids(pieces.seam.size() + carved_count);
+  for (std::uint32_t g : pieces.seam) ids.try_emplace(position_bits(c.group_position[g]), g);
   std::vector<Tri> welded(count);
   for (std::size_t t = 0; t < carved_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       const Corner& corner = pieces.carved[t][k];
-      auto [it, is_new] = ids.try_emplace({corner[0], corner[1], corner[2]},
-                                          static_cast<std::uint32_t>(points.size()));
+      const auto [id, is_new] = ids.try_emplace({corner[0], corner[1], corner[2]},
+                                                static_cast<std::uint32_t>(points.size()));
       if (is_new)
         points.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
-      welded[t][k] = it->second;
+      welded[t][k] = id;
     }
   }
   for (std::size_t i = 0; i < pieces.copied.size(); ++i)
@@ -211,18 +200,17 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
 
   BooleanResult result;
   Mesh& out = result.mesh;
-  std::unordered_map<Corner, std::uint32_t, BitsHash> corners;
-  corners.reserve(2 * carved.size());
+  BitsIndex<8> corners(2 * carved.size() + solid.vertex_count());
   out.indices.reserve(3 * count);
   auto emit = [&](const Corner& corner) {
-    auto [it, is_new] =
+    const auto [id, is_new] =
         corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
     if (is_new) {
       out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
       out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
       if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
     }
-    return it->second;
+    return id;
   };
   for (const CornerTriangle& t : carved)
     for (const Corner& corner : t) out.indices.push_back(emit(corner));

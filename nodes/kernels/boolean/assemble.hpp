@@ -6,9 +6,11 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CGAL/Bbox_3.h>
@@ -39,6 +41,64 @@ using CornerTriangle = std::array<Corner, 3>;
 Corner make_corner(const glm::vec3& p, const Attributes& a);
 // A position's bits (as a Corner's first three).
 std::array<std::uint32_t, 3> position_bits(const glm::vec3& p);
+
+// Ids for keys of N bit words (corners, positions), each key keeping the id it was first given:
+// an open-addressing table of (hash tag, entry) slots over flat arrays of the keys and ids in
+// the order they came (no allocation per key, as a node-based map makes). Grows as needed;
+// `expected` only sizes it.
+template <std::size_t N>
+class BitsIndex {
+ public:
+  using Key = std::array<std::uint32_t, N>;
+  explicit BitsIndex(std::size_t expected) {
+    keys_.reserve(expected);
+    ids_.reserve(expected);
+    slots_.assign(std::bit_ceil(2 * expected + 16), Slot{0, kEmpty});
+  }
+
+  // The id `key` has, and false; or, when it has none, `id`, now its id, and true.
+  std::pair<std::uint32_t, bool> try_emplace(const Key& key, std::uint32_t id) {
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
+    const std::uint64_t h = hash(key);
+    const auto tag = static_cast<std::uint32_t>(h >> 32);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
+      Slot& s = slots_[slot];
+      if (s.entry == kEmpty) {
+        s = Slot{tag, static_cast<std::uint32_t>(keys_.size())};
+        keys_.push_back(key);
+        ids_.push_back(id);
+        return {id, true};
+      }
+      if (s.tag == tag && keys_[s.entry] == key) return {ids_[s.entry], false};
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = ~std::uint32_t{0};
+  struct Slot {
+    std::uint32_t tag;  // high hash bits, to skip most key comparisons
+    std::uint32_t entry;  // index into keys_ and ids_; kEmpty when free
+  };
+  static std::uint64_t hash(const Key& key) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::uint32_t x : key) h = (h ^ x) * 0x100000001b3ull;
+    return h ^ (h >> 29);
+  }
+  void grow() {
+    slots_.assign(2 * slots_.size(), Slot{0, kEmpty});
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t e = 0; e < keys_.size(); ++e) {
+      const std::uint64_t h = hash(keys_[e]);
+      std::size_t slot = h & mask;
+      while (slots_[slot].entry != kEmpty) slot = (slot + 1) & mask;
+      slots_[slot] = Slot{static_cast<std::uint32_t>(h >> 32), static_cast<std::uint32_t>(e)};
+    }
+  }
+  std::vector<Slot> slots_;
+  std::vector<Key> keys_;  // in the order they came
+  std::vector<std::uint32_t> ids_;  // per key
+};
 
 // What the output is made of: triangles CGAL made, as corners, and solid triangles copied as
 // they are (by index).
