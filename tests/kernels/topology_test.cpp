@@ -48,5 +48,28 @@ TEST(Topology, AHoleAFlippedFaceAndTwoSheetsAreNamed) {
   EXPECT_NE(manifold_problem(two, 7, table).find("two sheets"), std::string::npos);
 }
 
+TEST(Topology, OfSeveralProblemsTheFirstInVertexOrderIsNamed) {
+  // 2,000 tetrahedra on their own vertices, checked in parallel ranges: a hole in one near the
+  // start and a flipped face in one near the end, then the other way round. The message must
+  // name the problem at the lower vertex, whatever the ranges.
+  auto tetrahedra = [](std::size_t open, std::size_t flipped) {
+    std::vector<Triangle> out;
+    for (std::uint32_t k = 0; k < 2000; ++k) {
+      for (std::size_t f = 0; f < kTetrahedron.size(); ++f) {
+        if (k == open && f == 3) continue;
+        Triangle t = kTetrahedron[f];
+        if (k == flipped && f == 2) t = {1, 3, 2};
+        out.push_back({t[0] + 4 * k, t[1] + 4 * k, t[2] + 4 * k});
+      }
+    }
+    return out;
+  };
+  EdgeTable table;
+  EXPECT_NE(manifold_problem(tetrahedra(150, 1900), 8000, table).find("open"), std::string::npos);
+  EXPECT_NE(manifold_problem(tetrahedra(1900, 150), 8000, table).find("consistently oriented"),
+            std::string::npos);
+  EXPECT_EQ(manifold_problem(tetrahedra(2000, 2000), 8000, table), "");
+}
+
 }  // namespace
 }  // namespace grotto::kernels
