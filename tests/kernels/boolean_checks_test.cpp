@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -61,6 +62,46 @@ TEST(BooleanChecks, CoplanarTrianglesAreTestedExactly) {
   EXPECT_FALSE(do_triangles_intersect(p, {0, 1, 2}, {3, 4, 5}));  // apart by 1e-7
   EXPECT_TRUE(do_triangles_intersect(p, {0, 1, 2}, {6, 4, 5}));  // (0.5, 0.5) on the edge
   EXPECT_TRUE(do_triangles_intersect(p, {0, 1, 2}, {7, 4, 5}));  // overlapping
+}
+
+// 2,000 small tetrahedra side by side, closed and outward, except that those in `flat` have
+// one face split at an edge's midpoint and closed by the flat triangle (corner, midpoint,
+// corner): still a closed 2-manifold, with a degenerate triangle.
+Mesh tetrahedra(const std::vector<int>& flat) {
+  Mesh m;
+  for (int k = 0; k < 2000; ++k) {
+    const auto base = static_cast<std::uint32_t>(m.positions.size());
+    const float x = 10.0f * static_cast<float>(k);
+    m.positions.insert(m.positions.end(),
+                       {{x, 0, 0}, {x + 2, 0, 0}, {x, 2, 0}, {x, 0, 2}, {x + 1, 0, 0}});
+    const bool is_flat = std::find(flat.begin(), flat.end(), k) != flat.end();
+    const std::vector<Tri> faces =
+        is_flat ? std::vector<Tri>{{0, 2, 1}, {0, 4, 3}, {4, 1, 3}, {1, 2, 3}, {0, 3, 2}, {1, 4, 0}}
+                : std::vector<Tri>{{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+    for (const Tri& f : faces)
+      for (std::uint32_t v : f) m.indices.push_back(base + v);
+  }
+  return m;
+}
+
+TEST(BooleanChecks, ValidationNamesTheFirstBadTriangle) {
+  const Mesh empty;
+  const Mesh good = tetrahedra({});
+  EXPECT_FALSE(validate(good, combine(good, empty), false, "solid"));
+  // Flat triangles in tetrahedra 300 and 1700: the first is triangle 300 * 4 + 5.
+  const Mesh flat = tetrahedra({300, 1700});
+  const auto error = validate(flat, combine(flat, empty), false, "solid");
+  ASSERT_TRUE(error);
+  EXPECT_NE(error->message.find("triangle 1205 is degenerate"), std::string::npos)
+      << error->message;
+  // Two corners at one position in triangles 4000 and 7000: the first is named.
+  Mesh repeated = good;
+  repeated.indices[3 * 7000 + 1] = repeated.indices[3 * 7000];
+  repeated.indices[3 * 4000 + 2] = repeated.indices[3 * 4000];
+  const auto twice = validate(repeated, combine(repeated, empty), false, "solid");
+  ASSERT_TRUE(twice);
+  EXPECT_NE(twice->message.find("triangle 4000 has two corners"), std::string::npos)
+      << twice->message;
 }
 
 TEST(BooleanChecks, MarkingFindsExactlyTheTrianglesThatCross) {

@@ -295,28 +295,52 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
 // degenerate triangles.
 std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cut,
                                     const char* port) {
+  // The per-triangle tests run in parallel; each reports the lowest failing triangle, the one
+  // a pass in triangle order would name.
+  auto first_failing = [&](auto&& is_failing) {
+    std::atomic<std::size_t> first{m.triangle_count()};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.triangle_count()), [&](const auto& r) {
+      for (std::size_t t = r.begin(); t < r.end(); ++t) {
+        if (t > first.load(std::memory_order_relaxed)) return;
+        if (!is_failing(t)) continue;
+        std::size_t seen = first.load(std::memory_order_relaxed);
+        while (t < seen && !first.compare_exchange_weak(seen, t)) {
+        }
+        return;
+      }
+    });
+    return first.load();
+  };
   std::vector<Tri> triangles(m.triangle_count());
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    triangles[t] = c.corners(m, t, is_cut);
-    if (triangles[t][0] == triangles[t][1] || triangles[t][1] == triangles[t][2] ||
-        triangles[t][0] == triangles[t][2]) {
-      return input_error(port,
-                         "triangle " + std::to_string(t) + " has two corners at one position");
-    }
+  const std::size_t repeated = first_failing([&](std::size_t t) {
+    const Tri k = c.corners(m, t, is_cut);
+    triangles[t] = k;
+    return k[0] == k[1] || k[1] == k[2] || k[0] == k[2];
+  });
+  if (repeated < triangles.size()) {
+    return input_error(port,
+                       "triangle " + std::to_string(repeated) + " has two corners at one position");
   }
   EdgeTable table;
   const std::string problem = manifold_problem(triangles, c.weld.group_count, table);
   if (!problem.empty()) return input_error(port, problem);
-  double volume = 0;
+  auto point = [&](std::uint32_t g) {
+    const glm::vec3& q = c.group_position[g];
+    return Point(q.x, q.y, q.z);
+  };
+  const std::size_t flat = first_failing([&](std::size_t t) {
+    return CGAL::collinear(point(triangles[t][0]), point(triangles[t][1]), point(triangles[t][2]));
+  });
+  if (flat < triangles.size()) {
+    return input_error(
+        port, "triangle " + std::to_string(flat) + " is degenerate (its corners are collinear)");
+  }
+  double volume = 0;  // summed in triangle order, so that its rounding does not vary
   const glm::dvec3 origin(c.group_position[triangles[0][0]]);
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     const glm::vec3& a = c.group_position[triangles[t][0]];
     const glm::vec3& b = c.group_position[triangles[t][1]];
     const glm::vec3& d = c.group_position[triangles[t][2]];
-    if (CGAL::collinear(Point(a.x, a.y, a.z), Point(b.x, b.y, b.z), Point(d.x, d.y, d.z))) {
-      return input_error(
-          port, "triangle " + std::to_string(t) + " is degenerate (its corners are collinear)");
-    }
     volume += glm::dot(glm::dvec3(a) - origin,
                        glm::cross(glm::dvec3(b) - origin, glm::dvec3(d) - origin)) /
               6.0;
