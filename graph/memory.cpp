@@ -71,7 +71,15 @@ void restart_with_huge_pages(char** argv, char** envp) {
   pointers.reserve(env.size() + 1);
   for (const auto& e : env) pointers.push_back(const_cast<char*>(e.c_str()));
   pointers.push_back(nullptr);
-  ::execve("/proc/self/exe", argv, pointers.data());
+  // The binary's own path, not /proc/self/exe: the process is named after the file it runs, and
+  // "exe" in top or ps would say nothing of what it is.
+  char path[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
+  const bool is_path = n > 0 && static_cast<std::size_t>(n) < sizeof path - 1 &&
+                       std::string_view(path, static_cast<std::size_t>(n)).find(" (deleted)") ==
+                           std::string_view::npos;
+  if (is_path) path[n] = '\0';
+  ::execve(is_path ? path : "/proc/self/exe", argv, pointers.data());
   // Still here: the exec failed (no /proc, say). Go on without; nothing was changed.
 #else
   (void)argv;

@@ -1,5 +1,10 @@
 // End to end: the `grotto` binary on the shipped graphs.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -83,6 +88,48 @@ TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
   ASSERT_EQ(tests::run_grotto("--threads 1 eval graphs/paper-default.json -o '" + c.string() + "'").exit_code, 0);
   EXPECT_EQ(tests::read_text(a), tests::read_text(b));
   EXPECT_EQ(tests::read_text(a), tests::read_text(c));
+  std::filesystem::remove_all(dir);
+}
+
+// After the restart for huge pages the process is still named `grotto` (it ran /proc/self/exe
+// before, so top and ps showed "exe"). The graph is a FIFO: the restarted process blocks opening
+// it, and its name and environment are read then.
+TEST(Cli, TheHugePageRestartKeepsTheProcessName) {
+  const auto dir = tests::scratch_dir("process_name");
+  const std::filesystem::path fifo = dir / "graph.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ::unsetenv("GROTTO_HUGE_PAGES");
+  ::unsetenv("GLIBC_TUNABLES");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(GROTTO_CLI_PATH, "grotto", "validate", fifo.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string proc = "/proc/" + std::to_string(pid);
+  bool is_restarted = false;
+  for (int i = 0; i < 200 && !is_restarted; ++i) {  // up to 10 s
+    is_restarted = tests::read_text(proc + "/environ").find("glibc.malloc.hugetlb=1") !=
+                   std::string::npos;
+    if (!is_restarted) ::usleep(50000);
+  }
+  const std::string name = tests::read_text(proc + "/comm");
+  // Let it go: open the FIFO for writing, write a graph that is not one, close.
+  if (const int w = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); w >= 0) {
+    (void)!::write(w, "{}", 2);
+    ::close(w);
+  }
+  int status = 0;
+  for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) ::usleep(50000);
+  if (::waitpid(pid, &status, WNOHANG) == 0) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+  }
+  EXPECT_TRUE(is_restarted) << "the CLI did not restart for huge pages";
+  EXPECT_EQ(name, "grotto\n");
   std::filesystem::remove_all(dir);
 }
 
