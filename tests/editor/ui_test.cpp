@@ -1017,6 +1017,10 @@ TEST_F(EditorUi, DraggingAFrameMovesTheNodesInsideIt) {
   for (int i = 1; i <= 8; ++i) move_to(x + 15 * i, y + 10 * i);
   xdo("mouseup 1");
   ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30)) << state().dump();
+  // The drag's undo step is there from its first move; the release may not have reached a frame
+  // yet (a loaded machine). A move in the same frame as the release would carry the frame along
+  // (the backend reads the cursor once a frame): wait until the editor has drawn it.
+  (void)settled_state();
   move_to(x + 120, y + 300);
   key("ctrl+s");
   ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
