@@ -69,6 +69,8 @@ bool EditorWindow::take_close_request() {
 void EditorWindow::begin_frame(int& width, int& height) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  if (double x = 0, y = 0; events_->take_button_cursor(x, y))
+    ImGui::GetIO().MousePos = {static_cast<float>(x), static_cast<float>(y)};
   ImGui::NewFrame();
   glfwGetFramebufferSize(window_, &width, &height);
 }

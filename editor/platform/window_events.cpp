@@ -20,6 +20,12 @@ WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
     self->has_event_ = true;
     // Ctrl+click: a Ctrl released in this batch is released after the click's frame.
     if (action == GLFW_PRESS) self->has_press_this_pump_ = true;
+    if (self->has_cursor_) {
+      self->has_button_ = true;
+      self->has_moved_after_button_ = false;
+      self->button_x_ = self->cursor_x_;
+      self->button_y_ = self->cursor_y_;
+    }
     ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
   });
   glfwSetScrollCallback(window, [](GLFWwindow* w, double x, double y) {
@@ -34,9 +40,16 @@ WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
     from(w)->has_event_ = true;
     ImGui_ImplGlfw_CursorEnterCallback(w, entered);
   });
-  // The 1.86 backend reads the cursor position itself each frame; only note that it moved.
-  glfwSetCursorPosCallback(window,
-                           [](GLFWwindow* w, double, double) { from(w)->has_event_ = true; });
+  // The 1.86 backend reads the cursor position itself each frame; note that it moved, and
+  // where to (take_button_cursor).
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double x, double y) {
+    WindowEvents* self = from(w);
+    self->has_event_ = true;
+    self->cursor_x_ = x;
+    self->cursor_y_ = y;
+    self->has_cursor_ = true;
+    if (self->has_button_) self->has_moved_after_button_ = true;
+  });
   glfwSetFramebufferSizeCallback(window,
                                  [](GLFWwindow* w, int, int) { from(w)->has_event_ = true; });
   glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) {
@@ -80,9 +93,19 @@ void WindowEvents::on_char(unsigned int c) {
   ImGui_ImplGlfw_CharCallback(window_, c);
 }
 
+bool WindowEvents::take_button_cursor(double& x, double& y) {
+  const bool is_held = has_button_ && has_moved_after_button_;
+  has_button_ = has_moved_after_button_ = false;
+  is_cursor_held_ = is_held;
+  if (is_held) x = button_x_, y = button_y_;
+  return is_held;
+}
+
 bool WindowEvents::pump(double timeout_s) {
   has_event_ = false;
   has_press_this_pump_ = false;
+  const bool was_cursor_held = is_cursor_held_;  // the next frame must see the live cursor
+  is_cursor_held_ = false;
   // Releases (and what followed them) held back from the last pump reach ImGui one frame after
   // their press. A press among them starts a new frame's worth of taps.
   std::vector<Deferred> replay;
@@ -93,7 +116,7 @@ bool WindowEvents::pump(double timeout_s) {
     glfwPollEvents();
   else
     glfwWaitEventsTimeout(timeout_s);
-  return has_event_ || had_replay;
+  return has_event_ || had_replay || was_cursor_held;
 }
 
 void WindowEvents::wake_up() { glfwPostEmptyEvent(); }

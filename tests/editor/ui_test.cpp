@@ -1151,3 +1151,26 @@ TEST_F(EditorUi, TheScreenShowsTheWholeFrameAfterPartialRedraws) {
   key("Escape");
   compare("after the File menu closed");
 }
+
+// Issue 16, Smaller (the mouse's share of "quick taps are dropped"): the 1.86 backend reads the
+// live cursor once a frame, so a release and a move that reach the editor in one frame ended a
+// node's drag where the mouse went next. The release and a far move are sent in one xdotool
+// call, while the editor is still drawing the drag's frames: the node stays where it was let go.
+TEST_F(EditorUi, ADragEndsWhereTheButtonWasReleased) {
+  start();
+  const json s0 = settled_state();
+  const double zoom = s0["zoom"].get<double>();
+  const double x0 = json::parse(read_file(graph_))["nodes"]["noise"]["ui"]["x"].get<double>();
+  auto [nx, ny] = centre_of(s0["nodes"]["noise"]);
+  press_at(nx, ny);
+  for (int i = 1; i <= 5; ++i) move_to(nx + 20 * i, ny);
+  xdo("mouseup 1 mousemove --window " + window_ + " " + std::to_string(static_cast<int>(nx) + 400) +
+      " " + std::to_string(static_cast<int>(ny) + 200));
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"] == 1; }, 30)) << state().dump();
+  (void)settled_state();
+  key("ctrl+s");
+  ASSERT_TRUE(wait_state([](const json& s) { return !s["is_dirty"].get<bool>(); }, 30));
+  const json saved = json::parse(read_file(graph_));
+  EXPECT_NEAR(saved["nodes"]["noise"]["ui"]["x"].get<double>(), x0 + 100 / zoom, 2)
+      << "the node followed the mouse after its release";
+}
