@@ -117,11 +117,11 @@ TEST(Cli, TheHugePageRestartKeepsTheProcessName) {
     if (!is_restarted) ::usleep(50000);
   }
   const std::string name = tests::read_text(proc + "/comm");
-  // Let it go: open the FIFO for writing, write a graph that is not one, close.
-  if (const int w = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); w >= 0) {
-    (void)!::write(w, "{}", 2);
-    ::close(w);
-  }
+  // Let it go: open the FIFO for writing and close it (the CLI then reads an empty file and
+  // refuses it). Nothing is written: a write after the reader gave up would raise SIGPIPE.
+  const auto previous = ::signal(SIGPIPE, SIG_IGN);
+  if (const int w = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); w >= 0) ::close(w);
+  ::signal(SIGPIPE, previous);
   int status = 0;
   for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) ::usleep(50000);
   if (::waitpid(pid, &status, WNOHANG) == 0) {
