@@ -208,6 +208,7 @@ void Renderer::set_scene(const Scene& scene) {
       continue;
     }
     const void* key = sm.mesh.get();
+    if (kept.count(key)) continue;  // the same mesh twice: one upload
     if (auto it = meshes_.find(key); it != meshes_.end()) {
       if (it->second.coarse_ibo) gl::DeleteBuffers(1, &it->second.coarse_ibo);
       it->second.coarse_ibo = 0;
@@ -221,7 +222,7 @@ void Renderer::set_scene(const Scene& scene) {
     g.index_count = static_cast<int>(sm.mesh->indices.size());
     kept[key] = g;
   }
-  for (auto& [k, m] : meshes_) release(m);
+  // What is left of meshes_ was released before the uploads, or moved into `kept`.
   meshes_ = std::move(kept);
   has_coarse_ = false;
   // Debug lines, then curves as line strips, in one buffer: position + colour.
