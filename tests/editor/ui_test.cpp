@@ -1144,6 +1144,15 @@ TEST_F(EditorUi, TheScreenShowsTheWholeFrameAfterPartialRedraws) {
   auto [nx, ny] = centre_of(nodes["noise"]);
   click(nx, ny);
   compare("after selecting a node");
+  // Drag it, then undo: the canvas returns to an earlier picture.
+  press_at(nx, ny);
+  for (int i = 1; i <= 5; ++i) move_to(nx + 20 * i, ny + 10 * i);
+  xdo("mouseup 1");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"].get<int>() >= 1; }, 30));
+  (void)settled_state();
+  key("ctrl+z");
+  ASSERT_TRUE(wait_state([](const json& s) { return s["undo_count"].get<int>() == 0; }, 30));
+  compare("after dragging a node and undoing it");
   // A menu over the canvas, opened and closed.
   click_widget("items", "menu/File");
   ASSERT_TRUE(wait_state([](const json& s) { return s["items"].contains("menu/Open"); }, 10));
