@@ -192,6 +192,44 @@ FacePairs self_intersecting_pairs(const SurfaceMesh& m) {
   return pairs;
 }
 
+// The faces of `m` that are flat (collinear corners) or intersect another face anywhere but in
+// the corners they share, marked by face index: the faces PMP::self_intersections reports (a
+// flat face as the pair (f, f), and not tested against others), found by mark_intersecting
+// (the grid broad phase and exact tests, on all cores) instead of CGAL's box intersection,
+// which took 1 us a face, on one core, on every carved cluster.
+std::vector<bool> broken_faces(const SurfaceMesh& m) {
+  std::vector<Point> points(m.num_vertices());
+  for (VertexIndex v : m.vertices()) points[v] = m.point(v);
+  std::vector<bool> broken(m.num_faces(), false);
+  std::vector<Tri> triangles;
+  std::vector<FaceIndex> faces;
+  triangles.reserve(m.number_of_faces());
+  faces.reserve(m.number_of_faces());
+  for (FaceIndex f : m.faces()) {
+    Tri t{};
+    int k = 0;
+    for (VertexIndex v : m.vertices_around_face(m.halfedge(f))) t[k++] = v;
+    if (CGAL::collinear(points[t[0]], points[t[1]], points[t[2]])) {
+      broken[f] = true;
+      continue;
+    }
+    triangles.push_back(t);
+    faces.push_back(f);
+  }
+  std::vector<bool> marks;
+  if (mark_intersecting(points, triangles, nullptr, marks) > 0) {
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      if (marks[i]) broken[faces[i]] = true;
+  }
+  return broken;
+}
+
+// PMP::does_self_intersect, by broken_faces.
+bool has_broken_faces(const SurfaceMesh& m) {
+  const std::vector<bool> broken = broken_faces(m);
+  return std::find(broken.begin(), broken.end(), true) != broken.end();
+}
+
 // CGAL 5.5's autorefinement puts the point where three pairwise-intersecting faces meet at the
 // intersection of their three planes. When those planes do not meet in one point (two of the
 // faces coplanar, or all three through one line, as where a fold squeezes walls together) it
@@ -405,24 +443,14 @@ Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_
     auto source = trial.add_property_map<FaceIndex, std::uint32_t>("f:snap_source", 0).first;
     for (FaceIndex f : trial.faces()) source[f] = static_cast<std::uint32_t>(f);
     trial.collect_garbage();
-    std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
-    PMP::self_intersections<CGAL::Sequential_tag>(trial, std::back_inserter(pairs));
+    const std::vector<bool> broken = broken_faces(trial);
     std::vector<std::uint32_t> faces;
-    for (FaceIndex f : trial.faces()) {
-      const auto h = trial.halfedge(f);
-      if (CGAL::collinear(trial.point(trial.source(h)), trial.point(trial.target(h)),
-                          trial.point(trial.target(trial.next(h))))) {
-        faces.push_back(source[f]);
-      }
-    }
-    if (pairs.empty() && faces.empty()) {
+    for (FaceIndex f : trial.faces())
+      if (broken[f]) faces.push_back(source[f]);
+    if (faces.empty()) {
       trial.remove_property_map(source);
       m = std::move(trial);
       return Rounding::kClean;
-    }
-    for (const auto& [f, g] : pairs) {
-      faces.push_back(source[f]);
-      faces.push_back(source[g]);
     }
     std::sort(faces.begin(), faces.end());
     faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
@@ -685,7 +713,7 @@ bool unite_pieces(std::vector<SurfaceMesh>& pieces, TrackingState& state, std::s
                   SurfaceMesh& out) {
   if (pieces.size() < 2) return false;
   for (SurfaceMesh& piece : pieces)
-    if (PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(piece)) return false;
+    if (has_broken_faces(piece)) return false;
   out = std::move(pieces[0]);
   state.is_copy_reversed = false;
   for (std::size_t i = 1; i < pieces.size(); ++i) {
@@ -701,7 +729,7 @@ bool unite_pieces(std::vector<SurfaceMesh>& pieces, TrackingState& state, std::s
     }
   }
   count += state.intersection_points;
-  return is_sound(out, true) && !PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(out);
+  return is_sound(out, true) && !has_broken_faces(out);
 }
 
 // The hull and the cut of one cluster, each united span by span; false when that does not apply
@@ -711,7 +739,10 @@ bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
   {
     // lift_shared_patches must see the cluster whole; where it would lift, autorefine.
     SurfaceMesh whole_hull, whole_cut;
-    if (!to_closed_mesh(hull, whole_hull) || !to_closed_mesh(cut, whole_cut)) return false;
+    bool is_hull_closed = false, is_cut_closed = false;
+    tbb::parallel_invoke([&] { is_hull_closed = to_closed_mesh(hull, whole_hull); },
+                         [&] { is_cut_closed = to_closed_mesh(cut, whole_cut); });
+    if (!is_hull_closed || !is_cut_closed) return false;
     if (lift_shared_patches(whole_hull, whole_cut) > 0) return false;
   }
   std::vector<SurfaceMesh> hull_pieces, cut_pieces;
@@ -1133,6 +1164,21 @@ KernelResult<Mesh> concatenate_meshes(const std::vector<const Mesh*>& meshes,
     for (std::uint32_t i : m->indices) out.indices.push_back(base + i);
   }
   return out;
+}
+
+SelfIntersectionMarks mark_self_intersections(const Mesh& mesh) {
+  Converted c = to_surface_mesh(mesh);
+  SelfIntersectionMarks marks;
+  if (!c.problem.empty()) return marks;
+  marks.grotto = broken_faces(c.mesh);
+  marks.cgal.assign(c.mesh.num_faces(), false);
+  FacePairs pairs;
+  PMP::self_intersections<CGAL::Sequential_tag>(c.mesh, std::back_inserter(pairs));
+  for (const auto& [f, g] : pairs) {
+    marks.cgal[f] = true;
+    marks.cgal[g] = true;
+  }
+  return marks;
 }
 
 MeshDiagnosis diagnose_mesh(const Mesh& mesh) {

@@ -126,6 +126,17 @@ struct MeshDiagnosis {
 };
 MeshDiagnosis diagnose_mesh(const Mesh& mesh);
 
+// The triangles a self-intersection test marks: flat ones (collinear corners), and those that
+// meet another triangle anywhere but in the corners they share; after welding bit-identical
+// positions, by triangle index. `grotto` is the Boolean's own test (the grid broad phase and
+// exact predicates, on all cores), which it runs on every carved cluster; `cgal` is what
+// PMP::self_intersections reports, which it replaced. They must agree. Both empty when the
+// triangles do not form an oriented 2-manifold.
+struct SelfIntersectionMarks {
+  std::vector<bool> grotto, cgal;
+};
+SelfIntersectionMarks mark_self_intersections(const Mesh& mesh);
+
 // For each point: +1 strictly inside the closed mesh, -1 strictly outside, 0 on the surface
 // (CGAL::Side_of_triangle_mesh). Precondition: diagnose_mesh(mesh).is_closed; otherwise every
 // entry is 0.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -569,4 +570,77 @@ TEST(BooleanLocalised, LoopingCaveAtN512CarvesAllItsCrossings) {
   EXPECT_EQ(r.value().stats.rounding_self_intersections, 0u);
   EXPECT_GT(r.value().mesh.triangle_count(), tube.value().triangle_count());
   EXPECT_TRUE(grotto::tests::is_closed_manifold(r.value().mesh));
+}
+
+namespace {
+
+// A UV sphere (closed, outward) of `rings` x `segments`, each vertex moved by up to `jitter`
+// and then snapped to a grid of `step`: folds, crossings, walls through walls, and on the grid
+// exactly coplanar and collinear corners.
+Mesh jittered_sphere(int rings, int segments, double jitter, double step, std::mt19937& rng) {
+  std::uniform_real_distribution<double> offset(-jitter, jitter);
+  auto place = [&](glm::dvec3 p) {
+    p += glm::dvec3(offset(rng), offset(rng), offset(rng));
+    return glm::vec3(glm::round(p / step) * step);
+  };
+  Mesh m;
+  m.positions.push_back(place({0, 0, -1}));
+  for (int r = 1; r < rings; ++r) {
+    const double theta = M_PI * r / rings;
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2 * M_PI * s / segments;
+      m.positions.push_back(place({std::sin(theta) * std::cos(phi),
+                                   std::sin(theta) * std::sin(phi), -std::cos(theta)}));
+    }
+  }
+  m.positions.push_back(place({0, 0, 1}));
+  const auto ring = [&](int r, int s) {
+    return static_cast<std::uint32_t>(1 + (r - 1) * segments + (s % segments));
+  };
+  const auto top = static_cast<std::uint32_t>(m.positions.size() - 1);
+  for (int s = 0; s < segments; ++s) {
+    m.indices.insert(m.indices.end(), {0, ring(1, s + 1), ring(1, s)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      m.indices.insert(m.indices.end(), {ring(r, s), ring(r, s + 1), ring(r + 1, s + 1)});
+      m.indices.insert(m.indices.end(), {ring(r, s), ring(r + 1, s + 1), ring(r + 1, s)});
+    }
+    m.indices.insert(m.indices.end(), {ring(rings - 1, s), ring(rings - 1, s + 1), top});
+  }
+  return m;
+}
+
+}  // namespace
+
+// The Boolean tests its carved clusters for self-intersections with its own broad phase and
+// exact predicates instead of PMP::self_intersections: on crumpled spheres with exact
+// degeneracies the two mark the same triangles, flat ones included.
+TEST(Boolean, ItsSelfIntersectionTestMarksTheSameTrianglesAsCgal) {
+  std::mt19937 rng(11);
+  int compared = 0, with_crossings = 0, with_flat = 0, clean = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double jitter = (i % 3 == 0) ? 0.02 : (i % 3 == 1 ? 0.15 : 0.4);
+    const double step = (i % 2 == 0) ? 0.125 : 1.0 / 1024;
+    const Mesh m = jittered_sphere(6 + i % 5, 8 + i % 7, jitter, step, rng);
+    const grotto::kernels::SelfIntersectionMarks marks = grotto::kernels::mark_self_intersections(m);
+    if (marks.cgal.empty()) continue;  // two corners snapped onto one point: not a mesh
+    ++compared;
+    ASSERT_EQ(marks.grotto.size(), m.triangle_count()) << i;
+    ASSERT_EQ(marks.grotto, marks.cgal) << "sphere " << i;
+    const auto marked = std::count(marks.cgal.begin(), marks.cgal.end(), true);
+    if (marked == 0) ++clean;
+    if (marked > 0) ++with_crossings;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const glm::dvec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]],
+                       c = m.positions[m.indices[3 * t + 2]];
+      if (glm::length(glm::cross(b - a, c - a)) == 0) {
+        ++with_flat;
+        break;
+      }
+    }
+  }
+  // The cases the comparison must have seen for it to mean anything.
+  EXPECT_GE(compared, 150);
+  EXPECT_GE(with_crossings, 50);
+  EXPECT_GE(with_flat, 10);
+  EXPECT_GE(clean, 20);
 }
