@@ -45,6 +45,11 @@ void looping_cave(benchmark::State& state) {
     state.SkipWithError("cannot set spline.points");
     return;
   }
+  // N = 2048 has 6.3 M input triangles, past Boolean's default limit of 4,194,304.
+  if (count > 1024 && !g.set_param("boolean", "max_triangles", std::int64_t{1} << 24).ok()) {
+    state.SkipWithError("cannot set boolean.max_triangles");
+    return;
+  }
   double cpu = 0, wall = 0;
   std::size_t triangles = 0;
   for (auto _ : state) {
@@ -72,6 +77,7 @@ BENCHMARK(looping_cave)
     ->Arg(8)
     ->Arg(128)
     ->Arg(512)
+    ->Arg(2048)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();

@@ -383,13 +383,31 @@ bool round_to_float(SurfaceMesh& m) {
   return true;
 }
 
+// How round_with_snapping snaps what rounding breaks.
+struct SnapPolicy {
+  // Thresholds of at least the float32 step (far from the origin); else the fixed 0.1 mm edge
+  // and 50 um sliver height.
+  bool is_step_scaled = true;
+  // The edge threshold doubles every second pass (up to 4 times the first one), and a pass that
+  // changes nothing moves on to the next instead of ending.
+  bool widens = false;
+  // Slivers are flipped also where the triangle across their long edge comes from another input
+  // triangle: the surface then moves by the sliver's height, under one float step.
+  bool flips_any_sliver = false;
+  int passes = 4;
+};
+constexpr SnapPolicy kScaledSnaps{true, false, false, 4};
+constexpr SnapPolicy kFixedSnaps{false, false, false, 4};
+constexpr SnapPolicy kWideSnaps{true, true, true, 10};
+
 // A cap sliver (one angle near 180 degrees, none of its edges short) thinner than rounding can
 // keep: its longest edge is flipped when the triangle across it comes from the same input
-// triangle (the two are coplanar, so the flip changes no geometry) and the flip gives two
-// triangles facing the same way. True when it flipped.
-bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin, bool is_step_scaled) {
+// triangle (the two are coplanar, so the flip changes no geometry; with
+// `policy.flips_any_sliver`, from any input triangle) and the flip gives two triangles facing
+// the same way. Never at a temporary cap. True when it flipped.
+bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin, const SnapPolicy& policy) {
   const double height =
-      is_step_scaled ? std::max(0.005, float_step_near(m, f)) : 0.005;  // cm
+      policy.is_step_scaled ? std::max(0.005, float_step_near(m, f)) : 0.005;  // cm
   const double kMaxSliverHeightSquared = height * height;
   SurfaceMesh::Halfedge_index longest = m.halfedge(f);
   double best = -1;
@@ -408,7 +426,8 @@ bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin, bool is_s
   }
   const auto across = m.opposite(longest);
   const FaceIndex g = m.face(across);
-  if (g == SurfaceMesh::null_face() || origin[g] != origin[f] || origin[f] < 0) return false;
+  if (g == SurfaceMesh::null_face() || origin[f] < 0 || origin[g] < 0) return false;
+  if (origin[g] != origin[f] && !policy.flips_any_sliver) return false;
   const VertexIndex d = m.target(m.next(across));
   if (c == d || CGAL::halfedge(c, d, m).second) return false;
   auto at = [&](VertexIndex v) {
@@ -429,13 +448,14 @@ enum class Rounding { kClean, kUnclean, kBroken };
 
 // Rounds to float32 (round_to_float), and where that makes triangles intersect or go flat —
 // slivers thinner than a float step flip over — collapses the shortest edge of each offending
-// triangle in the double-precision mesh and rounds again, up to 4 times. Only edges shorter than
-// 0.1 mm are collapsed (with `is_step_scaled`, two float steps where those are coarser: far from
-// the origin), and none at a vertex of a temporary cap (the rings the carved spans are sewn back
-// on). kUnclean: rounded, but what could not be snapped this way is left; kBroken: rounding
-// broke the manifold. Counts the collapsed edges in `snapped`.
-Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_scaled) {
-  for (int pass = 0; pass < 4; ++pass) {
+// triangle in the double-precision mesh and rounds again, up to `policy.passes` times. Only
+// edges shorter than 0.1 mm are collapsed (with `is_step_scaled`, two float steps where those
+// are coarser: far from the origin; `widens` doubles that every second pass), and none at a
+// vertex of a temporary cap (the rings the carved spans are sewn back on). kUnclean: rounded,
+// but what could not be snapped this way is left; kBroken: rounding broke the manifold. Counts
+// the collapsed edges and flipped slivers in `snapped`.
+Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, const SnapPolicy& policy) {
+  for (int pass = 0; pass < policy.passes; ++pass) {
     m.collect_garbage();
     SurfaceMesh trial = m;
     if (!round_to_float(trial)) return Rounding::kBroken;
@@ -465,8 +485,10 @@ Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_
       const FaceIndex f(i);
       if (m.is_removed(f)) continue;
       SurfaceMesh::Halfedge_index shortest;
+      const double widening = policy.widens ? std::ldexp(1.0, pass / 2) : 1.0;
       const double snap =
-          is_step_scaled ? std::max(0.01, 2 * float_step_near(m, f)) : 0.01;  // cm
+          widening *
+          (policy.is_step_scaled ? std::max(0.01, 2 * float_step_near(m, f)) : 0.01);  // cm
       double best = snap * snap;
       for (auto h : m.halfedges_around_face(m.halfedge(f))) {
         const double d = CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h)));
@@ -476,7 +498,7 @@ Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_
         }
       }
       if (shortest == SurfaceMesh::null_halfedge()) {
-        if (flip_sliver(m, f, origin, is_step_scaled)) {
+        if (flip_sliver(m, f, origin, policy)) {
           ++snapped;
           is_changed = true;
         }
@@ -489,7 +511,7 @@ Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_
       ++snapped;
       is_changed = true;
     }
-    if (!is_changed) {
+    if (!is_changed && (!policy.widens || pass + 1 == policy.passes)) {
       trial.remove_property_map(source);
       m = std::move(trial);
       return Rounding::kUnclean;
@@ -501,21 +523,37 @@ Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, bool is_step_
 // round_with_snapping with thresholds scaled to the float32 step, and where that leaves
 // intersecting or flat triangles, from the same double-precision mesh with the fixed 0.1 mm ones:
 // neither is clean everywhere (the looping cave's crossings 2 km out need the fixed ones, a
-// crossing 3 km out the scaled ones). False when rounding breaks the manifold either way.
-bool round_to_float_cleanly(SurfaceMesh& m, std::size_t& snapped) {
+// crossing 3 km out the scaled ones). Where neither is clean, the widening snaps with slivers
+// flipped across input triangles (a crossing of the 4 km looping cave 2.9 km out had a sliver
+// 0.0015 cm high on a 49 cm edge, across from another input triangle; 11 of its 256 crossings
+// need them). False when rounding breaks the manifold every way.
+bool round_to_float_cleanly(SurfaceMesh& m, BooleanStats& stats) {
   SurfaceMesh original = m;
   std::size_t scaled_snaps = 0;
-  const Rounding scaled = round_with_snapping(m, scaled_snaps, true);
+  const Rounding scaled = round_with_snapping(m, scaled_snaps, kScaledSnaps);
   if (scaled != Rounding::kClean) {
+    SurfaceMesh wide = original;
     std::size_t fixed_snaps = 0;
-    const Rounding fixed = round_with_snapping(original, fixed_snaps, false);
-    if (fixed == Rounding::kClean || (scaled == Rounding::kBroken && fixed != Rounding::kBroken)) {
+    const Rounding fixed = round_with_snapping(original, fixed_snaps, kFixedSnaps);
+    if (fixed == Rounding::kClean) {
       m = std::move(original);
-      snapped += fixed_snaps;
+      stats.snapped_edges += fixed_snaps;
+      return true;
+    }
+    std::size_t wide_snaps = 0;
+    if (round_with_snapping(wide, wide_snaps, kWideSnaps) == Rounding::kClean) {
+      m = std::move(wide);
+      stats.snapped_edges += wide_snaps;
+      ++stats.widely_snapped_clusters;
+      return true;
+    }
+    if (scaled == Rounding::kBroken && fixed != Rounding::kBroken) {
+      m = std::move(original);
+      stats.snapped_edges += fixed_snaps;
       return true;
     }
   }
-  snapped += scaled_snaps;
+  stats.snapped_edges += scaled_snaps;
   return scaled != Rounding::kBroken;
 }
 
@@ -666,7 +704,7 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
                        "The difference of solid and cut is not a valid solid (CGAL refused it); "
                        "check that the cut is not exactly touching the solid's outside."};
   }
-  if (!round_to_float_cleanly(s, stats.snapped_edges)) {
+  if (!round_to_float_cleanly(s, stats)) {
     return KernelError{KernelErrc::kFailed, "",
                        "The carved cave cannot be rounded to float32 without breaking its "
                        "surface; move the cave closer to the origin or change the noise."};
@@ -949,6 +987,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         pieces.carved.insert(pieces.carved.end(), carved[k].begin(), carved[k].end());
         stats.solid_self_intersections += local[k].solid_self_intersections;
         stats.snapped_edges += local[k].snapped_edges;
+        stats.widely_snapped_clusters += local[k].widely_snapped_clusters;
         stats.cut_self_intersections += local[k].cut_self_intersections;
         stats.lifted_vertices += local[k].lifted_vertices;
         stats.united_clusters += local[k].united_clusters;

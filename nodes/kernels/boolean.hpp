@@ -37,9 +37,9 @@ struct BooleanParams {
   // self-intersections (several times cheaper). Off: always autorefine (the reference).
   bool is_united_by_span = true;
   // Refuse, before any CGAL work, crossings farther than this from the origin on an axis (cm;
-  // 0: no limit). Past 2^19 cm float32 steps reach 0.0625 cm and carved walls stop rounding
-  // cleanly to the float32 Mesh (a 4 km cave then failed after all the work).
-  double max_crossing_distance = 524288;
+  // 0: no limit). Past 2^21 cm (21 km) float32 steps reach 0.25 cm, coarser than carved walls
+  // can be rounded to the float32 Mesh without moving them visibly.
+  double max_crossing_distance = 2097152;
   // The whole meshes (or one cluster of crossings) go through CGAL only up to this many
   // triangles (solid + cut, ~20 us each, several times that where they intersect);
   // larger inputs that cannot be carved span by span fail with a message instead of running
@@ -63,6 +63,8 @@ struct BooleanStats {
   std::size_t rounding_self_intersections = 0;  // triangles intersecting another after rounding
   std::size_t rounding_degenerate_count = 0;  // triangles made collinear by that rounding
   std::size_t snapped_edges = 0;  // sliver edges (< 0.1 mm) collapsed so rounding stays clean
+  std::size_t widely_snapped_clusters = 0;  // clusters that rounded cleanly only with the
+                                            // widening snaps (docs/boolean.md, step 8)
   std::size_t localised_spans = 0;  // spans carved on their own; 0: carved globally
   std::size_t carved_clusters = 0;  // groups of spans carved independently, in parallel
   std::size_t united_clusters = 0;  // of which united span by span (is_united_by_span)

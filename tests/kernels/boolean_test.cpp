@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <set>
@@ -507,17 +508,18 @@ TEST(BooleanLocalised, UnitingSpansOneByOneGivesTheSameBytesAsAutorefining) {
 }
 
 TEST(BooleanLocalised, CrossingFarFromTheOriginIsRefusedBeforeCarving) {
-  // 6 km out float32 steps are 0.0625 cm: the crossing would not round cleanly after all the
-  // work, so it is refused as soon as the broad phase has found it, naming where.
+  // 22 km out float32 steps are 0.25 cm, too coarse to round carved walls to without moving
+  // them visibly, so the crossing is refused as soon as the broad phase has found it, naming
+  // where.
   SweepResult s = swept(kCrossing);
   for (Mesh* m : {&s.tube, &s.tunnel})
-    for (glm::vec3& p : m->positions) p.x += 600000.0f;
+    for (glm::vec3& p : m->positions) p.x += 2200000.0f;
   BooleanParams params;
   params.max_global_triangle_count = 2000;  // no fallback to carving it whole (27,840 triangles)
   auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, params);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().field, "solid");
-  EXPECT_NE(r.error().message.find("farther from the origin than 524288 cm"), std::string::npos)
+  EXPECT_NE(r.error().message.find("farther from the origin than 2097152 cm"), std::string::npos)
       << r.error().message;
   // The same crossing at the origin carves (the limit is about the distance, nothing else).
   const SweepResult near = swept(kCrossing);
@@ -527,9 +529,10 @@ TEST(BooleanLocalised, CrossingFarFromTheOriginIsRefusedBeforeCarving) {
 }
 
 TEST(BooleanLocalised, CrossingsOutToTheRefusalDistanceCarve) {
-  // Between 655 m and 5.2 km from the origin float32 steps are 0.008 to 0.06 cm. The looping
-  // cave at N = 512 crosses itself out to 2 km and carves; so do these.
-  for (const float offset : {100000.0f, 206000.0f, 300000.0f, 450000.0f}) {
+  // Between 1 km and 20 km from the origin float32 steps are 0.008 to 0.125 cm. The looping
+  // cave at N = 2048 crosses itself out to 12.8 km and carves; so do these.
+  for (const float offset : {100000.0f, 206000.0f, 300000.0f, 450000.0f, 600000.0f, 1000000.0f,
+                             1300000.0f, 1600000.0f, 2000000.0f}) {
     const SweepResult near = noisy(swept(kCrossing), 60);
     SweepResult s = near;
     for (Mesh* m : {&s.tube, &s.tunnel})
@@ -540,36 +543,82 @@ TEST(BooleanLocalised, CrossingsOutToTheRefusalDistanceCarve) {
   }
 }
 
-TEST(BooleanLocalised, LoopingCaveAtN512CarvesAllItsCrossings) {
-  // Issue 14's looping cave at N = 512 (Y-up) with the shipped graph's sweep and noise: 64
-  // crossings out to 3.2 km. The one 2 km out rounded cleanly only with the fixed snapping
-  // thresholds, one 3 km out (CrossingsOutToTheRefusalDistanceCarve) only with the scaled ones.
-  // The whole path: the sweep's frames, so its triangles at a crossing, depend on all of it.
-  constexpr int kCount = 512;
+TEST(BooleanLocalised, FarCrossingsThatOnlyTheWideningSnapsRoundCleanlyCarve) {
+  // Two crossings, 9 and 13 km out (float32 steps 0.0625 and 0.125 cm), whose carved walls
+  // neither the scaled nor the fixed snapping thresholds round cleanly: one has a sliver across
+  // from another input triangle, the other needs an edge of a few float steps collapsed.
+  struct Case {
+    int subdivisions, resolution;
+    double amplitude;
+    float offset;
+  };
+  for (const Case& c : {Case{11, 32, 60, 919909.0f}, Case{11, 20, 50, 1279846.0f}}) {
+    SweepResult s = noisy(swept(kCrossing, c.subdivisions, c.resolution), c.amplitude);
+    for (Mesh* m : {&s.tube, &s.tunnel}) {
+      for (glm::vec3& p : m->positions) {
+        p.x += c.offset;
+        p.z += 0.37f * c.offset;
+      }
+    }
+    auto r = grotto::kernels::subtract_meshes(s.tube, s.tunnel, {});
+    ASSERT_TRUE(r.ok()) << c.offset << ": " << r.error().message;
+    EXPECT_GE(r.value().stats.widely_snapped_clusters, 1u) << c.offset;
+    expect_guarantees(r.value());
+  }
+}
+
+namespace {
+
+// Issue 14's looping cave with N points (Y-up), swept and displaced like the shipped graph:
+// N / 8 crossings. Carved whole: the sweep's frames, so its triangles at a crossing, depend on
+// all of the path.
+// Returns how many clusters needed the widening snaps.
+std::size_t expect_looping_cave_carves(int count) {
   grotto::kernels::SplineParams sp;
-  for (int i = 0; i < kCount; ++i) {
-    const double t = -M_PI + i * 2.0 * M_PI * (kCount / 8.0) / (kCount - 1);
+  for (int i = 0; i < count; ++i) {
+    const double t = -M_PI + i * 2.0 * M_PI * (count / 8.0) / (count - 1);
     const double x = 800.0 * t - 2400.0 * std::sin(t), y = 2400.0 * std::cos(t),
                  z = 500.0 * std::cos(t) - 30.0 * t;
     sp.points.push_back({glm::dvec3(x, z, -y), std::nullopt, 1.0});
   }
   sp.subdivisions = 16;
   auto curve = grotto::kernels::sample_spline(sp);
-  ASSERT_TRUE(curve.ok());
+  EXPECT_TRUE(curve.ok());
+  if (!curve.ok()) return 0;
   grotto::kernels::SweepParams params;
   auto swept_cave = grotto::kernels::sweep_annulus(curve.value(), params);
-  ASSERT_TRUE(swept_cave.ok());
+  EXPECT_TRUE(swept_cave.ok());
+  if (!swept_cave.ok()) return 0;
   grotto::kernels::NoiseParams np;
   np.amplitude = 20;
   np.scale = 0.004;
   auto tube = grotto::kernels::displace_mesh(swept_cave.value().tube, np);
   auto tunnel = grotto::kernels::displace_mesh(swept_cave.value().tunnel, np);
-  ASSERT_TRUE(tube.ok() && tunnel.ok());
-  auto r = grotto::kernels::subtract_meshes(tube.value(), tunnel.value(), {});
-  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_TRUE(tube.ok() && tunnel.ok());
+  if (!tube.ok() || !tunnel.ok()) return 0;
+  BooleanParams carving;
+  carving.max_triangle_count = std::size_t{1} << 24;  // 6.3 M triangles at N = 2048
+  auto r = grotto::kernels::subtract_meshes(tube.value(), tunnel.value(), carving);
+  EXPECT_TRUE(r.ok()) << r.error().message;
+  if (!r.ok()) return 0;
   EXPECT_EQ(r.value().stats.rounding_self_intersections, 0u);
   EXPECT_GT(r.value().mesh.triangle_count(), tube.value().triangle_count());
   EXPECT_TRUE(grotto::tests::is_closed_manifold(r.value().mesh));
+  return r.value().stats.widely_snapped_clusters;
+}
+
+}  // namespace
+
+TEST(BooleanLocalised, LoopingCaveAtN512CarvesAllItsCrossings) {
+  // 64 crossings out to 3.2 km. The one 2 km out rounded cleanly only with the fixed snapping
+  // thresholds, one 3 km out (CrossingsOutToTheRefusalDistanceCarve) only with the scaled ones.
+  expect_looping_cave_carves(512);
+}
+
+TEST(BooleanLocalised, LoopingCaveAtN2048CarvesAllItsCrossings) {
+  // The 4 km cave: 256 crossings out to 12.8 km (float32 steps up to 0.125 cm), 6.3 M input
+  // triangles; 11 crossings round cleanly only with the widening snaps.
+  EXPECT_GE(expect_looping_cave_carves(2048), 1u);
 }
 
 namespace {
@@ -644,3 +693,4 @@ TEST(Boolean, ItsSelfIntersectionTestMarksTheSameTrianglesAsCgal) {
   EXPECT_GE(with_flat, 10);
   EXPECT_GE(clean, 20);
 }
+
