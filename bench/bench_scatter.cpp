@@ -27,6 +27,7 @@ void scatter(benchmark::State& state, const char* name, double spacing, int cand
   kernels::ScatterParams p;
   p.spacing = spacing;
   p.candidates = candidates;
+  p.max_candidate_count = std::size_t{1} << 20;  // the dense case: 98,368 (the default cap 65,536)
   std::size_t rays = 0, instances = 0;
   for (auto _ : state) {
     auto r = kernels::scatter(mesh, curve, assets, p);
