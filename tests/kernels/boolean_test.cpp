@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -601,9 +602,21 @@ std::size_t expect_looping_cave_carves(int count) {
   auto r = grotto::kernels::subtract_meshes(tube.value(), tunnel.value(), carving);
   EXPECT_TRUE(r.ok()) << r.error().message;
   if (!r.ok()) return 0;
+  const Mesh& cave = r.value().mesh;
   EXPECT_EQ(r.value().stats.rounding_self_intersections, 0u);
-  EXPECT_GT(r.value().mesh.triangle_count(), tube.value().triangle_count());
-  EXPECT_TRUE(grotto::tests::is_closed_manifold(r.value().mesh));
+  EXPECT_GT(cave.triangle_count(), tube.value().triangle_count());
+  EXPECT_TRUE(grotto::tests::is_closed_manifold(cave));
+  // Every crossing opened: the carved cave of a path with k crossings is one closed surface of
+  // genus 2k + 1 (Euler characteristic -4k) once equal positions are welded; a crossing left
+  // walled would not change the genus.
+  std::vector<std::array<float, 3>> corners;
+  corners.reserve(cave.positions.size());
+  for (const glm::vec3& p : cave.positions) corners.push_back({p.x, p.y, p.z});
+  std::sort(corners.begin(), corners.end());
+  const auto vertices =
+      static_cast<long long>(std::unique(corners.begin(), corners.end()) - corners.begin());
+  const auto faces = static_cast<long long>(cave.triangle_count());
+  EXPECT_EQ(vertices - 3 * faces / 2 + faces, -4LL * (count / 8));
   return r.value().stats.widely_snapped_clusters;
 }
 
