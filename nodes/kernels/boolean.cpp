@@ -403,8 +403,9 @@ constexpr SnapPolicy kWideSnaps{true, true, true, 10};
 // A cap sliver (one angle near 180 degrees, none of its edges short) thinner than rounding can
 // keep: its longest edge is flipped when the triangle across it comes from the same input
 // triangle (the two are coplanar, so the flip changes no geometry; with
-// `policy.flips_any_sliver`, from any input triangle) and the flip gives two triangles facing
-// the same way. Never at a temporary cap. True when it flipped.
+// `policy.flips_any_sliver`, from any input triangle, whose source both new triangles then take)
+// and the flip gives two triangles facing the same way. Never at a temporary cap. True when it
+// flipped.
 bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin, const SnapPolicy& policy) {
   const double height =
       policy.is_step_scaled ? std::max(0.005, float_step_near(m, f)) : 0.005;  // cm
@@ -441,6 +442,10 @@ bool flip_sliver(SurfaceMesh& m, FaceIndex f, const OriginMap& origin, const Sna
     return false;
   }
   CGAL::Euler::flip_edge(longest, m);
+  // Both new triangles are halves of g's triangle (the sliver is thinner than a float step):
+  // they take its source, so their corners' normals and UVs are read in that input triangle,
+  // not extrapolated from the sliver's.
+  origin[f] = origin[g];
   return true;
 }
 
