@@ -388,8 +388,8 @@ struct SnapPolicy {
   // Thresholds of at least the float32 step (far from the origin); else the fixed 0.1 mm edge
   // and 50 um sliver height.
   bool is_step_scaled = true;
-  // The edge threshold doubles every second pass (up to 4 times the first one), and a pass that
-  // changes nothing moves on to the next instead of ending.
+  // The edge threshold doubles every second pass (16 times the first one in the last two of 10
+  // passes), and a pass that changes nothing moves on to the next instead of ending.
   bool widens = false;
   // Slivers are flipped also where the triangle across their long edge comes from another input
   // triangle: the surface then moves by the sliver's height, under one float step.
