@@ -11,6 +11,17 @@ target_include_directories(grotto_cli_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_cli_core PUBLIC grotto_nodes CLI11::CLI11 PRIVATE grotto_warnings)
 target_compile_definitions(grotto_cli_core PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")
 
-add_executable(grotto main.cpp)
-target_link_libraries(grotto PRIVATE grotto_cli_core grotto_nodes CLI11::CLI11 TBB::tbb grotto_warnings)
-target_compile_definitions(grotto PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")
+# The CLI proper, libexec/grotto; `grotto` (below) starts it.
+add_executable(grotto-cli main.cpp)
+set_target_properties(grotto-cli PROPERTIES OUTPUT_NAME grotto
+                                            RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/libexec)
+target_link_libraries(grotto-cli PRIVATE grotto_cli_core grotto_nodes CLI11::CLI11 TBB::tbb grotto_warnings)
+target_compile_definitions(grotto-cli PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")
+
+# The `grotto` command: starts libexec/grotto with huge pages on, without the CLI's heavy shared
+# libraries (cli/launcher.cpp). Only the C and C++ runtimes.
+add_executable(grotto launcher.cpp ${PROJECT_SOURCE_DIR}/graph/memory.cpp)
+target_include_directories(grotto PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(grotto PRIVATE grotto_warnings)
+target_link_options(grotto PRIVATE -static-libstdc++ -static-libgcc)
+add_dependencies(grotto grotto-cli)

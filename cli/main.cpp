@@ -212,6 +212,8 @@ int run_nodes(bool is_json) {
   return kExitOk;
 }
 
+// The `grotto` command (cli/launcher.cpp) starts this program with the huge-page tunable
+// already set, so this restart only runs when the CLI is started directly.
 // The restart for huge pages (graph/memory.hpp) runs from the executable's .preinit_array: after
 // the shared libraries are mapped and relocated but before any of their constructors (Embree's,
 // libstdc++'s, TBB's), so the first process does as little as it can before the exec: 5.7 ms

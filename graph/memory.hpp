@@ -25,7 +25,8 @@ void keep_freed_memory_for_reuse();
 // first process's work is lost. From main() a restart cost 8.8 ms (`grotto --version`: 19.8 ms
 // against 11.0 ms with GROTTO_HUGE_PAGES=0, most of it the shared libraries' constructors,
 // Embree's above all); from a `.preinit_array` entry, before those constructors, 5.7 ms
-// (cli/main.cpp).
+// (cli/main.cpp). The `grotto` command avoids even that: a small launcher sets the tunable and
+// starts the CLI (cli/launcher.cpp).
 void restart_with_huge_pages(char** argv, char** envp);
 // The same with the process's `environ`, for a call from main().
 void restart_with_huge_pages(char** argv);

@@ -32,14 +32,15 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
-// `args` is appended to the binary path as shell words (quote them yourself).
-inline CliRun run_grotto(const std::string& args) {
+// Runs `program` from the source folder; `args` is appended as shell words (quote them
+// yourself).
+inline CliRun run_program(const std::string& program, const std::string& args) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto out = dir / ("grotto_out_" + tag), err = dir / ("grotto_err_" + tag);
   const std::string source = source_dir();
-  const std::string cmd = "cd '" + source + "' && '" + std::string(GROTTO_CLI_PATH) + "' " + args + " >'" +
+  const std::string cmd = "cd '" + source + "' && '" + program + "' " + args + " >'" +
                           out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   CliRun r;
@@ -50,5 +51,8 @@ inline CliRun run_grotto(const std::string& args) {
   std::filesystem::remove(err);
   return r;
 }
+
+// The `grotto` command (the build's, GROTTO_CLI_PATH).
+inline CliRun run_grotto(const std::string& args) { return run_program(GROTTO_CLI_PATH, args); }
 
 }  // namespace grotto::tests

@@ -91,9 +91,10 @@ TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
   std::filesystem::remove_all(dir);
 }
 
-// After the restart for huge pages the process is still named `grotto` (it ran /proc/self/exe
-// before, so top and ps showed "exe"). The graph is a FIFO: the restarted process blocks opening
-// it, and its name and environment are read then.
+// The `grotto` command starts the CLI proper (libexec/grotto beside it) with the huge-page
+// tunable set, and the process is still named `grotto` (the CLI's own restart ran
+// /proc/self/exe before, so top and ps showed "exe"). The graph is a FIFO: the CLI blocks
+// opening it, and its program, name and environment are read then.
 TEST(Cli, TheHugePageRestartKeepsTheProcessName) {
   const auto dir = tests::scratch_dir("process_name");
   const std::filesystem::path fifo = dir / "graph.json";
@@ -117,6 +118,8 @@ TEST(Cli, TheHugePageRestartKeepsTheProcessName) {
     if (!is_restarted) ::usleep(50000);
   }
   const std::string name = tests::read_text(proc + "/comm");
+  std::error_code error;
+  const std::filesystem::path program = std::filesystem::read_symlink(proc + "/exe", error);
   // Let it go: open the FIFO for writing and close it (the CLI then reads an empty file and
   // refuses it). Nothing is written: a write after the reader gave up would raise SIGPIPE.
   const auto previous = ::signal(SIGPIPE, SIG_IGN);
@@ -128,8 +131,28 @@ TEST(Cli, TheHugePageRestartKeepsTheProcessName) {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, &status, 0);
   }
-  EXPECT_TRUE(is_restarted) << "the CLI did not restart for huge pages";
+  EXPECT_TRUE(is_restarted) << "the CLI did not start with huge pages";
   EXPECT_EQ(name, "grotto\n");
+  EXPECT_EQ(program.parent_path().filename(), "libexec") << program;
+  EXPECT_EQ(program.filename(), "grotto") << program;
+  std::filesystem::remove_all(dir);
+}
+
+// A `grotto` command copied away from its CLI says which file it could not start, and exits
+// 127 like a shell's "not found".
+TEST(Cli, TheGrottoCommandNamesTheCliItCannotFind) {
+  const auto dir = tests::scratch_dir("lone_command");
+  std::filesystem::copy_file(GROTTO_CLI_PATH, dir / "grotto");
+  const auto r = tests::run_program((dir / "grotto").string(), "--version");
+  EXPECT_EQ(r.exit_code, 127) << r.err;
+  EXPECT_NE(r.err.find("cannot start the Grotto CLI " + (dir / "libexec" / "grotto").string()),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  // Beside the build's CLI it starts it.
+  const auto ok = tests::run_grotto("--version");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find('.'), std::string::npos) << ok.out;
   std::filesystem::remove_all(dir);
 }
 
