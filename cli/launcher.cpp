@@ -18,14 +18,8 @@ namespace {
 
 // The folder of this program: /proc/self/exe's, or argv[0]'s when /proc cannot say.
 std::string own_folder(const char* argv0) {
-  std::string path;
-  char buffer[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof buffer - 1);
-  if (n > 0 && static_cast<std::size_t>(n) < sizeof buffer - 1) {
-    path.assign(buffer, static_cast<std::size_t>(n));
-  } else if (argv0) {
-    path = argv0;
-  }
+  std::string path = grotto::graph::own_program_path();
+  if (path.empty() && argv0) path = argv0;
   const std::size_t slash = path.rfind('/');
   return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }

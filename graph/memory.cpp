@@ -42,6 +42,15 @@ void keep_freed_memory_for_reuse() {
 #endif
 }
 
+std::string own_program_path() {
+  char path[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0 || static_cast<std::size_t>(n) >= sizeof path - 1) return {};
+  const std::string_view found(path, static_cast<std::size_t>(n));
+  if (found.find(" (deleted)") != std::string_view::npos) return {};
+  return std::string(found);
+}
+
 std::vector<std::string> huge_page_environment(const char* const* envp) {
   std::vector<std::string> env;
   bool has_tunables = false;
@@ -73,13 +82,8 @@ void restart_with_huge_pages(char** argv, char** envp) {
   pointers.push_back(nullptr);
   // The binary's own path, not /proc/self/exe: the process is named after the file it runs, and
   // "exe" in top or ps would say nothing of what it is.
-  char path[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
-  const bool is_path = n > 0 && static_cast<std::size_t>(n) < sizeof path - 1 &&
-                       std::string_view(path, static_cast<std::size_t>(n)).find(" (deleted)") ==
-                           std::string_view::npos;
-  if (is_path) path[n] = '\0';
-  ::execve(is_path ? path : "/proc/self/exe", argv, pointers.data());
+  const std::string path = own_program_path();
+  ::execve(path.empty() ? "/proc/self/exe" : path.c_str(), argv, pointers.data());
   // Still here: the exec failed (no /proc, say). Go on without; nothing was changed.
 #else
   (void)argv;

@@ -31,6 +31,10 @@ void restart_with_huge_pages(char** argv, char** envp);
 // The same with the process's `environ`, for a call from main().
 void restart_with_huge_pages(char** argv);
 
+// The path of the running program's file (/proc/self/exe, resolved), or empty when it cannot be
+// read or the file is gone.
+std::string own_program_path();
+
 // The environment restart_with_huge_pages execs with: `envp` with glibc.malloc.hugetlb=1 and
 // the pad of keep_freed_memory_for_reuse (glibc.malloc.top_pad, unless the user set one) added
 // to GLIBC_TUNABLES (appended after the tunables already there, or a new entry at the end).

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -17,6 +16,7 @@
 #include "nodes/kernels/noise.hpp"
 #include "nodes/kernels/spline.hpp"
 #include "nodes/kernels/sweep.hpp"
+#include "nodes/kernels/weld.hpp"
 #include "tests/common/mesh_checks.hpp"
 
 using grotto::kernels::BooleanParams;
@@ -609,12 +609,8 @@ std::size_t expect_looping_cave_carves(int count) {
   // Every crossing opened: the carved cave of a path with k crossings is one closed surface of
   // genus 2k + 1 (Euler characteristic -4k) once equal positions are welded; a crossing left
   // walled would not change the genus.
-  std::vector<std::array<float, 3>> corners;
-  corners.reserve(cave.positions.size());
-  for (const glm::vec3& p : cave.positions) corners.push_back({p.x, p.y, p.z});
-  std::sort(corners.begin(), corners.end());
-  const auto vertices =
-      static_cast<long long>(std::unique(corners.begin(), corners.end()) - corners.begin());
+  const auto vertices = static_cast<long long>(
+      grotto::kernels::weld_identical_positions(cave.positions).group_count);
   const auto faces = static_cast<long long>(cave.triangle_count());
   EXPECT_EQ(vertices - 3 * faces / 2 + faces, -4LL * (count / 8));
   return r.value().stats.widely_snapped_clusters;
