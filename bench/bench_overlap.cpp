@@ -34,10 +34,10 @@ void broad_phase(benchmark::State& state, const char* name) {
   std::uint64_t pairs = 0;
   for (auto _ : state) {
     std::atomic<std::uint64_t> total{0};
-    auto done = kernels::for_each_overlapping_pair(boxes, nullptr, [&](std::uint32_t s, std::uint32_t t) {
-      // Cheap and uncontended: a shared counter would measure cache-line traffic instead.
-      if (((s ^ t) & 1023) == 0) total.fetch_add(1, std::memory_order_relaxed);
-    });
+    auto done = kernels::for_each_overlapping_pair(
+        boxes, nullptr, [&](const kernels::BoxPair*, std::size_t n) {
+          total.fetch_add(n, std::memory_order_relaxed);  // once a batch: uncontended
+        });
     pairs = total.load();
     if (!done.ok()) {
       state.SkipWithError(done.error().message.c_str());
@@ -45,7 +45,7 @@ void broad_phase(benchmark::State& state, const char* name) {
     }
   }
   state.counters["boxes"] = static_cast<double>(boxes.size());
-  state.counters["pairs_sampled"] = static_cast<double>(pairs);
+  state.counters["pairs"] = static_cast<double>(pairs);
   state.counters["boxes_per_s"] =
       benchmark::Counter(static_cast<double>(boxes.size()), benchmark::Counter::kIsIterationInvariantRate);
 }

@@ -45,22 +45,32 @@ bool build(const Geometry& g, std::size_t count, embree::Scene& out) {
 }
 
 struct Query {
+  const std::vector<Box3>* boxes;
   const Geometry* first;
-  const std::function<void(std::uint32_t, std::uint32_t)>* pair;
+  const PairBatch* batch;
 };
 
+// Embree reports candidates in chunks; the touching ones go on in batches of the same size.
 void collide(void* user, RTCCollision* collisions, unsigned count) {
   const auto* q = static_cast<const Query*>(user);
+  constexpr unsigned kChunk = 256;
+  BoxPair pairs[kChunk];
+  unsigned n = 0;
   for (unsigned k = 0; k < count; ++k) {
     const std::uint32_t s = q->first->ids ? (*q->first->ids)[collisions[k].primID0] : collisions[k].primID0;
     const std::uint32_t t = collisions[k].primID1;
-    if (s != t) (*q->pair)(s, t);
+    if (s == t || !boxes_touch((*q->boxes)[s], (*q->boxes)[t])) continue;
+    pairs[n++] = BoxPair{s, t};
+    if (n == kChunk) {
+      (*q->batch)(pairs, n);
+      n = 0;
+    }
   }
+  if (n > 0) (*q->batch)(pairs, n);
 }
 
-KernelResult<bool> embree_pairs(
-    const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
-    const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
+KernelResult<bool> embree_pairs(const std::vector<Box3>& boxes,
+                                const std::vector<std::uint32_t>* among, const PairBatch& batch) {
   if (boxes.empty() || (among && among->empty())) return true;
   if (!embree::device()) {
     return KernelError{KernelErrc::kFailed, "", "Embree could not start (rtcNewDevice failed)"};
@@ -75,7 +85,7 @@ KernelResult<bool> embree_pairs(
   if (among && !build(first, among->size(), first_scene)) {
     return KernelError{KernelErrc::kFailed, "", "Embree could not build a box hierarchy."};
   }
-  const Query q{among ? &first : &all, &pair};
+  const Query q{&boxes, among ? &first : &all, &batch};
   rtcCollide(among ? first_scene.get() : all_scene.get(), all_scene.get(), collide,
              const_cast<Query*>(&q));
   if (rtcGetDeviceError(embree::device()) != RTC_ERROR_NONE) {
@@ -88,8 +98,9 @@ KernelResult<bool> embree_pairs(
 // A swept cave's triangles are all about the same size, so a grid whose cells are about one
 // box wide puts each box in 1 to 8 cells and each cell holds a handful of boxes: candidate
 // pairs come from shared cells, each reported only in the cell that holds the low corner of
-// the two boxes' intersection, so exactly once. Building it is a parallel sort, several times
-// cheaper than a BVH. Boxes of very different sizes, or spread over more cells than the keys
+// the two boxes' intersection, so exactly once. Building it is a counting sort by cell (a
+// comparison sort when the cells are far more than the entries), several times cheaper than a
+// BVH. Boxes of very different sizes, or spread over more cells than the keys
 // hold, go to the BVH instead.
 
 // A box in one cell; in a cell, entries run by the box's low x, so the pair loop sweeps along x
@@ -125,12 +136,17 @@ constexpr float kCellScale = 2.0f;  // cell edge over the median box extent
 struct Grid {
   glm::vec3 origin{0.0f};
   float inverse_size = 1.0f;
+  // Bits of the key per axis: just enough for the largest cell index on that axis, so that the
+  // keys are dense (lexicographic in the cell's indices, as a wider key would be) and a count
+  // per key can be kept when they are few (grid_pairs' counting sort).
+  int bits[3] = {kAxisBits, kAxisBits, kAxisBits};
+  int key_bits() const { return bits[0] + bits[1] + bits[2]; }
   std::int64_t index(float x, int axis) const {
     return static_cast<std::int64_t>(std::floor((x - origin[axis]) * inverse_size));
   }
   std::uint64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const {
-    return (static_cast<std::uint64_t>(i) << (2 * kAxisBits)) |
-           (static_cast<std::uint64_t>(j) << kAxisBits) | static_cast<std::uint64_t>(k);
+    return (static_cast<std::uint64_t>(i) << (bits[1] + bits[2])) |
+           (static_cast<std::uint64_t>(j) << bits[2]) | static_cast<std::uint64_t>(k);
   }
   // The box's cell range per axis, inclusive.
   void range(const Box3& b, std::int64_t lo[3], std::int64_t hi[3]) const {
@@ -191,15 +207,39 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
   const float size = std::max({kCellScale * *middle, spread / static_cast<float>(kAxisCells / 2), 1e-6f});
   g.origin = lo;
   g.inverse_size = 1.0f / size;
-  for (int a = 0; a < 3; ++a)
-    if (g.index(hi[a], a) >= kAxisCells) return std::nullopt;
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t last = g.index(hi[a], a);  // every box's indices lie in [0, last]
+    if (last >= kAxisCells) return std::nullopt;
+    g.bits[a] = static_cast<int>(std::bit_width(static_cast<std::uint64_t>(std::max<std::int64_t>(last, 0))));
+  }
   return g;
 }
 
+// Candidates in batches: the pair loop's tasks each fill one and pass it on when full.
+class PairBuffer {
+ public:
+  explicit PairBuffer(const PairBatch& batch) : batch_(batch) {}
+  ~PairBuffer() { flush(); }
+  void add(std::uint32_t s, std::uint32_t t) {
+    pairs_[count_++] = BoxPair{s, t};
+    if (count_ == kSize) flush();
+  }
+
+ private:
+  void flush() {
+    if (count_ > 0) batch_(pairs_, count_);
+    count_ = 0;
+  }
+  static constexpr std::size_t kSize = 256;
+  const PairBatch& batch_;
+  BoxPair pairs_[kSize];
+  std::size_t count_ = 0;
+};
+
 // The grid route; nothing when the boxes do not suit a grid.
-std::optional<KernelResult<bool>> grid_pairs(
-    const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
-    const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
+std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
+                                             const std::vector<std::uint32_t>* among,
+                                             const PairBatch& batch) {
   if (boxes.size() > kBoxMask) return std::nullopt;  // past what an Entry's tag holds
   const auto grid = make_grid(boxes);
   if (!grid) return std::nullopt;
@@ -278,23 +318,56 @@ std::optional<KernelResult<bool>> grid_pairs(
     if (total > 16 * std::uint64_t{n} + 65536) return std::nullopt;  // sizes too varied
     offsets[i + 1] = static_cast<std::uint32_t>(total);
   }
-  std::vector<Entry> entries(offsets[n]);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      std::uint32_t at = offsets[i];
-      grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
-        if (is_wanted(c)) {
-          const std::uint32_t chosen = among && is_among[i] ? kAmong : 0;
-          entries[at++] = Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes | chosen};
-        }
-      });
-    }
-  });
-  tbb::parallel_sort(entries.begin(), entries.end());
-  std::vector<std::uint32_t> runs;  // first entry of each cell, then the end
-  for (std::uint32_t e = 0; e < entries.size(); ++e)
-    if (e == 0 || entries[e].cell != entries[e - 1].cell) runs.push_back(e);
-  runs.push_back(static_cast<std::uint32_t>(entries.size()));
+  // The entries in (cell, lo_x, tag) order, and the first entry of each cell, then the end.
+  std::vector<Entry> entries(total);
+  std::vector<std::uint32_t> runs;
+  auto entry = [&](std::size_t i, std::uint64_t c, std::uint32_t axes) {
+    const std::uint32_t chosen = among && is_among[i] ? kAmong : 0;
+    return Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes | chosen};
+  };
+  // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them): a counting sort
+  // puts each entry in its cell's place at once, and only the short runs within cells are
+  // sorted. Otherwise one comparison sort of all entries. Both give the same order.
+  const bool is_counted =
+      grid->key_bits() < 40 && (std::uint64_t{1} << grid->key_bits()) <= 2 * total + 65536;
+  if (is_counted) {
+    std::vector<std::uint32_t> cursor((std::size_t{1} << grid->key_bits()) + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i)
+        grid->for_each_cell(boxes[i], [&](std::uint64_t c) {
+          if (is_wanted(c)) std::atomic_ref(cursor[c + 1]).fetch_add(1, std::memory_order_relaxed);
+        });
+    });
+    for (std::size_t c = 1; c < cursor.size(); ++c) cursor[c] += cursor[c - 1];
+    for (std::size_t c = 0; c + 1 < cursor.size(); ++c)
+      if (cursor[c + 1] > cursor[c]) runs.push_back(cursor[c]);
+    runs.push_back(static_cast<std::uint32_t>(total));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i)
+        grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
+          if (!is_wanted(c)) return;
+          const std::uint32_t at = std::atomic_ref(cursor[c]).fetch_add(1, std::memory_order_relaxed);
+          entries[at] = entry(i, c, axes);
+        });
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k < r.end(); ++k)
+        std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1]);
+    });
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        std::uint32_t at = offsets[i];
+        grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
+          if (is_wanted(c)) entries[at++] = entry(i, c, axes);
+        });
+      }
+    });
+    tbb::parallel_sort(entries.begin(), entries.end());
+    for (std::uint32_t e = 0; e < entries.size(); ++e)
+      if (e == 0 || entries[e].cell != entries[e - 1].cell) runs.push_back(e);
+    runs.push_back(static_cast<std::uint32_t>(entries.size()));
+  }
   // The pair loop's cost: all pairs in a cell, or with `among` each chosen box against its cell.
   // Crowded cells (tiny triangles under a coarse grid, the large fans of temporary caps) would
   // make it quadratic; the BVH is output-sensitive, so they go there instead.
@@ -310,21 +383,26 @@ std::optional<KernelResult<bool>> grid_pairs(
     checks += chosen * length;
   }
   if (checks > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20)) return std::nullopt;
-  // Reported only in the cell of the overlap's low corner, which both boxes enter (Entry::tag).
-  auto report = [&](const Entry& a, const Entry& b) {
-    if (((a.tag | b.tag) & kAllAxes) != kAllAxes) return;
-    const std::uint32_t s = a.box(), t = b.box();
-    if (boxes_touch(boxes[s], boxes[t])) pair(s, t);
-  };
-  // Each pair in a cell once (x < y), swept along x; with `among`, only pairs with a chosen box.
-  const std::uint32_t needed = among ? kAmong : 0;
+  // Each pair in a cell once (x < y), swept along x; with `among`, only pairs with a chosen box;
+  // reported only in the cell of the overlap's low corner, which both boxes enter (Entry::tag).
+  // A later entry starts at or after x's low x, so only y and z remain to be compared.
+  const std::uint32_t needed = (among ? kAmong : 0) | kAllAxes;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
+    PairBuffer out(batch);
+    const Entry* const cell = entries.data();
+    const Box3* const box = boxes.data();
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) {
-        const float hi_x = boxes[entries[x].box()].hi.x;
-        for (std::uint32_t y = x + 1; y < runs[k + 1] && entries[y].lo_x <= hi_x; ++y)
-          if (((entries[x].tag | entries[y].tag) & needed) == needed)
-            report(entries[x], entries[y]);
+      const std::uint32_t end = runs[k + 1];
+      for (std::uint32_t x = runs[k]; x < end; ++x) {
+        const std::uint32_t tag = cell[x].tag;
+        const Box3 a = box[tag & kBoxMask];
+        for (std::uint32_t y = x + 1; y < end && cell[y].lo_x <= a.hi.x; ++y) {
+          const std::uint32_t other = cell[y].tag;
+          if (((tag | other) & needed) != needed) continue;
+          const Box3& b = box[other & kBoxMask];
+          if (a.lo.y <= b.hi.y && b.lo.y <= a.hi.y && a.lo.z <= b.hi.z && b.lo.z <= a.hi.z)
+            out.add(tag & kBoxMask, other & kBoxMask);
+        }
       }
     }
   });
@@ -333,12 +411,12 @@ std::optional<KernelResult<bool>> grid_pairs(
 
 }  // namespace
 
-KernelResult<bool> for_each_overlapping_pair(
-    const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
-    const std::function<void(std::uint32_t, std::uint32_t)>& pair) {
+KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
+                                             const std::vector<std::uint32_t>* among,
+                                             const PairBatch& batch) {
   if (boxes.empty() || (among && among->empty())) return true;
-  if (auto done = grid_pairs(boxes, among, pair)) return std::move(*done);
-  return embree_pairs(boxes, among, pair);
+  if (auto done = grid_pairs(boxes, among, batch)) return std::move(*done);
+  return embree_pairs(boxes, among, batch);
 }
 
 }  // namespace grotto::kernels

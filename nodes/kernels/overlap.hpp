@@ -1,7 +1,9 @@
 // Broad phase for pairwise tests on many small boxes (Boolean's intersection tests): which boxes
-// overlap, found by intersecting Embree BVHs on all cores.
+// overlap, found on a uniform grid, or by intersecting Embree BVHs where a grid does not suit, on
+// all cores.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -22,14 +24,22 @@ inline bool boxes_touch(const Box3& a, const Box3& b) {
          a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
 }
 
-// Calls `pair(s, t)` for pairs of distinct boxes that may overlap: every pair whose boxes overlap
-// (touching counts) is passed at least once, possibly more often and in either order, along
-// with some pairs that do not overlap; the caller tests each pair exactly. With `among`
-// (indices into `boxes`), only pairs with at least one box in `among` are passed. `pair` is
-// called from several threads at once and must be thread-safe. Errors: kFailed when Embree
-// cannot start.
-KernelResult<bool> for_each_overlapping_pair(
-    const std::vector<Box3>& boxes, const std::vector<std::uint32_t>* among,
-    const std::function<void(std::uint32_t, std::uint32_t)>& pair);
+// Two boxes, by index, whose boxes overlap or touch (in either order).
+struct BoxPair {
+  std::uint32_t first, second;
+};
+
+// Receives the broad phase's pairs a batch at a time (up to a few hundred), from several
+// threads at once: it must be thread-safe.
+using PairBatch = std::function<void(const BoxPair* pairs, std::size_t count)>;
+
+// Calls `batch` with every pair of distinct boxes that overlap (touching counts) at least once,
+// possibly more often and in either order, and with no other pairs; the caller tests each pair
+// exactly. With `among` (indices into `boxes`), only pairs with at least one box in `among` are
+// passed. Errors: kFailed when Embree cannot start (boxes that do not suit a grid go to its
+// BVH).
+KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
+                                             const std::vector<std::uint32_t>* among,
+                                             const PairBatch& batch);
 
 }  // namespace grotto::kernels

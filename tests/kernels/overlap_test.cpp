@@ -39,10 +39,14 @@ std::set<Pair> reported(const std::vector<Box3>& boxes, const std::vector<std::u
                         std::size_t* repeats = nullptr) {
   std::mutex lock;
   std::vector<Pair> all;
-  auto done = for_each_overlapping_pair(boxes, among, [&](std::uint32_t s, std::uint32_t t) {
-    if (!touch(boxes[s], boxes[t])) return;
+  auto done = for_each_overlapping_pair(boxes, among, [&](const BoxPair* pairs, std::size_t n) {
     std::lock_guard<std::mutex> guard(lock);
-    all.emplace_back(std::min(s, t), std::max(s, t));
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto [s, t] = pairs[k];
+      EXPECT_TRUE(touch(boxes[s], boxes[t])) << "boxes " << s << " and " << t << " do not touch";
+      EXPECT_NE(s, t);
+      all.emplace_back(std::min(s, t), std::max(s, t));
+    }
   });
   EXPECT_TRUE(done.ok());
   std::set<Pair> out(all.begin(), all.end());
@@ -123,6 +127,26 @@ TEST(Overlap, BoxesOfVeryDifferentSizesAreAllFound) {
   const auto expected = brute_force(boxes, nullptr);
   ASSERT_GT(expected.size(), 2000u);
   EXPECT_EQ(reported(boxes, nullptr), expected);
+}
+
+TEST(Overlap, ClustersFarApartArePairedWithinEach) {
+  // Two clusters of small boxes 10 km apart on every axis: far more cells than entries, so the
+  // grid sorts its entries by comparison instead of counting per cell; the answer must not
+  // change, with and without `among`.
+  auto boxes = small_boxes(1500, 5);
+  const std::size_t half = boxes.size();
+  for (std::size_t i = 0; i < half; ++i)
+    boxes.push_back(Box3{boxes[i].lo + glm::vec3(1e6f), boxes[i].hi + glm::vec3(1e6f)});
+  const auto expected = brute_force(boxes, nullptr);
+  ASSERT_GT(expected.size(), 1000u);
+  std::size_t repeats = 0;
+  EXPECT_EQ(reported(boxes, nullptr, &repeats), expected);
+  EXPECT_EQ(repeats, 0u);
+  std::vector<std::uint32_t> among;
+  for (std::uint32_t i = 0; i < boxes.size(); i += 29) among.push_back(i);
+  const auto expected_among = brute_force(boxes, &among);
+  ASSERT_GT(expected_among.size(), 50u);
+  EXPECT_EQ(reported(boxes, &among), expected_among);
 }
 
 TEST(Overlap, IdenticalAndFlatBoxesPairUp) {

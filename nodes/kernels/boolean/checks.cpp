@@ -52,10 +52,13 @@ double mean_box_overlaps(const std::vector<Box3>& boxes, std::size_t solid_count
   }
   if (sample.empty()) return 0;
   std::atomic<std::uint64_t> touching[2] = {0, 0};
-  auto count = [&](std::uint32_t s, std::uint32_t t) {
-    if (!boxes_touch(boxes[s], boxes[t])) return;
-    for (const std::uint32_t x : {s, t})
-      if (part_of[x] >= 0) touching[part_of[x]].fetch_add(1, std::memory_order_relaxed);
+  auto count = [&](const BoxPair* pairs, std::size_t n) {
+    std::uint64_t found[2] = {0, 0};
+    for (std::size_t k = 0; k < n; ++k)
+      for (const std::uint32_t x : {pairs[k].first, pairs[k].second})
+        if (part_of[x] >= 0) ++found[part_of[x]];
+    for (int part = 0; part < 2; ++part)
+      if (found[part] > 0) touching[part].fetch_add(found[part], std::memory_order_relaxed);
   };
   auto done = for_each_overlapping_pair(boxes, &sample, count);
   if (!done.ok()) throw std::runtime_error(done.error().message);
@@ -271,13 +274,15 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
       if ((*among)[t]) first.push_back(static_cast<std::uint32_t>(t));
   }
   std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
-  auto test = [&](std::uint32_t s, std::uint32_t t) {
-    if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed)) return;
-    if (!boxes_touch(boxes[s], boxes[t]) ||
-        !do_triangles_intersect(points, triangles[s], triangles[t]))
-      return;
-    hit[s].store(1, std::memory_order_relaxed);
-    hit[t].store(1, std::memory_order_relaxed);
+  auto test = [&](const BoxPair* pairs, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto [s, t] = pairs[k];
+      if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed))
+        continue;
+      if (!do_triangles_intersect(points, triangles[s], triangles[t])) continue;
+      hit[s].store(1, std::memory_order_relaxed);
+      hit[t].store(1, std::memory_order_relaxed);
+    }
   };
   auto done = for_each_overlapping_pair(boxes, among ? &first : nullptr, test);
   if (!done.ok()) throw std::runtime_error(done.error().message);
