@@ -220,8 +220,11 @@ class PairBuffer {
  public:
   explicit PairBuffer(const PairBatch& batch) : batch_(batch) {}
   ~PairBuffer() { flush(); }
-  void add(std::uint32_t s, std::uint32_t t) {
-    pairs_[count_++] = BoxPair{s, t};
+  // Adds the pair when `is_kept`, without a branch on it: the slot is written either way and
+  // only counted when kept.
+  void add_if(bool is_kept, std::uint32_t s, std::uint32_t t) {
+    pairs_[count_] = BoxPair{s, t};
+    count_ += is_kept ? 1 : 0;
     if (count_ == kSize) flush();
   }
 
@@ -332,24 +335,22 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       grid->key_bits() < 40 && (std::uint64_t{1} << grid->key_bits()) <= 2 * total + 65536;
   if (is_counted) {
     std::vector<std::uint32_t> cursor((std::size_t{1} << grid->key_bits()) + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i)
+    // Serial: the atomic increments a parallel pass would need cost more than they save.
+    // Boxes that enter no wanted cell (most, with a small `among`) are skipped.
+    for (std::size_t i = 0; i < n; ++i)
+      if (offsets[i + 1] > offsets[i])
         grid->for_each_cell(boxes[i], [&](std::uint64_t c) {
-          if (is_wanted(c)) std::atomic_ref(cursor[c + 1]).fetch_add(1, std::memory_order_relaxed);
+          if (is_wanted(c)) ++cursor[c + 1];
         });
-    });
     for (std::size_t c = 1; c < cursor.size(); ++c) cursor[c] += cursor[c - 1];
     for (std::size_t c = 0; c + 1 < cursor.size(); ++c)
       if (cursor[c + 1] > cursor[c]) runs.push_back(cursor[c]);
     runs.push_back(static_cast<std::uint32_t>(total));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
+      if (offsets[i + 1] > offsets[i])
         grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
-          if (!is_wanted(c)) return;
-          const std::uint32_t at = std::atomic_ref(cursor[c]).fetch_add(1, std::memory_order_relaxed);
-          entries[at] = entry(i, c, axes);
+          if (is_wanted(c)) entries[cursor[c]++] = entry(i, c, axes);
         });
-    });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k)
         std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1]);
@@ -396,12 +397,14 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       for (std::uint32_t x = runs[k]; x < end; ++x) {
         const std::uint32_t tag = cell[x].tag;
         const Box3 a = box[tag & kBoxMask];
+        // Branch-free: whether a candidate passes is as good as random to the branch predictor.
         for (std::uint32_t y = x + 1; y < end && cell[y].lo_x <= a.hi.x; ++y) {
           const std::uint32_t other = cell[y].tag;
-          if (((tag | other) & needed) != needed) continue;
           const Box3& b = box[other & kBoxMask];
-          if (a.lo.y <= b.hi.y && b.lo.y <= a.hi.y && a.lo.z <= b.hi.z && b.lo.z <= a.hi.z)
-            out.add(tag & kBoxMask, other & kBoxMask);
+          const bool is_pair = ((tag | other) & needed) == needed;
+          const bool is_touching = (a.lo.y <= b.hi.y) & (b.lo.y <= a.hi.y) & (a.lo.z <= b.hi.z) &
+                                   (b.lo.z <= a.hi.z);
+          out.add_if(is_pair & is_touching, tag & kBoxMask, other & kBoxMask);
         }
       }
     }
