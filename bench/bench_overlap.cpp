@@ -29,13 +29,17 @@ std::vector<kernels::Box3> triangle_boxes(const char* name) {
   return boxes;
 }
 
-void broad_phase(benchmark::State& state, const char* name) {
+// With `stride` > 0, only pairs with every stride-th box (`among`), as Boolean's overlap
+// estimate samples them.
+void run_broad_phase(benchmark::State& state, const char* name, std::uint32_t stride) {
   const auto boxes = triangle_boxes(name);
+  std::vector<std::uint32_t> among;
+  for (std::uint32_t i = 0; stride > 0 && i < boxes.size(); i += stride) among.push_back(i);
   std::uint64_t pairs = 0;
   for (auto _ : state) {
     std::atomic<std::uint64_t> total{0};
     auto done = kernels::for_each_overlapping_pair(
-        boxes, nullptr, [&](const kernels::BoxPair*, std::size_t n) {
+        boxes, stride > 0 ? &among : nullptr, [&](const kernels::BoxPair*, std::size_t n) {
           total.fetch_add(n, std::memory_order_relaxed);  // once a batch: uncontended
         });
     pairs = total.load();
@@ -45,12 +49,20 @@ void broad_phase(benchmark::State& state, const char* name) {
     }
   }
   state.counters["boxes"] = static_cast<double>(boxes.size());
+  state.counters["among"] = static_cast<double>(among.size());
   state.counters["pairs"] = static_cast<double>(pairs);
   state.counters["boxes_per_s"] =
       benchmark::Counter(static_cast<double>(boxes.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void broad_phase(benchmark::State& state, const char* name) { run_broad_phase(state, name, 0); }
+void broad_phase_sampled(benchmark::State& state, const char* name) {
+  run_broad_phase(state, name, 32);
 }
 
 }  // namespace
 
 BENCHMARK_CAPTURE(broad_phase, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(broad_phase, looping_128, "looping-128.json")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(broad_phase_sampled, paper_default, "paper-default.json")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(broad_phase_sampled, looping_128, "looping-128.json")->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -132,6 +132,7 @@ constexpr std::int64_t kAxisCells = std::int64_t{1} << kAxisBits;
 constexpr std::uint64_t kMaxCellsPerBox = 4096;
 constexpr std::uint64_t kMaxChecksPerBox = 256;  // mean pair checks per box before the BVH
 constexpr float kCellScale = 2.0f;  // cell edge over the median box extent
+constexpr int kMaxBitmapBits = 26;  // keys up to 2^26: `among`'s cells as a bitmap (8 MB at most)
 
 struct Grid {
   glm::vec3 origin{0.0f};
@@ -248,9 +249,11 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
   if (!grid) return std::nullopt;
   const std::size_t n = boxes.size();
   std::vector<char> is_among;
-  std::vector<std::uint64_t> among_cells;  // sorted, unique: the cells an `among` box touches
-  // A bit per hashed cell key, set for every cell in among_cells: a clear bit proves a cell is
-  // not among them without the binary search (most cells, when `among` is a small part).
+  // The cells an `among` box touches: a bit per key when the keys are few enough (`wanted`);
+  // otherwise sorted and unique, with a bit per hashed key set for each, so that a clear bit
+  // proves a cell is not among them without the binary search.
+  std::vector<std::uint64_t> wanted;
+  std::vector<std::uint64_t> among_cells;
   std::vector<std::uint64_t> among_filter;
   int filter_bits = 0;
   auto filter_slot = [&](std::uint64_t c) {
@@ -263,13 +266,18 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       if (grid->count(boxes[i]) > kMaxCellsPerBox) return std::nullopt;
       grid->for_each_cell(boxes[i], [&](std::uint64_t c) { among_cells.push_back(c); });
     }
-    tbb::parallel_sort(among_cells.begin(), among_cells.end());
-    among_cells.erase(std::unique(among_cells.begin(), among_cells.end()), among_cells.end());
-    filter_bits = std::clamp<int>(std::bit_width(8 * among_cells.size()), 10, 24);
-    among_filter.assign((std::size_t{1} << filter_bits) / 64, 0);
-    for (std::uint64_t c : among_cells) {
-      const std::uint64_t h = filter_slot(c);
-      among_filter[h / 64] |= std::uint64_t{1} << (h % 64);
+    if (grid->key_bits() <= kMaxBitmapBits) {
+      wanted.assign(((std::size_t{1} << grid->key_bits()) + 63) / 64, 0);
+      for (std::uint64_t c : among_cells) wanted[c / 64] |= std::uint64_t{1} << (c % 64);
+    } else {
+      tbb::parallel_sort(among_cells.begin(), among_cells.end());
+      among_cells.erase(std::unique(among_cells.begin(), among_cells.end()), among_cells.end());
+      filter_bits = std::clamp<int>(std::bit_width(8 * among_cells.size()), 10, 24);
+      among_filter.assign((std::size_t{1} << filter_bits) / 64, 0);
+      for (std::uint64_t c : among_cells) {
+        const std::uint64_t h = filter_slot(c);
+        among_filter[h / 64] |= std::uint64_t{1} << (h % 64);
+      }
     }
   }
   // Crowding, estimated from every 16th box before any full pass: the pairs in a cell grow
@@ -293,6 +301,7 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
   // With `among`, a box enters only the cells an `among` box touches.
   auto is_wanted = [&](std::uint64_t c) {
     if (!among) return true;
+    if (!wanted.empty()) return (wanted[c / 64] >> (c % 64) & 1) != 0;
     const std::uint64_t h = filter_slot(c);
     return (among_filter[h / 64] >> (h % 64) & 1) != 0 &&
            std::binary_search(among_cells.begin(), among_cells.end(), c);
@@ -384,28 +393,53 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     checks += chosen * length;
   }
   if (checks > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20)) return std::nullopt;
-  // Each pair in a cell once (x < y), swept along x; with `among`, only pairs with a chosen box;
-  // reported only in the cell of the overlap's low corner, which both boxes enter (Entry::tag).
-  // A later entry starts at or after x's low x, so only y and z remain to be compared.
-  const std::uint32_t needed = (among ? kAmong : 0) | kAllAxes;
+  // Each pair in a cell once (x before y), swept along x, reported only in the cell of the
+  // overlap's low corner, which both boxes enter (Entry::tag). A later entry starts at or after
+  // x's low x, so only y and z remain to be compared. Branch-free: whether a candidate passes is
+  // as good as random to the branch predictor.
+  const Entry* const cell = entries.data();
+  const Box3* const box = boxes.data();
+  auto offer = [&](PairBuffer& out, std::uint32_t tag, const Box3& a, std::uint32_t other) {
+    const Box3& b = box[other & kBoxMask];
+    const bool is_pair = ((tag | other) & kAllAxes) == kAllAxes;
+    const bool is_touching =
+        (a.lo.y <= b.hi.y) & (b.lo.y <= a.hi.y) & (a.lo.z <= b.hi.z) & (b.lo.z <= a.hi.z);
+    out.add_if(is_pair & is_touching, tag & kBoxMask, other & kBoxMask);
+  };
+  // Every y after x in the sweep, for the x that `is_first` picks.
+  auto sweep_after = [&](PairBuffer& out, std::uint32_t begin, std::uint32_t end, auto&& is_first) {
+    for (std::uint32_t x = begin; x < end; ++x) {
+      const std::uint32_t tag = cell[x].tag;
+      if (!is_first(tag)) continue;
+      const Box3 a = box[tag & kBoxMask];
+      for (std::uint32_t y = x + 1; y < end && cell[y].lo_x <= a.hi.x; ++y)
+        offer(out, tag, a, cell[y].tag);
+    }
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
     PairBuffer out(batch);
-    const Entry* const cell = entries.data();
-    const Box3* const box = boxes.data();
+    std::vector<std::uint32_t> chosen;  // with `among`: the cell's entries of chosen boxes
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      const std::uint32_t end = runs[k + 1];
-      for (std::uint32_t x = runs[k]; x < end; ++x) {
+      const std::uint32_t begin = runs[k], end = runs[k + 1];
+      if (!among) {
+        sweep_after(out, begin, end, [](std::uint32_t) { return true; });
+        continue;
+      }
+      // A pair with a chosen box is swept from whichever of the two comes first: from a chosen
+      // box, against every later entry; from another box, against the later chosen ones only.
+      // So the sweep costs the chosen boxes' pairs plus one pass over the cell, not all pairs.
+      sweep_after(out, begin, end, [](std::uint32_t tag) { return (tag & kAmong) != 0; });
+      chosen.clear();
+      for (std::uint32_t x = begin; x < end; ++x)
+        if (cell[x].tag & kAmong) chosen.push_back(x);
+      std::size_t next = 0;  // the first chosen entry after x
+      for (std::uint32_t x = begin; x < end && next < chosen.size(); ++x) {
+        while (next < chosen.size() && chosen[next] <= x) ++next;
         const std::uint32_t tag = cell[x].tag;
+        if (tag & kAmong) continue;
         const Box3 a = box[tag & kBoxMask];
-        // Branch-free: whether a candidate passes is as good as random to the branch predictor.
-        for (std::uint32_t y = x + 1; y < end && cell[y].lo_x <= a.hi.x; ++y) {
-          const std::uint32_t other = cell[y].tag;
-          const Box3& b = box[other & kBoxMask];
-          const bool is_pair = ((tag | other) & needed) == needed;
-          const bool is_touching = (a.lo.y <= b.hi.y) & (b.lo.y <= a.hi.y) & (a.lo.z <= b.hi.z) &
-                                   (b.lo.z <= a.hi.z);
-          out.add_if(is_pair & is_touching, tag & kBoxMask, other & kBoxMask);
-        }
+        for (std::size_t c = next; c < chosen.size() && cell[chosen[c]].lo_x <= a.hi.x; ++c)
+          offer(out, tag, a, cell[chosen[c]].tag);
       }
     }
   });
