@@ -777,9 +777,26 @@ bool unite_pieces(std::vector<SurfaceMesh>& pieces, TrackingState& state, std::s
 
 // The hull and the cut of one cluster, each united span by span; false when that does not apply
 // (fewer than two spans, a patch the hull and cut share, or unite_pieces refuses).
+// Whether no point of the soup is used by triangles of two spans: the soup is then the disjoint
+// union of its spans, closed exactly when each of them is.
+bool are_spans_apart(const Soup& soup) {
+  std::vector<std::int32_t> span_of(soup.points.size(), -1);
+  for (std::size_t t = 0; t < soup.triangles.size(); ++t)
+    for (std::uint32_t v : soup.triangles[t]) {
+      if (span_of[v] >= 0 && span_of[v] != soup.spans[t]) return false;
+      span_of[v] = soup.spans[t];
+    }
+  return true;
+}
+
 bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
                    BooleanStats& stats, SurfaceMesh& united_hull, SurfaceMesh& united_cut) {
-  {
+  // lift_shared_patches moves nothing when no hull face comes from the cut; when, besides, each
+  // soup is the disjoint union of its spans, the spans' own closed meshes (split_by_span) say
+  // all that the whole ones would, and those are not built.
+  const bool is_from_cut_in_hull = std::any_of(
+      hull.origins.begin(), hull.origins.end(), [](std::int64_t o) { return o >= 0 && (o & 2) != 0; });
+  if (is_from_cut_in_hull || !are_spans_apart(hull) || !are_spans_apart(cut)) {
     // lift_shared_patches must see the cluster whole; where it would lift, autorefine.
     SurfaceMesh whole_hull, whole_cut;
     bool is_hull_closed = false, is_cut_closed = false;
