@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -111,6 +112,134 @@ TEST(BooleanChecks, MarkingFindsExactlyTheTrianglesThatCross) {
   std::vector<bool> marks;
   EXPECT_EQ(mark_intersecting(p, triangles, nullptr, marks), 2u);
   EXPECT_EQ(marks, (std::vector<bool>{true, true, false}));
+}
+
+// A fan of triangles (0, i, i + 1) around point 0 through the rim points 1..m (closing back to
+// 1 when `is_closed`), and the list of its triangles' indices.
+struct Fan {
+  std::vector<Point> points;
+  std::vector<Tri> triangles;
+  std::vector<std::uint32_t> around;
+};
+Fan make_fan(const std::vector<Point>& rim, bool is_closed = true) {
+  Fan f;
+  f.points.push_back(Point(0, 0, 0));
+  f.points.insert(f.points.end(), rim.begin(), rim.end());
+  const auto m = static_cast<std::uint32_t>(rim.size());
+  for (std::uint32_t i = 1; i <= m; ++i) {
+    if (!is_closed && i == m) break;
+    f.triangles.push_back({0, i, i == m ? 1 : i + 1});
+    f.around.push_back(static_cast<std::uint32_t>(f.triangles.size() - 1));
+  }
+  return f;
+}
+bool is_simple(const Fan& f) {
+  return is_simple_umbrella(f.points, f.triangles, 0, f.around.data(), f.around.size());
+}
+// Rim points at the given angles (degrees) on the unit circle, at the given heights.
+std::vector<Point> rim_at(const std::vector<double>& degrees, const std::vector<double>& heights) {
+  std::vector<Point> rim;
+  for (std::size_t i = 0; i < degrees.size(); ++i) {
+    const double a = degrees[i] * 3.14159265358979323846 / 180.0;
+    rim.emplace_back(std::cos(a), std::sin(a), heights[i]);
+  }
+  return rim;
+}
+
+TEST(BooleanChecks, SimpleUmbrellasAreFansThatTurnOnce) {
+  const std::vector<double> hexagon = {0, 60, 120, 180, 240, 300};
+  EXPECT_TRUE(is_simple(make_fan(rim_at(hexagon, {0, 0, 0, 0, 0, 0}))));  // flat
+  EXPECT_TRUE(is_simple(make_fan(rim_at(hexagon, {-2, -2, -2, -2, -2, -2}))));  // a cone
+  EXPECT_TRUE(is_simple(make_fan(rim_at(hexagon, {1, -1, 1, -1, 1, -1}))));  // a saddle
+  // Seen along x instead of z: a fan standing upright.
+  Fan upright = make_fan(rim_at(hexagon, {0, 0, 0, 0, 0, 0}));
+  for (Point& q : upright.points) q = Point(q.z(), q.x(), q.y());
+  EXPECT_TRUE(is_simple(upright));
+  // Not simple: open (a border edge), winding twice (a pentagram: five sectors of 144 degrees),
+  // one sector turning back, a pinched vertex (two fans), and too few triangles.
+  EXPECT_FALSE(is_simple(make_fan(rim_at(hexagon, {0, 0, 0, 0, 0, 0}), false)));
+  EXPECT_FALSE(is_simple(make_fan(rim_at({0, 144, 288, 72, 216}, {0, 0.1, 0.2, 0.3, 0.4}))));
+  EXPECT_FALSE(is_simple(make_fan(rim_at({0, 60, 40, 180, 240, 300}, {0, 0, 0, 0, 0, 0}))));
+  Fan pinched = make_fan(rim_at(hexagon, {0, 0, 0, 0, 0, 0}));
+  const Fan second = make_fan(rim_at(hexagon, {3, 3, 3, 3, 3, 3}));
+  for (std::size_t i = 1; i < second.points.size(); ++i) pinched.points.push_back(second.points[i]);
+  for (Tri t : second.triangles) {
+    for (std::uint32_t& v : t)
+      if (v > 0) v += 6;
+    pinched.triangles.push_back(t);
+    pinched.around.push_back(static_cast<std::uint32_t>(pinched.triangles.size() - 1));
+  }
+  EXPECT_FALSE(is_simple(pinched));
+  EXPECT_FALSE(is_simple(make_fan(rim_at({0, 120}, {0, 0}), false)));
+}
+
+TEST(BooleanChecks, NoTwoTrianglesOfASimpleUmbrellaIntersect) {
+  // Random fans, from smooth to crumpled: rim angles jittered so that sectors sometimes turn back
+  // or wrap around twice, heights from flat to steep. Wherever the umbrella is called simple, no
+  // pair of its triangles may intersect; and both verdicts must occur, with intersections among
+  // the fans that are not simple.
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> size(3, 12);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int simple = 0, crossing = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int m = size(rng);
+    const double jitter = 360.0 / m * (trial % 4) * 0.6, steep = 3.0 * unit(rng);
+    std::vector<double> degrees, heights;
+    for (int i = 0; i < m; ++i) {
+      degrees.push_back(360.0 * i / m + jitter * (unit(rng) - 0.5) * 2.0);
+      heights.push_back(steep * (unit(rng) - 0.5));
+    }
+    const Fan f = make_fan(rim_at(degrees, heights));
+    bool is_crossing = false;
+    for (std::size_t i = 0; i < f.triangles.size(); ++i)
+      for (std::size_t j = i + 1; j < f.triangles.size(); ++j)
+        is_crossing = is_crossing || do_triangles_intersect(f.points, f.triangles[i], f.triangles[j]);
+    if (is_simple(f)) {
+      ++simple;
+      ASSERT_FALSE(is_crossing) << "trial " << trial << ": a simple umbrella whose triangles meet";
+    } else if (is_crossing) {
+      ++crossing;
+    }
+  }
+  EXPECT_GT(simple, 1000);
+  EXPECT_GT(crossing, 100);
+}
+
+TEST(BooleanChecks, MarkingSkipsOnlyPairsThatCannotIntersect) {
+  // A crumpled closed surface (a sphere with jittered vertices): its marks must be those of
+  // testing every pair, with the umbrella certificates in play.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.12, 0.12);
+  std::vector<Point> p;
+  std::vector<Tri> triangles;
+  const int rings = 10, segments = 16;
+  p.emplace_back(0, 0, 1);
+  for (int r = 1; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double theta = 3.14159265358979323846 * r / rings, phi = 2 * 3.14159265358979323846 * s / segments;
+      p.emplace_back(std::sin(theta) * std::cos(phi) + jitter(rng),
+                     std::sin(theta) * std::sin(phi) + jitter(rng), std::cos(theta) + jitter(rng));
+    }
+  p.emplace_back(0, 0, -1);
+  auto at = [&](int r, int s) { return static_cast<std::uint32_t>(1 + (r - 1) * segments + (s % segments)); };
+  const auto south = static_cast<std::uint32_t>(p.size() - 1);
+  for (int s = 0; s < segments; ++s) {
+    triangles.push_back({0, at(1, s), at(1, s + 1)});
+    triangles.push_back({south, at(rings - 1, s + 1), at(rings - 1, s)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      triangles.push_back({at(r, s), at(r + 1, s), at(r + 1, s + 1)});
+      triangles.push_back({at(r, s), at(r + 1, s + 1), at(r, s + 1)});
+    }
+  }
+  std::vector<bool> expected(triangles.size(), false);
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (std::size_t j = i + 1; j < triangles.size(); ++j)
+      if (do_triangles_intersect(p, triangles[i], triangles[j])) expected[i] = expected[j] = true;
+  ASSERT_GT(std::count(expected.begin(), expected.end(), true), 0);
+  std::vector<bool> marks;
+  mark_intersecting(p, triangles, nullptr, marks);
+  EXPECT_EQ(marks, expected);
 }
 
 TEST(BooleanChecks, ACutTriangleThatIsASolidTriangleReversedCancels) {

@@ -253,6 +253,71 @@ bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri
 
 
 
+bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& triangles,
+                        std::uint32_t v, const std::uint32_t* around, std::size_t count) {
+  constexpr std::size_t kMostTriangles = 24;  // past this, the pair tests are left to decide
+  if (count < 3 || count > kMostTriangles) return false;
+  // Each triangle as its sector around v, from corner a to corner b (counter-clockwise).
+  std::uint32_t a[kMostTriangles], b[kMostTriangles];
+  for (std::size_t k = 0; k < count; ++k) {
+    const Tri& t = triangles[around[k]];
+    const int i = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+    if (t[i] != v) return false;
+    a[k] = t[(i + 1) % 3];
+    b[k] = t[(i + 2) % 3];
+  }
+  // One cycle through all of them, each sector starting where the one before ends.
+  std::uint32_t order[kMostTriangles];
+  bool is_used[kMostTriangles] = {};
+  order[0] = 0;
+  is_used[0] = true;
+  for (std::size_t step = 1; step < count; ++step) {
+    const std::uint32_t from = b[order[step - 1]];
+    std::size_t found = count;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (a[k] != from) continue;
+      if (found != count || is_used[k]) return false;  // two sectors start there, or a loop
+      found = k;
+    }
+    if (found == count) return false;
+    order[step] = static_cast<std::uint32_t>(found);
+    is_used[found] = true;
+  }
+  if (b[order[count - 1]] != a[order[0]]) return false;
+  // Seen along the axis nearest the fan's normal, on the other two coordinates (x y, y z or
+  // z x, so that a counter-clockwise turn about the axis stays one).
+  double n[3] = {0, 0, 0};
+  const Point& c = p[v];
+  for (std::size_t k = 0; k < count; ++k) {
+    const K::Vector_3 cross = CGAL::cross_product(p[a[k]] - c, p[b[k]] - c);
+    n[0] += cross.x();
+    n[1] += cross.y();
+    n[2] += cross.z();
+  }
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(n[i]) > std::abs(n[axis])) axis = i;
+  if (!(std::abs(n[axis]) > 0)) return false;
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  auto flat = [&](std::uint32_t x) { return K::Point_2(p[x][u], p[x][w]); };
+  const CGAL::Orientation turn = n[axis] > 0 ? CGAL::LEFT_TURN : CGAL::RIGHT_TURN;
+  const K::Point_2 centre = flat(v);
+  // Every sector turns the same way, under half a turn (exact predicates)...
+  for (std::size_t k = 0; k < count; ++k)
+    if (CGAL::orientation(centre, flat(a[k]), flat(b[k])) != turn) return false;
+  // ...and the fan closes after one turn: no sector but the first and the last reaches the first
+  // sector's starting direction (on its rays counts). Then the sectors tile the turn once, the
+  // projection is one-to-one on the fan, and its triangles meet only in v and their shared edges.
+  const K::Point_2 start = flat(a[order[0]]);
+  for (std::size_t step = 1; step + 1 < count; ++step) {
+    const std::uint32_t k = order[step];
+    if (CGAL::orientation(centre, flat(a[k]), start) != -turn &&
+        CGAL::orientation(centre, start, flat(b[k])) != -turn)
+      return false;
+  }
+  return true;
+}
+
 // Marks every triangle that intersects another (do_triangles_intersect) and returns how many
 // were marked. When `among` is given, only pairs with at least one triangle in it are tested.
 // The broad phase is Embree's BVH collision on all cores; the marks do not depend on the
@@ -273,13 +338,47 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
     for (std::size_t t = 0; t < triangles.size(); ++t)
       if ((*among)[t]) first.push_back(static_cast<std::uint32_t>(t));
   }
+  // Over all triangles, pairs that share a corner whose umbrella is simple need no test (most
+  // pairs of neighbours on a smooth surface). With a small `among`, certifying every vertex
+  // would cost more than it saves.
+  std::vector<std::uint8_t> is_simple;
+  if (!among) {
+    const Buckets around = bucket_by(points.size(), 3 * triangles.size(),
+                                     [&](std::size_t c) { return triangles[c / 3][c % 3]; });
+    is_simple.assign(points.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size()), [&](const auto& r) {
+      std::uint32_t incident[32];
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        const std::size_t count = around.end(v) - around.begin(v);
+        if (count > 32) continue;
+        for (std::size_t k = 0; k < count; ++k) incident[k] = around.begin(v)[k] / 3;
+        is_simple[v] = is_simple_umbrella(points, triangles, static_cast<std::uint32_t>(v),
+                                          incident, count)
+                           ? 1
+                           : 0;
+      }
+    });
+  }
+  auto is_certified = [&](const Tri& x, const Tri& y) {
+    if (is_simple.empty()) return false;
+    int shared = 0;
+    bool is_simple_shared = false;
+    for (std::uint32_t i : x)
+      if (i == y[0] || i == y[1] || i == y[2]) {
+        ++shared;
+        is_simple_shared = is_simple_shared || is_simple[i] != 0;
+      }
+    return shared < 3 && is_simple_shared;
+  };
   std::vector<std::atomic<std::uint8_t>> hit(triangles.size());
   auto test = [&](const BoxPair* pairs, std::size_t n) {
     for (std::size_t k = 0; k < n; ++k) {
       const auto [s, t] = pairs[k];
       if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed))
         continue;
-      if (!do_triangles_intersect(points, triangles[s], triangles[t])) continue;
+      if (is_certified(triangles[s], triangles[t]) ||
+          !do_triangles_intersect(points, triangles[s], triangles[t]))
+        continue;
       hit[s].store(1, std::memory_order_relaxed);
       hit[t].store(1, std::memory_order_relaxed);
     }

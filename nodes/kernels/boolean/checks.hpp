@@ -89,6 +89,14 @@ class PlaneSide {
 // anywhere but in the corners they share. Exact predicates.
 bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri& b);
 
+// Whether the triangles `around[0..count)` (indices into `triangles`: all those with corner v)
+// form one fan around v that a projection along a coordinate axis maps one-to-one: a single
+// cycle of counter-clockwise sectors, each turning the same way under half a turn, closing after
+// one turn (exact predicates). Any two of them then meet only in v and the edges they share, so
+// do_triangles_intersect is false for every pair of them. False also past 24 triangles.
+bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& triangles,
+                        std::uint32_t v, const std::uint32_t* around, std::size_t count);
+
 // Marks every triangle that intersects another (do_triangles_intersect) and returns how many
 // were marked. When `among` is given, only pairs with at least one triangle in it are tested.
 // The broad phase is nodes/kernels/overlap.hpp's, on all cores; the marks do not depend on the
