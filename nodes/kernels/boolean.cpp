@@ -726,8 +726,10 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
 // mesh of 1,152 faces). When a span meets itself, or CGAL refuses, or the union is not a sound,
 // intersection-free solid, the caller autorefines the cluster instead, as before.
 
-// The soup's spans as closed meshes of their own, in span order; false when a span is not one.
-bool split_by_span(const Soup& soup, std::vector<SurfaceMesh>& out) {
+// The soup's spans as closed meshes of their own, in span order; false when a span is not one,
+// or (with `is_dirty`, see is_clean_span) when one may meet itself.
+bool split_by_span(const Soup& soup, const std::function<bool(std::int64_t)>& is_dirty,
+                   std::vector<SurfaceMesh>& out) {
   std::map<std::int32_t, std::vector<std::size_t>> by_span;
   for (std::size_t t = 0; t < soup.triangles.size(); ++t) by_span[soup.spans[t]].push_back(t);
   out.assign(by_span.size(), SurfaceMesh{});
@@ -746,17 +748,16 @@ bool split_by_span(const Soup& soup, std::vector<SurfaceMesh>& out) {
       part.triangles.push_back(tri);
       part.origins.push_back(soup.origins[t]);
     }
-    if (!to_closed_mesh(part, out[k++])) return false;
+    if (!is_clean_span(part, is_dirty) || !to_closed_mesh(part, out[k++])) return false;
   }
   return true;
 }
 
-// The union of `pieces` in `out` (the first piece, grown); false when it does not apply.
+// The union of `pieces` (each free of flat and intersecting faces) in `out` (the first piece,
+// grown); false when it does not apply.
 bool unite_pieces(std::vector<SurfaceMesh>& pieces, TrackingState& state, std::size_t& count,
                   SurfaceMesh& out) {
   if (pieces.size() < 2) return false;
-  for (SurfaceMesh& piece : pieces)
-    if (has_broken_faces(piece)) return false;
   out = std::move(pieces[0]);
   state.is_copy_reversed = false;
   for (std::size_t i = 1; i < pieces.size(); ++i) {
@@ -790,7 +791,8 @@ bool are_spans_apart(const Soup& soup) {
 }
 
 bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
-                   BooleanStats& stats, SurfaceMesh& united_hull, SurfaceMesh& united_cut) {
+                   const std::function<bool(std::int64_t)>& is_dirty, BooleanStats& stats,
+                   SurfaceMesh& united_hull, SurfaceMesh& united_cut) {
   // lift_shared_patches moves nothing when no hull face comes from the cut; when, besides, each
   // soup is the disjoint union of its spans, the spans' own closed meshes (split_by_span) say
   // all that the whole ones would, and those are not built.
@@ -810,12 +812,12 @@ bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
   bool is_hull_united = false, is_cut_united = false;
   tbb::parallel_invoke(
       [&] {
-        is_hull_united = split_by_span(hull, hull_pieces) &&
+        is_hull_united = split_by_span(hull, is_dirty, hull_pieces) &&
                          unite_pieces(hull_pieces, hull_state, stats.solid_self_intersections,
                                       united_hull);
       },
       [&] {
-        is_cut_united = split_by_span(cut, cut_pieces) &&
+        is_cut_united = split_by_span(cut, is_dirty, cut_pieces) &&
                         unite_pieces(cut_pieces, cut_state, stats.cut_self_intersections,
                                      united_cut);
       });
@@ -892,6 +894,14 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
   std::vector<bool> solid_dirty, cut_dirty;
   find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats);
   stats.timings.broad_phase_ms = lap.next();
+  // Whether the input triangle behind a soup origin intersects anything: a cut triangle that
+  // cancels a solid one is that triangle reversed.
+  const std::function<bool(std::int64_t)> is_dirty = [&](std::int64_t origin) {
+    const auto t = static_cast<std::size_t>(origin / 4);
+    if ((origin & 2) == 0) return static_cast<bool>(solid_dirty[t]);
+    return c.partner[t] >= 0 ? static_cast<bool>(solid_dirty[static_cast<std::size_t>(c.partner[t])])
+                             : static_cast<bool>(cut_dirty[t]);
+  };
   state.poll();
   // Far from the origin float32 steps grow (0.0625 cm past 2^19 cm) and the carved walls no
   // longer round cleanly (a 4 km looping cave failed that way after 32 s): said before CGAL runs.
@@ -986,7 +996,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         BooleanStats united_stats = local[k];
         const bool is_united = params.is_united_by_span &&
                                unite_cluster(hull_parts[k], cut_parts[k], cluster_state,
-                                             united_stats, sk, kk);
+                                             is_dirty, united_stats, sk, kk);
         if (is_united) {
           local[k] = united_stats;
           local[k].united_clusters = 1;

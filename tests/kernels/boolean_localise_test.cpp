@@ -175,6 +175,32 @@ TEST(BooleanLocalise, CapsAreClearUnlessATriangleCrossesOne) {
   EXPECT_FALSE(caps_are_clear(hull, cut));
 }
 
+TEST(BooleanLocalise, ASpanIsCleanUnlessItsDirtyTrianglesMeetOrACapIsFlat) {
+  // Input triangles 0 and 1 (origins 0 and 4) pierce each other; triangle 2 (origin 8) lies
+  // apart; then a cap. Only triangles whose origin is dirty are tested against each other.
+  Soup span;
+  for (const auto& p : {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0.2, 0.2, -1),
+                        Point(0.2, 0.2, 1), Point(0.3, 0.1, 0), Point(5, 5, 5), Point(6, 5, 5),
+                        Point(5, 6, 5), Point(5, 5, 6)}) {
+    span.points.push_back(p);
+    span.keys.push_back(static_cast<std::uint32_t>(span.keys.size()));
+  }
+  span.triangles = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}, {6, 8, 9}};
+  span.origins = {0, 4, 8, kCapOrigin};
+  span.spans = {0, 0, 0, 0};
+  auto all = [](std::int64_t) { return true; };
+  auto none = [](std::int64_t) { return false; };
+  auto one = [](std::int64_t o) { return o == 0 || o == 8; };
+  EXPECT_FALSE(is_clean_span(span, all));
+  EXPECT_FALSE(is_clean_span(span, [](std::int64_t o) { return o == 0 || o == 4; }));
+  // Pairs with a triangle that touches nothing in the input are not tested (find_dirty said so).
+  EXPECT_TRUE(is_clean_span(span, none));
+  EXPECT_TRUE(is_clean_span(span, one));
+  // A flat cap is never clean.
+  span.points[9] = Point(5, 7, 5);  // 6, 8 and 9 on one line
+  EXPECT_FALSE(is_clean_span(span, none));
+}
+
 TEST(BooleanLocalise, SpansWithOverlappingBoxesShareAClusterAndSplitOnTheirOwnNumbering) {
   Soup hull;
   auto add = [&](Point a, Point b, Point p, std::int32_t span) {

@@ -229,6 +229,21 @@ void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
     cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
 }
 
+bool is_clean_span(const Soup& span, const std::function<bool(std::int64_t)>& is_dirty) {
+  std::vector<Tri> dirty;
+  for (std::size_t t = 0; t < span.triangles.size(); ++t) {
+    const Tri& tri = span.triangles[t];
+    if (span.origins[t] == kCapOrigin) {
+      if (CGAL::collinear(span.points[tri[0]], span.points[tri[1]], span.points[tri[2]]))
+        return false;
+    } else if (span.origins[t] < 0 || is_dirty(span.origins[t])) {
+      dirty.push_back(tri);
+    }
+  }
+  std::vector<bool> marks;
+  return dirty.size() < 2 || mark_intersecting(span.points, dirty, nullptr, marks) == 0;
+}
+
 std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::size_t span_count) {
   std::vector<CGAL::Bbox_3> boxes(span_count);
   for (const Soup* soup : {&hull, &cut})

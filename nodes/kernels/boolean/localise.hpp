@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -91,6 +92,13 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
 // True when no cap triangle of either soup meets another triangle of either soup anywhere but
 // at shared corners (points are shared by key).
 bool caps_are_clear(const Soup& hull, const Soup& cut);
+
+// Whether one span of a soup (with its caps) is free of flat triangles and of triangles that
+// meet, known without testing all of it once caps_are_clear and find_dirty have run: input
+// triangles are never flat (validate), caps meet no triangle (caps_are_clear), and two input
+// triangles can only meet where both are marked dirty (find_dirty, on the same points). So only
+// the caps' flatness and the pairs among the triangles whose origin `is_dirty` are tested.
+bool is_clean_span(const Soup& span, const std::function<bool(std::int64_t)>& is_dirty);
 
 // Spans whose triangles (caps included) have overlapping bounding boxes are carved together;
 // the groups are numbered by their smallest span. Returns each span's cluster.
