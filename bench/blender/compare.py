@@ -51,6 +51,10 @@ def parse_args():
     p.add_argument("--nice", type=int, default=0,
                    help="run both programs under `nice -n NICE` (a shared machine)")
     p.add_argument("--out", default="out/compare-blender", help="graphs and .glb files go here")
+    p.add_argument("--settle", type=float, default=5.0, metavar="S",
+                   help="before each timed run, flush written files and wait up to S seconds "
+                        "for a quarter second with the CPUs at least 90%% idle (0: no wait; "
+                        "default %(default)s)")
     args = p.parse_args()
     if args.with_512 and 512 not in args.counts:
         args.counts.append(512)
@@ -103,8 +107,39 @@ def blender_env(blender):
     return env
 
 
-def timed(command, env=None):
-    """Runs a whole process: (wall s, child CPU s, stdout). Fails on a non-zero exit."""
+def cpu_ticks():
+    """(idle, total) jiffies over all CPUs, from /proc/stat; None where there is none."""
+    try:
+        with open("/proc/stat") as f:
+            fields = [int(x) for x in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return None
+    return fields[3] + (fields[4] if len(fields) > 4 else 0), sum(fields)
+
+
+def settle(seconds):
+    """Waits, up to `seconds`, until the machine has been quiet for a quarter second: the
+    previous program's exit leaves work behind (its dirty pages written back, its memory freed)
+    that would otherwise land in the next program's time, whichever program that is."""
+    if seconds <= 0:
+        return
+    os.sync()
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        first = cpu_ticks()
+        time.sleep(0.25)
+        second = cpu_ticks()
+        if first is None or second is None:
+            return
+        busy_total = second[1] - first[1]
+        if busy_total > 0 and (second[0] - first[0]) / busy_total >= 0.9:
+            return
+
+
+def timed(command, env=None, settle_s=0.0):
+    """Runs a whole process, on a settled machine: (wall s, child CPU s, stdout). Fails on a
+    non-zero exit."""
+    settle(settle_s)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     run = subprocess.run(command, capture_output=True, text=True, env=env)
@@ -152,8 +187,8 @@ def main():
                           script, "--", "--graph", graph, "-o", b_glb]
         runs = []
         for r in range(args.repeat):
-            g_wall, g_cpu, _ = timed(g_cmd)
-            b_wall, b_cpu, out = timed(b_cmd, env)
+            g_wall, g_cpu, _ = timed(g_cmd, settle_s=args.settle)
+            b_wall, b_cpu, out = timed(b_cmd, env, settle_s=args.settle)
             inner = blender_timing(out)
             runs.append({"grotto": g_wall, "grotto_cpu": g_cpu, "blender": inner["total_s"],
                          "blender_eval": inner["eval_s"], "blender_process": b_wall,
@@ -167,8 +202,10 @@ def main():
         caves.append((n, stats.stats(g_glb), stats.stats(b_glb)))
     load_after = load_text()
 
-    print("Grotto beside %s, %d run(s) each, alternating; load average (1/5/15 min) %s at the "
-          "start, %s at the end%s.\n" % (version, args.repeat, load_before, load_after,
+    settled = (", each run after the machine settled (up to %g s)" % args.settle
+               if args.settle > 0 else "")
+    print("Grotto beside %s, %d run(s) each, alternating%s; load average (1/5/15 min) %s at the "
+          "start, %s at the end%s.\n" % (version, args.repeat, settled, load_before, load_after,
                                          ", both under nice -n %d" % args.nice if args.nice else ""))
     print("| N | Grotto `eval` process | Grotto CPU / wall | Blender tree + export "
           "| Blender process | Blender CPU / wall | ratio (tree + export / Grotto) |")
