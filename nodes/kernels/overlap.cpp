@@ -120,10 +120,15 @@ struct Entry {
   float lo_x;
   std::uint32_t tag;
   std::uint32_t box() const { return tag & kBoxMask; }
+  // (lo_x, tag) as one integer, ordered as the pair is (and -0 before +0): the float's bits
+  // made monotone (negative values flipped whole, others with the sign bit set), then the tag.
+  std::uint64_t order() const {
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(lo_x);
+    const std::uint32_t key = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+    return (static_cast<std::uint64_t>(key) << 32) | tag;
+  }
   bool operator<(const Entry& o) const {
-    if (cell != o.cell) return cell < o.cell;
-    if (lo_x != o.lo_x) return lo_x < o.lo_x;
-    return tag < o.tag;
+    return cell != o.cell ? cell < o.cell : order() < o.order();
   }
 };
 
@@ -362,7 +367,8 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
         });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k)
-        std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1]);
+        std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1],
+                  [](const Entry& a, const Entry& b) { return a.order() < b.order(); });  // one cell
     });
   } else {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
