@@ -342,11 +342,12 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     const std::uint32_t chosen = among && is_among[i] ? kAmong : 0;
     return Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes | chosen};
   };
-  // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them): a counting sort
-  // puts each entry in its cell's place at once, and only the short runs within cells are
-  // sorted. Otherwise one comparison sort of all entries. Both give the same order.
-  const bool is_counted =
-      grid->key_bits() < 40 && (std::uint64_t{1} << grid->key_bits()) <= 2 * total + 65536;
+  // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them; the counts take
+  // at most twice the entries' memory, or 4 MB, which a few chosen boxes in a large cave need):
+  // a counting sort puts each entry in its cell's place at once, and only the short runs within
+  // cells are sorted. Otherwise one comparison sort of all entries. Both give the same order.
+  const bool is_counted = grid->key_bits() < 40 &&
+                          (std::uint64_t{1} << grid->key_bits()) <= 8 * total + (1u << 20);
   if (is_counted) {
     std::vector<std::uint32_t> cursor((std::size_t{1} << grid->key_bits()) + 1, 0);
     // Serial: the atomic increments a parallel pass would need cost more than they save.
