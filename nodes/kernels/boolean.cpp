@@ -5,6 +5,7 @@
 #include "graph/format.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -1032,22 +1033,37 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       auto position = [&](std::uint32_t group) { return position_bits(c.group_position[group]); };
       for (const auto& [u, v] : *hull_border) expected.emplace_back(position(u), position(v));
       for (const auto& [u, v] : *cut_border) expected.emplace_back(position(v), position(u));
-      // The carved triangles' directed edges (by position), sorted and unique; a border edge is
-      // one whose reverse is not among them.
-      std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> edges(
-          3 * pieces.carved.size());
+      // The carved triangles' directed edges (by position); a border edge is one whose reverse
+      // is not among them. Each is kept by its ends in order (low, high) and its direction, so
+      // that after one sort an edge and its reverse are neighbours.
+      struct Edge {
+        std::array<std::uint32_t, 3> low, high;
+        bool is_reversed;  // the edge runs from high to low
+        bool operator<(const Edge& o) const {
+          return std::tie(low, high, is_reversed) < std::tie(o.low, o.high, o.is_reversed);
+        }
+      };
+      std::vector<Edge> edges(3 * pieces.carved.size());
       tbb::parallel_for(std::size_t{0}, pieces.carved.size(), [&](std::size_t t) {
         for (int j = 0; j < 3; ++j) {
           const Corner& e0 = pieces.carved[t][j];
           const Corner& e1 = pieces.carved[t][(j + 1) % 3];
-          edges[3 * t + j] = {{e0[0], e0[1], e0[2]}, {e1[0], e1[1], e1[2]}};
+          const std::array<std::uint32_t, 3> from{e0[0], e0[1], e0[2]}, to{e1[0], e1[1], e1[2]};
+          edges[3 * t + j] = to < from ? Edge{to, from, true} : Edge{from, to, false};
         }
       });
       tbb::parallel_sort(edges.begin(), edges.end());
-      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-      for (const auto& edge : edges)
-        if (!std::binary_search(edges.begin(), edges.end(), std::pair{edge.second, edge.first}))
-          found.push_back(edge);
+      for (std::size_t i = 0, j = 0; i < edges.size(); i = j) {
+        bool has[2] = {false, false};
+        for (j = i; j < edges.size() && edges[j].low == edges[i].low &&
+                    edges[j].high == edges[i].high;
+             ++j)
+          has[edges[j].is_reversed ? 1 : 0] = true;
+        if (has[0] == has[1] || edges[i].low == edges[i].high) continue;  // both ways, or a point
+        if (has[0]) found.emplace_back(edges[i].low, edges[i].high);
+        else found.emplace_back(edges[i].high, edges[i].low);
+      }
+      std::sort(found.begin(), found.end());
       std::sort(expected.begin(), expected.end());
       if (expected != found) return std::nullopt;
       for (const auto* border : {&*hull_border, &*cut_border})
