@@ -21,20 +21,34 @@ constexpr std::uint32_t kNoStation = ~std::uint32_t{0};
 
 std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_caps(
     Soup& soup, bool is_bulge, std::uint32_t& next_key) {
-  std::unordered_map<std::uint64_t, std::uint32_t> directed;  // edge -> its triangle
-  directed.reserve(3 * soup.triangles.size());
-  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
+  // Every directed edge, by its ends in order (low, high) and its direction, so that after one
+  // sort an edge and its reverse are neighbours; a border edge is one without its reverse.
+  struct Edge {
+    std::uint64_t ends;  // low << 32 | high
+    std::uint32_t is_reversed;  // the edge runs from high to low
+    std::uint32_t triangle;
+  };
+  std::vector<Edge> edges(3 * soup.triangles.size());
   for (std::size_t t = 0; t < soup.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k)
-      if (!directed
-               .emplace(key(soup.triangles[t][k], soup.triangles[t][(k + 1) % 3]),
-                        static_cast<std::uint32_t>(t))
-               .second)
-        return std::nullopt;
-  std::map<std::uint32_t, std::uint32_t> next;  // border edge u -> v, ordered for determinism
-  for (const auto& [edge, triangle] : directed) {
-    const auto u = static_cast<std::uint32_t>(edge >> 32), v = static_cast<std::uint32_t>(edge);
-    if (directed.count(key(v, u)) == 0 && !next.emplace(u, v).second) return std::nullopt;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = soup.triangles[t][k], v = soup.triangles[t][(k + 1) % 3];
+      edges[3 * t + static_cast<std::size_t>(k)] =
+          Edge{(std::uint64_t{std::min(u, v)} << 32) | std::max(u, v), u > v ? 1u : 0u,
+               static_cast<std::uint32_t>(t)};
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
+    return a.ends != b.ends ? a.ends < b.ends : a.is_reversed < b.is_reversed;
+  });
+  // Border edge u -> v and its triangle, ordered by u for determinism.
+  std::map<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> next;
+  for (std::size_t i = 0, j = 0; i < edges.size(); i = j) {
+    for (j = i + 1; j < edges.size() && edges[j].ends == edges[i].ends; ++j)
+      if (edges[j].is_reversed == edges[j - 1].is_reversed) return std::nullopt;  // twice
+    const auto low = static_cast<std::uint32_t>(edges[i].ends >> 32);
+    const auto high = static_cast<std::uint32_t>(edges[i].ends);
+    if (j - i > 1 || low == high) continue;  // both ways, or its own reverse
+    const std::uint32_t u = edges[i].is_reversed ? high : low, v = edges[i].is_reversed ? low : high;
+    if (!next.emplace(u, std::pair{v, edges[i].triangle}).second) return std::nullopt;
   }
   std::vector<std::pair<std::uint32_t, std::uint32_t>> closed;
   std::vector<bool> is_used(soup.points.size(), false);
@@ -46,7 +60,7 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
       loop.push_back(u);
       auto it = next.find(u);
       if (it == next.end()) return std::nullopt;
-      u = it->second;
+      u = it->second.first;
       if (is_used[u] && u != first) return std::nullopt;
     }
     if (loop.size() < 3) return std::nullopt;
@@ -73,7 +87,7 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
     const auto a = static_cast<std::uint32_t>(soup.points.size());
     soup.points.emplace_back(apex.x, apex.y, apex.z);
     soup.keys.push_back(next_key++);
-    const std::int32_t span = soup.spans[directed.at(key(loop[0], loop[1 % loop.size()]))];
+    const std::int32_t span = soup.spans[next.at(loop[0]).second];
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const std::uint32_t u = loop[i], v = loop[(i + 1) % loop.size()];
       soup.triangles.push_back(Tri{v, u, a});
@@ -86,19 +100,28 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
 }
 
 bool caps_are_clear(const Soup& hull, const Soup& cut) {
-  std::unordered_map<std::uint32_t, std::uint32_t> index;  // key -> position in `points`
+  // Points by key: weld groups, then the caps' apexes just past them, so an array indexes them.
+  std::uint32_t key_count = 0;
+  for (const Soup* soup : {&hull, &cut})
+    for (std::uint32_t key : soup->keys) key_count = std::max(key_count, key + 1);
+  constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  std::vector<std::uint32_t> index(key_count, kNone);  // key -> position in `points`
   std::vector<Point> points;
   std::vector<Tri> triangles;
   std::vector<bool> is_cap;
+  triangles.reserve(hull.triangles.size() + cut.triangles.size());
+  is_cap.reserve(triangles.capacity());
   for (const Soup* soup : {&hull, &cut}) {
     for (std::size_t t = 0; t < soup->triangles.size(); ++t) {
       Tri tri;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t v = soup->triangles[t][k];
-        auto [it, is_new] =
-            index.try_emplace(soup->keys[v], static_cast<std::uint32_t>(points.size()));
-        if (is_new) points.push_back(soup->points[v]);
-        tri[k] = it->second;
+        std::uint32_t& at = index[soup->keys[v]];
+        if (at == kNone) {
+          at = static_cast<std::uint32_t>(points.size());
+          points.push_back(soup->points[v]);
+        }
+        tri[k] = at;
       }
       triangles.push_back(tri);
       is_cap.push_back(soup->origins[t] == kCapOrigin);
