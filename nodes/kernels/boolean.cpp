@@ -5,7 +5,6 @@
 #include "graph/format.hpp"
 
 #include <algorithm>
-#include <tuple>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -18,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -777,8 +777,6 @@ bool unite_pieces(std::vector<SurfaceMesh>& pieces, TrackingState& state, std::s
   return is_sound(out, true) && !has_broken_faces(out);
 }
 
-// The hull and the cut of one cluster, each united span by span; false when that does not apply
-// (fewer than two spans, a patch the hull and cut share, or unite_pieces refuses).
 // Whether no point of the soup is used by triangles of two spans: the soup is then the disjoint
 // union of its spans, closed exactly when each of them is.
 bool are_spans_apart(const Soup& soup) {
@@ -791,6 +789,8 @@ bool are_spans_apart(const Soup& soup) {
   return true;
 }
 
+// The hull and the cut of one cluster, each united span by span; false when that does not apply
+// (fewer than two spans, a patch the hull and cut share, or unite_pieces refuses).
 bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
                    const std::function<bool(std::int64_t)>& is_dirty, BooleanStats& stats,
                    SurfaceMesh& united_hull, SurfaceMesh& united_cut) {
@@ -1259,9 +1259,7 @@ SelfIntersectionMarks mark_self_intersections(const Mesh& mesh) {
   if (!c.problem.empty()) return marks;
   marks.grotto = broken_faces(c.mesh);
   marks.cgal.assign(c.mesh.num_faces(), false);
-  FacePairs pairs;
-  PMP::self_intersections<CGAL::Sequential_tag>(c.mesh, std::back_inserter(pairs));
-  for (const auto& [f, g] : pairs) {
+  for (const auto& [f, g] : self_intersecting_pairs(c.mesh)) {
     marks.cgal[f] = true;
     marks.cgal[g] = true;
   }

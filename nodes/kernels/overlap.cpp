@@ -44,29 +44,45 @@ bool build(const Geometry& g, std::size_t count, embree::Scene& out) {
   return rtcGetDeviceError(embree::device()) == RTC_ERROR_NONE;
 }
 
+// Pairs in batches: each collision callback or pair-loop task fills one and passes it on when
+// full.
+class PairBuffer {
+ public:
+  explicit PairBuffer(const PairBatch& batch) : batch_(batch) {}
+  ~PairBuffer() { flush(); }
+  // Adds the pair when `is_kept`, without a branch on it: the slot is written either way and
+  // only counted when kept.
+  void add_if(bool is_kept, std::uint32_t s, std::uint32_t t) {
+    pairs_[count_] = BoxPair{s, t};
+    count_ += is_kept ? 1 : 0;
+    if (count_ == kSize) flush();
+  }
+
+ private:
+  void flush() {
+    if (count_ > 0) batch_(pairs_, count_);
+    count_ = 0;
+  }
+  static constexpr std::size_t kSize = 256;
+  const PairBatch& batch_;
+  BoxPair pairs_[kSize];
+  std::size_t count_ = 0;
+};
+
 struct Query {
   const std::vector<Box3>* boxes;
   const Geometry* first;
   const PairBatch* batch;
 };
 
-// Embree reports candidates in chunks; the touching ones go on in batches of the same size.
 void collide(void* user, RTCCollision* collisions, unsigned count) {
   const auto* q = static_cast<const Query*>(user);
-  constexpr unsigned kChunk = 256;
-  BoxPair pairs[kChunk];
-  unsigned n = 0;
+  PairBuffer out(*q->batch);
   for (unsigned k = 0; k < count; ++k) {
     const std::uint32_t s = q->first->ids ? (*q->first->ids)[collisions[k].primID0] : collisions[k].primID0;
     const std::uint32_t t = collisions[k].primID1;
-    if (s == t || !boxes_touch((*q->boxes)[s], (*q->boxes)[t])) continue;
-    pairs[n++] = BoxPair{s, t};
-    if (n == kChunk) {
-      (*q->batch)(pairs, n);
-      n = 0;
-    }
+    out.add_if(s != t && boxes_touch((*q->boxes)[s], (*q->boxes)[t]), s, t);
   }
-  if (n > 0) (*q->batch)(pairs, n);
 }
 
 KernelResult<bool> embree_pairs(const std::vector<Box3>& boxes,
@@ -220,30 +236,6 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
   }
   return g;
 }
-
-// Candidates in batches: the pair loop's tasks each fill one and pass it on when full.
-class PairBuffer {
- public:
-  explicit PairBuffer(const PairBatch& batch) : batch_(batch) {}
-  ~PairBuffer() { flush(); }
-  // Adds the pair when `is_kept`, without a branch on it: the slot is written either way and
-  // only counted when kept.
-  void add_if(bool is_kept, std::uint32_t s, std::uint32_t t) {
-    pairs_[count_] = BoxPair{s, t};
-    count_ += is_kept ? 1 : 0;
-    if (count_ == kSize) flush();
-  }
-
- private:
-  void flush() {
-    if (count_ > 0) batch_(pairs_, count_);
-    count_ = 0;
-  }
-  static constexpr std::size_t kSize = 256;
-  const PairBatch& batch_;
-  BoxPair pairs_[kSize];
-  std::size_t count_ = 0;
-};
 
 // The grid route; nothing when the boxes do not suit a grid.
 std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,

@@ -255,10 +255,9 @@ bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri
 
 bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& triangles,
                         std::uint32_t v, const std::uint32_t* around, std::size_t count) {
-  constexpr std::size_t kMostTriangles = 24;  // past this, the pair tests are left to decide
-  if (count < 3 || count > kMostTriangles) return false;
+  if (count < 3 || count > kMostUmbrellaTriangles) return false;
   // Each triangle as its sector around v, from corner a to corner b (counter-clockwise).
-  std::uint32_t a[kMostTriangles], b[kMostTriangles];
+  std::uint32_t a[kMostUmbrellaTriangles], b[kMostUmbrellaTriangles];
   for (std::size_t k = 0; k < count; ++k) {
     const Tri& t = triangles[around[k]];
     const int i = t[0] == v ? 0 : t[1] == v ? 1 : 2;
@@ -267,8 +266,8 @@ bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& tri
     b[k] = t[(i + 2) % 3];
   }
   // One cycle through all of them, each sector starting where the one before ends.
-  std::uint32_t order[kMostTriangles];
-  bool is_used[kMostTriangles] = {};
+  std::uint32_t order[kMostUmbrellaTriangles];
+  bool is_used[kMostUmbrellaTriangles] = {};
   order[0] = 0;
   is_used[0] = true;
   for (std::size_t step = 1; step < count; ++step) {
@@ -347,10 +346,10 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
                                      [&](std::size_t c) { return triangles[c / 3][c % 3]; });
     is_simple.assign(points.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size()), [&](const auto& r) {
-      std::uint32_t incident[32];
+      std::uint32_t incident[kMostUmbrellaTriangles];
       for (std::size_t v = r.begin(); v < r.end(); ++v) {
         const std::size_t count = around.end(v) - around.begin(v);
-        if (count > 32) continue;
+        if (count > kMostUmbrellaTriangles) continue;
         for (std::size_t k = 0; k < count; ++k) incident[k] = around.begin(v)[k] / 3;
         is_simple[v] = is_simple_umbrella(points, triangles, static_cast<std::uint32_t>(v),
                                           incident, count)

@@ -93,7 +93,9 @@ bool do_triangles_intersect(const std::vector<Point>& p, const Tri& a, const Tri
 // form one fan around v that a projection along a coordinate axis maps one-to-one: a single
 // cycle of counter-clockwise sectors, each turning the same way under half a turn, closing after
 // one turn (exact predicates). Any two of them then meet only in v and the edges they share, so
-// do_triangles_intersect is false for every pair of them. False also past 24 triangles.
+// do_triangles_intersect is false for every pair of them. False also past
+// kMostUmbrellaTriangles triangles (the pair tests then decide).
+constexpr std::size_t kMostUmbrellaTriangles = 24;
 bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& triangles,
                         std::uint32_t v, const std::uint32_t* around, std::size_t count);
 
