@@ -307,11 +307,25 @@ SurfaceMesh input_mesh(const Mesh& m, bool is_cut) {
   return std::move(c.mesh);
 }
 
+// Whether the soup's triangles form a closed, consistently oriented 2-manifold on its points:
+// what PMP::is_polygon_soup_a_polygon_mesh and CGAL::is_closed decide together, in linear time
+// (manifold_problem's edge table instead of CGAL's std::set of edges and its orienter's maps,
+// which cost more than building the mesh).
+bool is_closed_manifold_soup(const Soup& soup) {
+  const std::size_t n = soup.points.size();
+  for (const Tri& t : soup.triangles) {
+    if (t[0] >= n || t[1] >= n || t[2] >= n) return false;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return false;
+  }
+  EdgeTable table;
+  return manifold_problem(soup.triangles, static_cast<std::uint32_t>(n), table).empty();
+}
+
 // The soup as a Surface_mesh whose face i is triangle i, with its "f:origin" map; false when it
 // is not a closed, consistently oriented 2-manifold.
 bool to_closed_mesh(const Soup& soup, SurfaceMesh& out) {
   out.clear();
-  if (soup.triangles.empty() || !PMP::is_polygon_soup_a_polygon_mesh(soup.triangles)) return false;
+  if (soup.triangles.empty() || !is_closed_manifold_soup(soup)) return false;
   PMP::polygon_soup_to_polygon_mesh(soup.points, soup.triangles, out);
   if (out.number_of_faces() != soup.triangles.size() || !CGAL::is_closed(out)) {
     out.clear();
