@@ -218,7 +218,10 @@ int run_nodes(bool is_json) {
 // the shared libraries are mapped and relocated but before any of their constructors (Embree's,
 // libstdc++'s, TBB's), so the first process does as little as it can before the exec: 5.7 ms
 // instead of 8.8 ms from main(), of a ~90 ms N = 8 cave (docs/benchmarks.md).
-void restart_early(int, char** argv, char** envp) { graph::restart_with_huge_pages(argv, envp); }
+void restart_early(int, char** argv, char** envp) {
+  graph::align_heap_to_huge_pages();
+  graph::restart_with_huge_pages(argv, envp);
+}
 __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int, char**,
                                                                             char**) = &restart_early;
 

@@ -1,5 +1,6 @@
 #include "graph/memory.hpp"
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
@@ -21,6 +22,7 @@ constexpr std::string_view kTunables = "GLIBC_TUNABLES=";
 // development VM (1650 page faults in an N = 8 looping cave; 540-950 with this pad). The pad is
 // address space, not memory: only the pages touched are backed.
 constexpr int kTopPad = 32 << 20;
+constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;  // x86-64's transparent huge page
 
 // What restart_with_huge_pages adds to GLIBC_TUNABLES (whose value is `set`): huge pages, and
 // the same pad as keep_freed_memory_for_reuse from the first allocation on (before main(); a
@@ -68,6 +70,16 @@ std::vector<std::string> huge_page_environment(const char* const* envp) {
   }
   if (!has_tunables) env.push_back(std::string(kTunables) + huge_page_tunables(""));
   return env;
+}
+
+void align_heap_to_huge_pages() {
+#if defined(__GLIBC__)
+  void* const current = ::sbrk(0);
+  if (current == reinterpret_cast<void*>(-1)) return;
+  const auto at = reinterpret_cast<std::uintptr_t>(current);
+  const std::uintptr_t aligned = (at + kHugePage - 1) & ~(kHugePage - 1);
+  if (aligned != at) ::sbrk(static_cast<std::intptr_t>(aligned - at));
+#endif
 }
 
 void restart_with_huge_pages(char** argv, char** envp) {

@@ -31,6 +31,10 @@ void restart_with_huge_pages(char** argv, char** envp);
 // The same with the process's `environ`, for a call from main().
 void restart_with_huge_pages(char** argv);
 
+// Moves the program break up to the next 2 MB boundary, so that the main heap, which glibc
+// grows from it, starts on a huge page. Call before the first malloc (a .preinit_array entry).
+void align_heap_to_huge_pages();
+
 // The path of the running program's file (/proc/self/exe, resolved), or empty when it cannot be
 // read or the file is gone.
 std::string own_program_path();

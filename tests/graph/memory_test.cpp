@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -73,5 +74,29 @@ TEST(KeptMemory, TheHeapGrowsAtLeast32MbAtATime) {
   for (void* b : blocks) std::free(b);
   ASSERT_NE(after, before) << "200 MB of 1 MB blocks did not grow the heap";
   EXPECT_GE(after - before, std::ptrdiff_t{32} << 20);
+}
+#endif
+
+#if defined(__GLIBC__)
+// Only the 2 MB-aligned pages inside the heap can be huge pages; a heap starting anywhere else
+// leaves up to 2 MB of 4 KB pages at its start (350 of an N = 8 cave's page faults).
+TEST(HugePageHeap, TheBreakMovesToA2MbBoundaryAndMallocGoesOnFromThere) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  grotto::graph::align_heap_to_huge_pages();
+  const auto at = reinterpret_cast<std::uintptr_t>(::sbrk(0));
+  EXPECT_EQ(at % kHuge, 0u);
+  grotto::graph::align_heap_to_huge_pages();  // already aligned: nothing moves
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(::sbrk(0)), at);
+  // malloc, whose heap now ends below the break, grows on from the new break.
+  std::vector<char*> blocks;
+  for (int i = 0; i < 64; ++i) {
+    blocks.push_back(static_cast<char*>(std::malloc(1 << 20)));
+    ASSERT_NE(blocks.back(), nullptr);
+    blocks.back()[0] = blocks.back()[(1 << 20) - 1] = static_cast<char>(i);
+  }
+  for (int i = 0; i < 64; ++i) {
+    EXPECT_EQ(blocks[i][0], static_cast<char>(i));
+    std::free(blocks[i]);
+  }
 }
 #endif
