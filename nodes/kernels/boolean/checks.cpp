@@ -29,13 +29,18 @@ float float_above(double x) {
   return f;
 }
 
-// Predicts the intersection work before doing it: the boxes of a fixed sample of triangles (every
-// k-th) are collided with all boxes, giving the mean number of other boxes a triangle's box
-// touches. The solid, boxes [0, solid_count), and the cut, the rest, are sampled apart and the
-// larger mean is returned: a cut shredded by noise is a small part of the triangles, and would
-// vanish in one mean over both. Linear in the triangle count for any geometry (the samples are
-// at most kOverlapSample triangles each, and Embree's collision is output-sensitive).
+// Predicts the intersection work before doing it: the boxes of a fixed sample of triangles are
+// collided with all boxes, giving the mean number of other boxes a triangle's box touches. The
+// solid, boxes [0, solid_count), and the cut, the rest, are sampled apart and the larger mean is
+// returned: a cut shredded by noise is a small part of the triangles, and would vanish in one
+// mean over both. The sample is kOverlapRuns runs of consecutive triangles, evenly spread: a
+// mesh's neighbouring triangles are mostly neighbours in its list too (a sweep's are ring by
+// ring), so the sample touches few grid cells and the collision sorts and sweeps only what is
+// in them (every k-th triangle alone touched most of the cave's cells: 2.2 of the paper cave's
+// 36 ms on one core). Linear in the triangle count for any geometry (the samples are at most
+// kOverlapSample triangles each, and Embree's collision is output-sensitive).
 constexpr std::size_t kOverlapSample = 256;
+constexpr std::size_t kOverlapRuns = 8;
 double mean_box_overlaps(const std::vector<Box3>& boxes, std::size_t solid_count) {
   const std::size_t ends[2] = {solid_count, boxes.size()};
   std::vector<std::uint32_t> sample;
@@ -43,11 +48,15 @@ double mean_box_overlaps(const std::vector<Box3>& boxes, std::size_t solid_count
   std::size_t sampled[2] = {0, 0};
   for (int part = 0; part < 2; ++part) {
     const std::size_t begin = part == 0 ? 0 : solid_count;
-    const std::size_t stride = std::max<std::size_t>(1, (ends[part] - begin) / kOverlapSample);
-    for (std::size_t t = begin; t < ends[part]; t += stride) {
-      sample.push_back(static_cast<std::uint32_t>(t));
-      part_of[t] = static_cast<std::int8_t>(part);
-      ++sampled[part];
+    const std::size_t size = ends[part] - begin;
+    const std::size_t run = std::max<std::size_t>(1, kOverlapSample / kOverlapRuns);
+    const std::size_t stride = std::max(run, size / kOverlapRuns);
+    for (std::size_t first = begin; first < ends[part]; first += stride) {
+      for (std::size_t t = first; t < std::min(first + run, ends[part]); ++t) {
+        sample.push_back(static_cast<std::uint32_t>(t));
+        part_of[t] = static_cast<std::int8_t>(part);
+        ++sampled[part];
+      }
     }
   }
   if (sample.empty()) return 0;
