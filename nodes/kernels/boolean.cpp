@@ -841,18 +841,57 @@ bool unite_cluster(const Soup& hull, const Soup& cut, const TrackingState& base,
 
 // ---- Output corners ----------------------------------------------------------------------
 
+// On the localised route every input triangle that meets another was marked by the whole-cave
+// test (find_dirty, exact), so a carved face that is an input triangle unchanged (the same
+// three corners, exactly) and unmarked meets no other input triangle, carved or copied. Every
+// intersecting pair of the output then holds a carved face that is not: one CGAL made, one that
+// snapping or rounding changed, or a marked one. The output's rounding check (finish) tests
+// those against all the others, not every carved face.
+class ChangedFaces {
+ public:
+  ChangedFaces(const Mesh& solid, const Mesh& cut, const Combined& c,
+               const std::function<bool(std::int64_t)>& is_dirty)
+      : solid_(solid), cut_(cut), c_(c), is_dirty_(is_dirty) {}
+
+  // Whether face f of m, whose "f:origin" is `origin`, may meet another face.
+  bool operator()(const SurfaceMesh& m, FaceIndex f, std::int64_t origin) const {
+    if (origin < 0 || is_dirty_(origin)) return true;
+    const auto t = static_cast<std::size_t>(origin / 4);
+    const bool is_from_cut = (origin & 2) != 0;
+    const Tri corners = c_.corners(is_from_cut ? cut_ : solid_, t, is_from_cut);
+    for (VertexIndex v : m.vertices_around_face(m.halfedge(f))) {
+      const Point& p = m.point(v);
+      const bool is_corner = std::any_of(corners.begin(), corners.end(), [&](std::uint32_t g) {
+        const glm::vec3& q = c_.group_position[g];
+        return p.x() == q.x && p.y() == q.y && p.z() == q.z;
+      });
+      if (!is_corner) return true;
+    }
+    return false;  // its input triangle's three distinct corners: that triangle, unchanged
+  }
+
+ private:
+  const Mesh& solid_;
+  const Mesh& cut_;
+  const Combined& c_;
+  const std::function<bool(std::int64_t)>& is_dirty_;
+};
+
 // Appends the faces of a carved mesh (skipping temporary caps) as corners whose normals and UVs
 // come from the input triangle each face lies on. A cut face that cancelled a solid face takes
 // that solid face's attributes, so the passage wall looks the same carved or not. False when a
-// face lost track of its source.
+// face lost track of its source. With `changed`, appends to `is_changed` whether each face may
+// meet another (ChangedFaces).
 bool append_carved(const SurfaceMesh& s, const Mesh& solid, const Mesh& cut, const Combined& c,
-                   std::vector<CornerTriangle>& out) {
+                   std::vector<CornerTriangle>& out, const ChangedFaces* changed = nullptr,
+                   std::vector<char>* is_changed = nullptr) {
   const OriginMap origin = s.property_map<FaceIndex, std::int64_t>("f:origin").first;
   out.reserve(out.size() + s.number_of_faces());
   for (FaceIndex f : s.faces()) {
     const std::int64_t o = origin[f];
     if (o == kCapOrigin) continue;
     if (o < 0) return false;
+    if (changed) is_changed->push_back((*changed)(s, f, o) ? 1 : 0);
     bool is_from_cut = (o & 2) != 0;
     bool is_reversed = (o & 1) != 0;
     auto triangle = static_cast<std::size_t>(o / 4);
@@ -917,6 +956,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
     return c.partner[t] >= 0 ? static_cast<bool>(solid_dirty[static_cast<std::size_t>(c.partner[t])])
                              : static_cast<bool>(cut_dirty[t]);
   };
+  const ChangedFaces changed(solid, cut, c, is_dirty);
   state.poll();
   // Far from the origin float32 steps grow (0.0625 cm past 2^19 cm) and the carved walls no
   // longer round cleanly (a 4 km looping cave failed that way after 32 s): said before CGAL runs.
@@ -998,6 +1038,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       // Clusters touch nothing of each other's: carved on their own, in parallel. Each result
       // only depends on its own inputs; they are joined in cluster order.
       std::vector<std::vector<CornerTriangle>> carved(hull_parts.size());
+      std::vector<std::vector<char>> is_changed(hull_parts.size());
       std::vector<BooleanStats> local(hull_parts.size());
       std::vector<char> is_done(hull_parts.size(), 0);
       std::vector<std::optional<KernelError>> errors(hull_parts.size());
@@ -1022,7 +1063,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
           errors[k] = std::move(e);
           return;
         }
-        is_done[k] = append_carved(sk, solid, cut, c, carved[k]) ? 1 : 0;
+        is_done[k] = append_carved(sk, solid, cut, c, carved[k], &changed, &is_changed[k]) ? 1 : 0;
       });
       progress(0.85);
       stats.timings.carve_ms = lap.next();
@@ -1032,6 +1073,8 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
           return std::nullopt;
         }
         pieces.carved.insert(pieces.carved.end(), carved[k].begin(), carved[k].end());
+        pieces.is_changed.insert(pieces.is_changed.end(), is_changed[k].begin(),
+                                 is_changed[k].end());
         stats.solid_self_intersections += local[k].solid_self_intersections;
         stats.snapped_edges += local[k].snapped_edges;
         stats.widely_snapped_clusters += local[k].widely_snapped_clusters;

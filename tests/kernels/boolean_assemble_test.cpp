@@ -106,6 +106,37 @@ TEST(BooleanAssemble, PiecesBelowMinFragmentAreRemovedAndCounted) {
   EXPECT_EQ(r.value().mesh.vertex_count(), 4u);
 }
 
+TEST(BooleanAssemble, TheRoundingCheckTestsTheChangedCarvedTrianglesAgainstAllOthers) {
+  // A small carved tetrahedron pokes through a face of the copied one: its corner (3, 3, 3) is
+  // inside, the other three outside, so its three triangles at that corner cross the face.
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  const Mesh small = tetrahedron(2, glm::vec3(3, 3, 3));
+  const Combined c = combine(solid, Mesh{});
+  BooleanParams params;
+  params.min_fragment = 0;
+  auto with = [&](std::vector<char> is_changed) {
+    Pieces p = pieces_of(small, {0, 1, 2, 3}, 0);
+    p.is_changed = std::move(is_changed);
+    return finish(p, solid, c, false, params, {});
+  };
+  // All tested (no flags): the three crossing triangles and the face they cross. One flagged:
+  // it and the face.
+  const std::pair<std::vector<char>, const char*> cases[] = {
+      {{}, "made 4 triangles intersect"},
+      {{1, 0, 0, 0}, "made 2 triangles intersect"},
+      {{0, 0, 0, 1}, "made 2 triangles intersect"}};
+  for (const auto& [flags, message] : cases) {
+    auto r = with(flags);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find(message), std::string::npos) << r.error().message;
+  }
+  // Triangle 2 (corners 1, 2, 3) lies outside the copied one: only it is tested, and what is
+  // not tested is taken to be an input triangle that meets nothing.
+  auto r = with({0, 0, 1, 0});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().mesh.triangle_count(), 8u);
+}
+
 TEST(BooleanAssemble, AnOpenResultIsRefused) {
   const Mesh solid = tetrahedron(10, glm::vec3(0));
   const Combined c = combine(solid, Mesh{});

@@ -111,8 +111,10 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   }
   for (std::size_t i = 0; i < pieces.copied.size(); ++i)
     welded[carved_count + i] = c.corners(solid, pieces.copied[i], false);
-  std::vector<bool> is_carved(count, false);
-  std::fill_n(is_carved.begin(), carved_count, true);
+  // The triangles the rounding check tests against all the others (Pieces::is_changed).
+  std::vector<bool> is_tested(count, false);
+  for (std::size_t t = 0; t < carved_count; ++t)
+    is_tested[t] = pieces.is_changed.empty() || pieces.is_changed[t] != 0;
 
   // The surface check and the rounding check read the same triangles: both at once.
   const bool is_rounding_checked = params.check_rounding && carved_count > 0;
@@ -123,7 +125,7 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
       [&] { problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table); },
       [&] {
         if (is_rounding_checked)
-          stats.rounding_self_intersections = mark_intersecting(points, welded, &is_carved, marks);
+          stats.rounding_self_intersections = mark_intersecting(points, welded, &is_tested, marks);
       });
   if (!problem.empty()) {
     return KernelError{KernelErrc::kFailed, "",

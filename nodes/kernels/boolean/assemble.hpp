@@ -104,6 +104,10 @@ class BitsIndex {
 // they are (by index).
 struct Pieces {
   std::vector<CornerTriangle> carved;
+  // Per carved triangle, whether it may meet another triangle of the output (it is not an input
+  // triangle unchanged, or it is one that meets another): only those are tested against the
+  // others. Empty: every carved triangle is.
+  std::vector<char> is_changed;
   std::vector<std::uint32_t> copied;
   std::vector<std::uint32_t> seam;  // weld groups where carved and copied triangles meet
 };
@@ -113,8 +117,8 @@ std::string centre_text(const CGAL::Bbox_3& box);
 
 // The float32 mesh as a consumer sees it (bit-identical positions welded) is checked to be a
 // closed 2-manifold, and around the carved triangles (the copied ones are input triangles,
-// already checked) free of intersections and flat triangles created by rounding (when
-// params.check_rounding). Then connected pieces (triangles sharing an edge) below min_fragment
+// already checked; of the carved ones, those Pieces::is_changed names) free of intersections
+// and flat triangles created by rounding (when params.check_rounding). Then connected pieces (triangles sharing an edge) below min_fragment
 // are removed, carved triangles are put in a canonical order (each rotated to its smallest
 // corner, then sorted: CGAL's face order can change from run to run for the same geometry)
 // ahead of the copied ones in input order, and vertices are numbered by first use. Adds its
