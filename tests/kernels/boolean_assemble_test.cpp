@@ -53,6 +53,20 @@ Pieces pieces_of(const Mesh& small, const std::vector<int>& order, int turn) {
   return p;
 }
 
+// finish() on a copied tetrahedron of size 10 at the origin and `small`'s triangles carved, in
+// `order`, each rotated by `turn`, with Pieces::is_changed set to `is_changed`.
+KernelResult<BooleanResult> finish_with(const Mesh& small, const std::vector<int>& order,
+                                        int turn, double min_fragment,
+                                        std::vector<char> is_changed = {}) {
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  const Combined c = combine(solid, Mesh{});
+  BooleanParams params;
+  params.min_fragment = min_fragment;
+  Pieces p = pieces_of(small, order, turn);
+  p.is_changed = std::move(is_changed);
+  return finish(p, solid, c, false, params, {});
+}
+
 TEST(BooleanAssemble, BitsIndexKeepsTheFirstIdOfEachKeyThroughGrowth) {
   // Sized for 2 keys and given 5,000: it grows many times, and keys that differ in one word
   // only (the hash's last input) must stay apart.
@@ -75,11 +89,8 @@ TEST(BooleanAssemble, BitsIndexKeepsTheFirstIdOfEachKeyThroughGrowth) {
 TEST(BooleanAssemble, FinishKeepsCopiedTrianglesAndGivesOneOrderForAnyCarvedOrder) {
   const Mesh solid = tetrahedron(10, glm::vec3(0));
   const Mesh small = tetrahedron(1, glm::vec3(20, 0, 0));
-  const Combined c = combine(solid, Mesh{});
-  BooleanParams params;
-  params.min_fragment = 0;
-  auto a = finish(pieces_of(small, {0, 1, 2, 3}, 0), solid, c, false, params, {});
-  auto b = finish(pieces_of(small, {3, 1, 0, 2}, 2), solid, c, false, params, {});
+  auto a = finish_with(small, {0, 1, 2, 3}, 0, 0);
+  auto b = finish_with(small, {3, 1, 0, 2}, 2, 0);
   ASSERT_TRUE(a.ok()) << a.error().message;
   ASSERT_TRUE(b.ok()) << b.error().message;
   EXPECT_EQ(a.value().mesh.triangle_count(), 8u);
@@ -93,12 +104,8 @@ TEST(BooleanAssemble, FinishKeepsCopiedTrianglesAndGivesOneOrderForAnyCarvedOrde
 }
 
 TEST(BooleanAssemble, PiecesBelowMinFragmentAreRemovedAndCounted) {
-  const Mesh solid = tetrahedron(10, glm::vec3(0));
-  const Mesh small = tetrahedron(1, glm::vec3(20, 0, 0));
-  const Combined c = combine(solid, Mesh{});
-  BooleanParams params;
-  params.min_fragment = 10;  // cm²: the small piece has ~2.4, the big one ~237
-  auto r = finish(pieces_of(small, {0, 1, 2, 3}, 0), solid, c, false, params, {});
+  // min_fragment 10 cm²: the small piece has ~2.4, the big one ~237.
+  auto r = finish_with(tetrahedron(1, glm::vec3(20, 0, 0)), {0, 1, 2, 3}, 0, 10);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r.value().mesh.triangle_count(), 4u);
   EXPECT_EQ(r.value().stats.removed_fragment_count, 1u);
@@ -109,15 +116,9 @@ TEST(BooleanAssemble, PiecesBelowMinFragmentAreRemovedAndCounted) {
 TEST(BooleanAssemble, TheRoundingCheckTestsTheChangedCarvedTrianglesAgainstAllOthers) {
   // A small carved tetrahedron pokes through a face of the copied one: its corner (3, 3, 3) is
   // inside, the other three outside, so its three triangles at that corner cross the face.
-  const Mesh solid = tetrahedron(10, glm::vec3(0));
   const Mesh small = tetrahedron(2, glm::vec3(3, 3, 3));
-  const Combined c = combine(solid, Mesh{});
-  BooleanParams params;
-  params.min_fragment = 0;
   auto with = [&](std::vector<char> is_changed) {
-    Pieces p = pieces_of(small, {0, 1, 2, 3}, 0);
-    p.is_changed = std::move(is_changed);
-    return finish(p, solid, c, false, params, {});
+    return finish_with(small, {0, 1, 2, 3}, 0, 0, std::move(is_changed));
   };
   // All tested (no flags): the three crossing triangles and the face they cross. One flagged:
   // it and the face.
