@@ -18,7 +18,15 @@ std::string manifold_problem(const std::vector<Triangle>& triangles, std::uint32
       bucket_by(vertex_count, n, [&](std::size_t c) { return triangles[c / 3][c % 3]; });
   const std::vector<std::uint32_t>& offsets = table.by_start.offsets;
   const std::vector<std::uint32_t>& corners = table.by_start.items;
-  auto head = [&](std::uint32_t c) { return triangles[c / 3][(c % 3 + 1) % 3]; };
+  // Each edge's head, in the buckets' order: the searches below then read one short run of
+  // memory per vertex instead of a triangle per corner.
+  std::vector<std::uint32_t> heads(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const std::uint32_t c = corners[i];
+      heads[i] = triangles[c / 3][(c % 3 + 1) % 3];
+    }
+  });
   table.twin.assign(n, 0);
   // Vertices in parallel ranges. The problem reported is the one a pass in vertex order meets
   // first: each vertex's problem is found in corner order, and the lowest such vertex wins
@@ -31,13 +39,13 @@ std::string manifold_problem(const std::vector<Triangle>& triangles, std::uint32
       std::uint64_t problem = kNone;
       for (std::uint32_t i = offsets[u]; i < offsets[u + 1] && problem == kNone; ++i) {
         const std::uint32_t c = corners[i];
-        const std::uint32_t v = head(c);
+        const std::uint32_t v = heads[i];
         for (std::uint32_t j = i + 1; j < offsets[u + 1]; ++j)
-          if (head(corners[j]) == v) problem = 2 * std::uint64_t{u};
+          if (heads[j] == v) problem = 2 * std::uint64_t{u};
         if (problem != kNone) break;
         bool has_twin = false;
         for (std::uint32_t j = offsets[v]; j < offsets[v + 1]; ++j) {
-          if (head(corners[j]) == u) {
+          if (heads[j] == u) {
             table.twin[c] = corners[j];
             has_twin = true;
             break;
