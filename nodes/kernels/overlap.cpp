@@ -190,6 +190,10 @@ struct Grid {
   void for_each_cell_with_axes(const Box3& b, F&& f) const {
     std::int64_t lo[3], hi[3];
     range(b, lo, hi);
+    for_each_cell_with_axes(lo, hi, f);
+  }
+  template <typename F>
+  void for_each_cell_with_axes(const std::int64_t lo[3], const std::int64_t hi[3], F&& f) const {
     for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
@@ -303,20 +307,41 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     return (among_filter[h / 64] >> (h % 64) & 1) != 0 &&
            std::binary_search(among_cells.begin(), among_cells.end(), c);
   };
+  // Each box's cell range (indices under 2^kAxisBits), computed once: the passes below
+  // enumerate its cells up to three times.
+  struct Cells {
+    std::int32_t lo[3], hi[3];
+  };
+  std::vector<Cells> cells_of(n);
+  auto for_each_cell_of = [&](std::size_t i, auto&& f) {
+    const Cells& k = cells_of[i];
+    const std::int64_t lo[3] = {k.lo[0], k.lo[1], k.lo[2]}, hi[3] = {k.hi[0], k.hi[1], k.hi[2]};
+    grid->for_each_cell_with_axes(lo, hi, f);
+  };
   std::vector<std::uint32_t> offsets(n + 1, 0);
   std::atomic<bool> is_too_spread{false};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      if (grid->count(boxes[i]) > kMaxCellsPerBox) {
+      std::int64_t lo[3], hi[3];
+      grid->range(boxes[i], lo, hi);
+      Cells& k = cells_of[i];
+      for (int a = 0; a < 3; ++a) {
+        k.lo[a] = static_cast<std::int32_t>(lo[a]);
+        k.hi[a] = static_cast<std::int32_t>(hi[a]);
+      }
+      const std::uint64_t cells = static_cast<std::uint64_t>(hi[0] - lo[0] + 1) *
+                                  static_cast<std::uint64_t>(hi[1] - lo[1] + 1) *
+                                  static_cast<std::uint64_t>(hi[2] - lo[2] + 1);
+      if (cells > kMaxCellsPerBox) {
         is_too_spread.store(true, std::memory_order_relaxed);
         return;
       }
       if (!among) {
-        offsets[i + 1] = static_cast<std::uint32_t>(grid->count(boxes[i]));
+        offsets[i + 1] = static_cast<std::uint32_t>(cells);
         continue;
       }
       std::uint32_t count = 0;
-      grid->for_each_cell(boxes[i], [&](std::uint64_t c) { count += is_wanted(c) ? 1 : 0; });
+      for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t) { count += is_wanted(c) ? 1 : 0; });
       offsets[i + 1] = count;
     }
   });
@@ -346,7 +371,7 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     // Boxes that enter no wanted cell (most, with a small `among`) are skipped.
     for (std::size_t i = 0; i < n; ++i)
       if (offsets[i + 1] > offsets[i])
-        grid->for_each_cell(boxes[i], [&](std::uint64_t c) {
+        for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t) {
           if (is_wanted(c)) ++cursor[c + 1];
         });
     for (std::size_t c = 1; c < cursor.size(); ++c) cursor[c] += cursor[c - 1];
@@ -355,7 +380,7 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     runs.push_back(static_cast<std::uint32_t>(total));
     for (std::size_t i = 0; i < n; ++i)
       if (offsets[i + 1] > offsets[i])
-        grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
+        for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t axes) {
           if (is_wanted(c)) entries[cursor[c]++] = entry(i, c, axes);
         });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
@@ -367,7 +392,7 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
         std::uint32_t at = offsets[i];
-        grid->for_each_cell_with_axes(boxes[i], [&](std::uint64_t c, std::uint32_t axes) {
+        for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t axes) {
           if (is_wanted(c)) entries[at++] = entry(i, c, axes);
         });
       }
