@@ -421,49 +421,58 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
   // overlap's low corner, which both boxes enter (Entry::tag). A later entry starts at or after
   // x's low x, so only y and z remain to be compared. Branch-free: whether a candidate passes is
   // as good as random to the branch predictor.
+  // Each cell's entries are copied, with their boxes, into one short array before its sweep:
+  // the sweep then reads memory in order instead of a box per candidate pair.
+  struct Swept {
+    float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;
+    std::uint32_t tag;
+  };
   const Entry* const cell = entries.data();
   const Box3* const box = boxes.data();
-  auto offer = [&](PairBuffer& out, std::uint32_t tag, const Box3& a, std::uint32_t other) {
-    const Box3& b = box[other & kBoxMask];
-    const bool is_pair = ((tag | other) & kAllAxes) == kAllAxes;
+  auto offer = [](PairBuffer& out, const Swept& a, const Swept& b) {
+    const bool is_pair = ((a.tag | b.tag) & kAllAxes) == kAllAxes;
     const bool is_touching =
-        (a.lo.y <= b.hi.y) & (b.lo.y <= a.hi.y) & (a.lo.z <= b.hi.z) & (b.lo.z <= a.hi.z);
-    out.add_if(is_pair & is_touching, tag & kBoxMask, other & kBoxMask);
+        (a.lo_y <= b.hi_y) & (b.lo_y <= a.hi_y) & (a.lo_z <= b.hi_z) & (b.lo_z <= a.hi_z);
+    out.add_if(is_pair & is_touching, a.tag & kBoxMask, b.tag & kBoxMask);
   };
   // Every y after x in the sweep, for the x that `is_first` picks.
-  auto sweep_after = [&](PairBuffer& out, std::uint32_t begin, std::uint32_t end, auto&& is_first) {
-    for (std::uint32_t x = begin; x < end; ++x) {
-      const std::uint32_t tag = cell[x].tag;
-      if (!is_first(tag)) continue;
-      const Box3 a = box[tag & kBoxMask];
-      for (std::uint32_t y = x + 1; y < end && cell[y].lo_x <= a.hi.x; ++y)
-        offer(out, tag, a, cell[y].tag);
+  auto sweep_after = [&](PairBuffer& out, const std::vector<Swept>& run, auto&& is_first) {
+    const std::size_t end = run.size();
+    for (std::size_t x = 0; x < end; ++x) {
+      const Swept a = run[x];
+      if (!is_first(a.tag)) continue;
+      for (std::size_t y = x + 1; y < end && run[y].lo_x <= a.hi_x; ++y) offer(out, a, run[y]);
     }
   };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
     PairBuffer out(batch);
+    std::vector<Swept> run;
     std::vector<std::uint32_t> chosen;  // with `among`: the cell's entries of chosen boxes
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
       const std::uint32_t begin = runs[k], end = runs[k + 1];
+      run.resize(end - begin);
+      for (std::uint32_t i = begin; i < end; ++i) {
+        const Box3& b = box[cell[i].box()];
+        run[i - begin] = Swept{b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z, cell[i].tag};
+      }
       if (!among) {
-        sweep_after(out, begin, end, [](std::uint32_t) { return true; });
+        sweep_after(out, run, [](std::uint32_t) { return true; });
         continue;
       }
       // A pair with a chosen box is swept from whichever of the two comes first: from a chosen
       // box, against every later entry; from another box, against the later chosen ones only.
       // So the sweep costs the chosen boxes' pairs plus one pass over the cell, not all pairs.
-      sweep_after(out, begin, end, [](std::uint32_t tag) { return (tag & kAmong) != 0; });
+      sweep_after(out, run, [](std::uint32_t tag) { return (tag & kAmong) != 0; });
       chosen.clear();
-      for (std::uint32_t x = begin; x < end; ++x)
-        if (cell[x].tag & kAmong) chosen.push_back(x);
+      for (std::uint32_t x = 0; x < run.size(); ++x)
+        if (run[x].tag & kAmong) chosen.push_back(x);
       std::size_t next = 0;  // the first chosen entry after x
-      for (std::uint32_t x = begin; x < end && next < chosen.size(); ++x) {
+      for (std::uint32_t x = 0; x < run.size() && next < chosen.size(); ++x) {
         while (next < chosen.size() && chosen[next] <= x) ++next;
-        const std::uint32_t tag = cell[x].tag;
-        if (tag & kAmong) continue;
-        const Box3 a = box[tag & kBoxMask];
-        for (std::size_t c = next; c < chosen.size() && cell[chosen[c]].lo_x <= a.hi.x; ++c)
-          offer(out, tag, a, cell[chosen[c]].tag);
+        const Swept a = run[x];
+        if (a.tag & kAmong) continue;
+        for (std::size_t c = next; c < chosen.size() && run[chosen[c]].lo_x <= a.hi_x; ++c)
+          offer(out, a, run[chosen[c]]);
       }
     }
   });
