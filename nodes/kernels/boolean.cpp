@@ -930,23 +930,41 @@ std::string soup_place(const Soup& soup) {
   return centre_text(box);
 }
 
-// The localised route; nothing when it does not apply (no sections, nothing cancelled, caps
-// that would touch the geometry at every margin tried, or a carved span that does not sew back
-// onto its rings), and the caller then carves globally.
+// Whether the localised route can start: both inputs carry their sweep sections and something
+// cancelled (a tube and its tunnel).
+bool is_localisable(const Mesh& solid, const Mesh& cut, const Combined& c) {
+  return c.cancelled > 0 && solid.sections.size() == solid.vertex_count() &&
+         cut.sections.size() == cut.vertex_count();
+}
+
+// The refusal of walls that pass through each other almost everywhere (estimate_overlaps).
+KernelError overlap_refusal(double overlaps) {
+  return KernelError{KernelErrc::kFailed, "solid",
+                     "The walls pass through each other almost everywhere (each triangle "
+                     "touches about " +
+                         std::to_string(std::lround(overlaps)) +
+                         " others; a cave's touch under 60), so carving would take far too "
+                         "long. Lower the Noise amplitude (keep it near the wall thickness, "
+                         "outer_radius - inner_radius) or its scale, or make the tube "
+                         "narrower than its bends."};
+}
+
+// The localised route (is_localisable); nothing when it does not apply (caps that would touch
+// the geometry at every margin tried, or a carved span that does not sew back onto its rings)
+// and the caller then carves globally, or when the overlap estimate taken before the
+// whole-cave test (find_dirty, into `overlaps`) is over kMaxMeanOverlaps, and the caller
+// refuses.
 std::optional<KernelResult<BooleanResult>> carve_locally(
     const Mesh& solid, const Mesh& cut, const Combined& c, const BooleanParams& params,
     TrackingState& state, const std::function<void(double)>& progress,
-    const BooleanStats::Timings& timings, std::optional<KernelError>& failure) {
-  if (c.cancelled == 0 || solid.sections.size() != solid.vertex_count() ||
-      cut.sections.size() != cut.vertex_count()) {
-    return std::nullopt;
-  }
+    const BooleanStats::Timings& timings, std::optional<KernelError>& failure,
+    double& overlaps) {
   BooleanStats stats;
   stats.timings = timings;
   stats.cancelled_face_pairs = c.cancelled;
   Lap lap;
   std::vector<bool> solid_dirty, cut_dirty;
-  find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats);
+  if (!find_dirty(solid, cut, c, solid_dirty, cut_dirty, stats, overlaps)) return std::nullopt;
   stats.timings.broad_phase_ms = lap.next();
   // Whether the input triangle behind a soup origin intersects anything: a cut triangle that
   // cancels a solid one is that triangle reversed.
@@ -1173,37 +1191,31 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   if (auto error = check_arrays(solid, "solid")) return *error;
   if (auto error = check_arrays(cut, "cut")) return *error;
   const Combined combined = combine(solid, cut);
-  // The two inputs' checks and the cost estimate read only `combined`: all three at once, the
-  // errors then reported in a fixed order (solid, cut, cost).
+  // A swept cave's triangle touches the boxes of 10 to 60 others (its neighbours, and the
+  // other passage at a crossing); walls shredded by noise far above the wall thickness, or a
+  // tube far wider than its bends, touch hundreds to thousands, and CGAL would take minutes.
+  // The localised route estimates that on its whole-cave test's own grid, before the test;
+  // otherwise the estimate runs with the inputs' checks. Both read only `combined`: all at
+  // once, the errors then reported in a fixed order (solid, cut, cost).
+  const bool is_local = params.is_localised && is_localisable(solid, cut, combined);
   std::optional<KernelError> solid_error, cut_error;
   double overlaps = 0;
   tbb::parallel_invoke([&] { solid_error = validate(solid, combined, false, "solid"); },
                        [&] { cut_error = validate(cut, combined, true, "cut"); },
-                       [&] { overlaps = estimate_overlaps(solid, cut, combined); });
+                       [&] { if (!is_local) overlaps = estimate_overlaps(solid, cut, combined); });
   if (solid_error) return *solid_error;
   if (cut_error) return *cut_error;
-  // A swept cave's triangle touches the boxes of 10 to 60 others (its neighbours, and the
-  // other passage at a crossing); walls shredded by noise far above the wall thickness, or a
-  // tube far wider than its bends, touch hundreds to thousands, and CGAL would take minutes.
-  if (overlaps > kMaxMeanOverlaps) {
-    return KernelError{KernelErrc::kFailed, "solid",
-                       "The walls pass through each other almost everywhere (each triangle "
-                       "touches about " +
-                           std::to_string(std::lround(overlaps)) +
-                           " others; a cave's touch under 60), so carving would take far too "
-                           "long. Lower the Noise amplitude (keep it near the wall thickness, "
-                           "outer_radius - inner_radius) or its scale, or make the tube "
-                           "narrower than its bends."};
-  }
+  if (overlaps > kMaxMeanOverlaps) return overlap_refusal(overlaps);
   timings.check_ms = lap.next();
   std::optional<KernelError> local_failure;
-  if (params.is_localised) {
-    if (auto local =
-            carve_locally(solid, cut, combined, params, state, progress, timings, local_failure)) {
+  if (is_local) {
+    if (auto local = carve_locally(solid, cut, combined, params, state, progress, timings,
+                                   local_failure, overlaps)) {
       // A cluster that rounds badly may round cleanly when carved with everything else.
       if (local->ok()) return std::move(*local);
       local_failure = local->error();
     }
+    if (overlaps > kMaxMeanOverlaps) return overlap_refusal(overlaps);
   }
   if (solid.triangle_count() + cut.triangle_count() > params.max_global_triangle_count) {
     if (local_failure) return *local_failure;

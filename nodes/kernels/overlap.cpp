@@ -244,12 +244,20 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
 // The grid route; nothing when the boxes do not suit a grid.
 std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
                                              const std::vector<std::uint32_t>* among,
-                                             const PairBatch& batch) {
+                                             const PairBatch& batch,
+                                             const Preview* preview = nullptr) {
   if (boxes.size() > kBoxMask) return std::nullopt;  // past what an Entry's tag holds
   const auto grid = make_grid(boxes);
   if (!grid) return std::nullopt;
   const std::size_t n = boxes.size();
   std::vector<char> is_among;
+  // A preview's sample (never with `among`) is tagged as `among` boxes would be; the full sweep
+  // ignores the tag.
+  std::vector<char> is_sampled;
+  if (preview && !among) {
+    is_sampled.assign(n, 0);
+    for (std::uint32_t i : *preview->sample) is_sampled[i] = 1;
+  }
   // The cells an `among` box touches: a bit per key when the keys are few enough (`wanted`);
   // otherwise sorted and unique, with a bit per hashed key set for each, so that a clear bit
   // proves a cell is not among them without the binary search.
@@ -356,7 +364,8 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
   std::vector<Entry> entries(total);
   std::vector<std::uint32_t> runs;
   auto entry = [&](std::size_t i, std::uint64_t c, std::uint32_t axes) {
-    const std::uint32_t chosen = among && is_among[i] ? kAmong : 0;
+    const std::uint32_t chosen =
+        (among && is_among[i]) || (!is_sampled.empty() && is_sampled[i]) ? kAmong : 0;
     return Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes | chosen};
   };
   // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them; the counts take
@@ -444,38 +453,49 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       for (std::size_t y = x + 1; y < end && run[y].lo_x <= a.hi_x; ++y) offer(out, a, run[y]);
     }
   };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
-    PairBuffer out(batch);
-    std::vector<Swept> run;
-    std::vector<std::uint32_t> chosen;  // with `among`: the cell's entries of chosen boxes
-    for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      const std::uint32_t begin = runs[k], end = runs[k + 1];
-      run.resize(end - begin);
-      for (std::uint32_t i = begin; i < end; ++i) {
-        const Box3& b = box[cell[i].box()];
-        run[i - begin] = Swept{b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z, cell[i].tag};
+  // All pairs of each cell, or (`is_among_sweep`) those with a tagged box, to `to`.
+  auto sweep = [&](const PairBatch& to, bool is_among_sweep) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
+      PairBuffer out(to);
+      std::vector<Swept> run;
+      std::vector<std::uint32_t> chosen;  // with `among`: the cell's entries of chosen boxes
+      for (std::size_t k = r.begin(); k < r.end(); ++k) {
+        const std::uint32_t begin = runs[k], end = runs[k + 1];
+        if (is_among_sweep &&
+            std::none_of(cell + begin, cell + end, [](const Entry& e) { return (e.tag & kAmong) != 0; }))
+          continue;
+        run.resize(end - begin);
+        for (std::uint32_t i = begin; i < end; ++i) {
+          const Box3& b = box[cell[i].box()];
+          run[i - begin] = Swept{b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z, cell[i].tag};
+        }
+        if (!is_among_sweep) {
+          sweep_after(out, run, [](std::uint32_t) { return true; });
+          continue;
+        }
+        // A pair with a chosen box is swept from whichever of the two comes first: from a
+        // chosen box, against every later entry; from another box, against the later chosen
+        // ones only. So the sweep costs the chosen boxes' pairs plus one pass over the cell.
+        sweep_after(out, run, [](std::uint32_t tag) { return (tag & kAmong) != 0; });
+        chosen.clear();
+        for (std::uint32_t x = 0; x < run.size(); ++x)
+          if (run[x].tag & kAmong) chosen.push_back(x);
+        std::size_t next = 0;  // the first chosen entry after x
+        for (std::uint32_t x = 0; x < run.size() && next < chosen.size(); ++x) {
+          while (next < chosen.size() && chosen[next] <= x) ++next;
+          const Swept a = run[x];
+          if (a.tag & kAmong) continue;
+          for (std::size_t c = next; c < chosen.size() && run[chosen[c]].lo_x <= a.hi_x; ++c)
+            offer(out, a, run[chosen[c]]);
+        }
       }
-      if (!among) {
-        sweep_after(out, run, [](std::uint32_t) { return true; });
-        continue;
-      }
-      // A pair with a chosen box is swept from whichever of the two comes first: from a chosen
-      // box, against every later entry; from another box, against the later chosen ones only.
-      // So the sweep costs the chosen boxes' pairs plus one pass over the cell, not all pairs.
-      sweep_after(out, run, [](std::uint32_t tag) { return (tag & kAmong) != 0; });
-      chosen.clear();
-      for (std::uint32_t x = 0; x < run.size(); ++x)
-        if (run[x].tag & kAmong) chosen.push_back(x);
-      std::size_t next = 0;  // the first chosen entry after x
-      for (std::uint32_t x = 0; x < run.size() && next < chosen.size(); ++x) {
-        while (next < chosen.size() && chosen[next] <= x) ++next;
-        const Swept a = run[x];
-        if (a.tag & kAmong) continue;
-        for (std::size_t c = next; c < chosen.size() && run[chosen[c]].lo_x <= a.hi_x; ++c)
-          offer(out, a, run[chosen[c]]);
-      }
-    }
-  });
+    });
+  };
+  if (!is_sampled.empty()) {
+    sweep(preview->batch, true);
+    if (!preview->go_on()) return KernelResult<bool>(false);
+  }
+  sweep(batch, among != nullptr);
   return KernelResult<bool>(true);
 }
 
@@ -487,6 +507,20 @@ KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
   if (boxes.empty() || (among && among->empty())) return true;
   if (auto done = grid_pairs(boxes, among, batch)) return std::move(*done);
   return embree_pairs(boxes, among, batch);
+}
+
+KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
+                                             const Preview& preview, const PairBatch& batch) {
+  if (boxes.empty()) return true;
+  if (preview.sample->empty()) {
+    if (!preview.go_on()) return false;
+    return for_each_overlapping_pair(boxes, nullptr, batch);
+  }
+  if (auto done = grid_pairs(boxes, nullptr, batch, &preview)) return std::move(*done);
+  auto looked = embree_pairs(boxes, preview.sample, preview.batch);
+  if (!looked.ok()) return looked;
+  if (!preview.go_on()) return false;
+  return embree_pairs(boxes, nullptr, batch);
 }
 
 }  // namespace grotto::kernels

@@ -42,4 +42,18 @@ KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
                                              const std::vector<std::uint32_t>* among,
                                              const PairBatch& batch);
 
+// A look at part of the work before all of it, on the same grid: the pairs of `sample`'s boxes
+// (indices into `boxes`, as `among`) go to `batch` first, then `go_on` says whether the full
+// pass runs. A cost estimate from a sample then needs no grid of its own.
+struct Preview {
+  const std::vector<std::uint32_t>* sample = nullptr;
+  PairBatch batch;
+  std::function<bool()> go_on;
+};
+
+// for_each_overlapping_pair over all pairs, after `preview`: true when the full pass ran, false
+// when `preview.go_on` stopped it.
+KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
+                                             const Preview& preview, const PairBatch& batch);
+
 }  // namespace grotto::kernels

@@ -32,52 +32,14 @@ float float_above(double x) {
 // Predicts the intersection work before doing it: the boxes of a fixed sample of triangles are
 // collided with all boxes, giving the mean number of other boxes a triangle's box touches. The
 // solid, boxes [0, solid_count), and the cut, the rest, are sampled apart and the larger mean is
-// returned: a cut shredded by noise is a small part of the triangles, and would vanish in one
-// mean over both. The sample is kOverlapRuns runs of consecutive triangles, evenly spread: a
-// mesh's neighbouring triangles are mostly neighbours in its list too (a sweep's are ring by
-// ring), so the sample touches few grid cells and the collision sorts and sweeps only what is
-// in them (every k-th triangle alone touched most of the cave's cells: 2.2 of the paper cave's
-// 36 ms on one core). Linear in the triangle count for any geometry (the samples are at most
-// kOverlapSample triangles each, and Embree's collision is output-sensitive).
-constexpr std::size_t kOverlapSample = 256;
-constexpr std::size_t kOverlapRuns = 8;
+// returned (OverlapSample).
 double mean_box_overlaps(const std::vector<Box3>& boxes, std::size_t solid_count) {
-  const std::size_t ends[2] = {solid_count, boxes.size()};
-  std::vector<std::uint32_t> sample;
-  std::vector<std::int8_t> part_of(boxes.size(), -1);  // -1: not sampled
-  std::size_t sampled[2] = {0, 0};
-  for (int part = 0; part < 2; ++part) {
-    const std::size_t begin = part == 0 ? 0 : solid_count;
-    const std::size_t size = ends[part] - begin;
-    const std::size_t run = std::max<std::size_t>(1, kOverlapSample / kOverlapRuns);
-    const std::size_t stride = std::max(run, size / kOverlapRuns);
-    for (std::size_t first = begin; first < ends[part]; first += stride) {
-      for (std::size_t t = first; t < std::min(first + run, ends[part]); ++t) {
-        sample.push_back(static_cast<std::uint32_t>(t));
-        part_of[t] = static_cast<std::int8_t>(part);
-        ++sampled[part];
-      }
-    }
-  }
-  if (sample.empty()) return 0;
-  std::atomic<std::uint64_t> touching[2] = {0, 0};
-  auto count = [&](const BoxPair* pairs, std::size_t n) {
-    std::uint64_t found[2] = {0, 0};
-    for (std::size_t k = 0; k < n; ++k)
-      for (const std::uint32_t x : {pairs[k].first, pairs[k].second})
-        if (part_of[x] >= 0) ++found[part_of[x]];
-    for (int part = 0; part < 2; ++part)
-      if (found[part] > 0) touching[part].fetch_add(found[part], std::memory_order_relaxed);
-  };
-  auto done = for_each_overlapping_pair(boxes, &sample, count);
+  OverlapSample sample(boxes.size(), [&](std::size_t i) { return i < solid_count ? 0 : 1; });
+  if (sample.boxes().empty()) return 0;
+  auto done = for_each_overlapping_pair(
+      boxes, &sample.boxes(), [&](const BoxPair* pairs, std::size_t n) { sample.count(pairs, n); });
   if (!done.ok()) throw std::runtime_error(done.error().message);
-  double most = 0;
-  for (int part = 0; part < 2; ++part) {
-    if (sampled[part] > 0)
-      most = std::max(most, static_cast<double>(touching[part].load()) /
-                                static_cast<double>(sampled[part]));
-  }
-  return most;
+  return sample.mean();
 }
 
 }  // namespace
@@ -330,8 +292,54 @@ bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& tri
 // were marked. When `among` is given, only pairs with at least one triangle in it are tested.
 // The broad phase is Embree's BVH collision on all cores; the marks do not depend on the
 // schedule.
-std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
-                              const std::vector<bool>* among, std::vector<bool>& marks) {
+OverlapSample::OverlapSample(std::size_t box_count, const std::function<int(std::size_t)>& part_of)
+    : part_of_(box_count, -1) {
+  std::vector<std::uint32_t> members[2];
+  for (std::size_t i = 0; i < box_count; ++i) {
+    const int part = part_of(i);
+    if (part == 0 || part == 1) members[part].push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t run = kOverlapSample / kOverlapRuns;
+  for (int part = 0; part < 2; ++part) {
+    const std::vector<std::uint32_t>& m = members[part];
+    const std::size_t stride = std::max(run, m.size() / kOverlapRuns);
+    for (std::size_t first = 0; first < m.size(); first += stride) {
+      for (std::size_t k = first; k < std::min(first + run, m.size()); ++k) {
+        boxes_.push_back(m[k]);
+        part_of_[m[k]] = static_cast<std::int8_t>(part);
+        ++sampled_[part];
+      }
+    }
+  }
+  std::sort(boxes_.begin(), boxes_.end());
+}
+
+void OverlapSample::count(const BoxPair* pairs, std::size_t n) {
+  std::uint64_t found[2] = {0, 0};
+  for (std::size_t k = 0; k < n; ++k)
+    for (const std::uint32_t x : {pairs[k].first, pairs[k].second})
+      if (part_of_[x] >= 0) ++found[part_of_[x]];
+  for (int part = 0; part < 2; ++part)
+    if (found[part] > 0) touching_[part].fetch_add(found[part], std::memory_order_relaxed);
+}
+
+double OverlapSample::mean() const {
+  double most = 0;
+  for (int part = 0; part < 2; ++part) {
+    if (sampled_[part] > 0)
+      most = std::max(most, static_cast<double>(touching_[part].load()) /
+                                static_cast<double>(sampled_[part]));
+  }
+  return most;
+}
+
+namespace {
+
+// mark_intersecting, with the broad phase's `preview` first when given (nothing when it stops).
+std::optional<std::size_t> mark_pairs(const std::vector<Point>& points,
+                                      const std::vector<Tri>& triangles,
+                                      const std::vector<bool>* among, const Preview* preview,
+                                      std::vector<bool>& marks) {
   std::vector<Box3> boxes(triangles.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size()), [&](const auto& r) {
     for (std::size_t t = r.begin(); t < r.end(); ++t) {
@@ -391,8 +399,10 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
       hit[t].store(1, std::memory_order_relaxed);
     }
   };
-  auto done = for_each_overlapping_pair(boxes, among ? &first : nullptr, test);
+  auto done = preview ? for_each_overlapping_pair(boxes, *preview, test)
+                      : for_each_overlapping_pair(boxes, among ? &first : nullptr, test);
   if (!done.ok()) throw std::runtime_error(done.error().message);
+  if (!done.value()) return std::nullopt;
   marks.assign(triangles.size(), false);
   std::size_t count = 0;
   for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -402,6 +412,18 @@ std::size_t mark_intersecting(const std::vector<Point>& points, const std::vecto
   return count;
 }
 
+}  // namespace
+
+std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
+                              const std::vector<bool>* among, std::vector<bool>& marks) {
+  return *mark_pairs(points, triangles, among, nullptr, marks);
+}
+
+std::optional<std::size_t> mark_intersecting(const std::vector<Point>& points,
+                                             const std::vector<Tri>& triangles,
+                                             const Preview& preview, std::vector<bool>& marks) {
+  return mark_pairs(points, triangles, nullptr, &preview, marks);
+}
 
 // One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
 // degenerate triangles.

@@ -7,8 +7,10 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include <glm/vec3.hpp>
 
 #include "nodes/kernels/mesh_checks.hpp"
+#include "nodes/kernels/overlap.hpp"
 #include "nodes/kernels/result.hpp"
 #include "nodes/kernels/topology.hpp"
 #include "nodes/kernels/types.hpp"
@@ -105,6 +108,11 @@ bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& tri
 // schedule. Throws std::runtime_error when the broad phase cannot run.
 std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
                               const std::vector<bool>* among, std::vector<bool>& marks);
+// The same over all pairs, after the broad phase's `preview` (nodes/kernels/overlap.hpp) on the
+// same grid; nothing (and no marks) when the preview stopped it.
+std::optional<std::size_t> mark_intersecting(const std::vector<Point>& points,
+                                             const std::vector<Tri>& triangles,
+                                             const Preview& preview, std::vector<bool>& marks);
 
 // One input on the combined weld: a closed, consistently oriented, outward 2-manifold without
 // degenerate triangles; otherwise kInvalidInput naming `port`.
@@ -116,6 +124,33 @@ std::optional<KernelError> validate(const Mesh& m, const Combined& c, bool is_cu
 // Above this mean number of touching boxes per triangle the carve is refused before CGAL runs:
 // a swept cave's triangle touches 10 to 60 others.
 constexpr double kMaxMeanOverlaps = 80;
+
+// The sample behind the overlap estimate, over two parts of a list of boxes (the solid's and
+// the cut's, sampled apart: a cut shredded by noise is a small part of the triangles, and would
+// vanish in one mean over both). Each part's sample is kOverlapRuns runs of consecutive members,
+// evenly spread, at most kOverlapSample boxes: a mesh's neighbouring triangles are mostly
+// neighbours in its list too (a sweep's are ring by ring), so the sample touches few grid
+// cells, and the collision sorts and sweeps only what is in them (every k-th triangle alone
+// touched most of the cave's cells: 2.2 of the paper cave's 36 ms on one core).
+constexpr std::size_t kOverlapSample = 256;
+constexpr std::size_t kOverlapRuns = 8;
+class OverlapSample {
+ public:
+  // part_of(i): 0 or 1, the part box i belongs to; anything else, neither.
+  OverlapSample(std::size_t box_count, const std::function<int(std::size_t)>& part_of);
+  // The sampled boxes, ascending (for_each_overlapping_pair's `among`, or a Preview's sample).
+  const std::vector<std::uint32_t>& boxes() const { return boxes_; }
+  // Counts the broad phase's pairs of sampled boxes (a PairBatch; thread-safe).
+  void count(const BoxPair* pairs, std::size_t n);
+  // The larger of the two parts' mean number of boxes a sampled box touches.
+  double mean() const;
+
+ private:
+  std::vector<std::uint32_t> boxes_;
+  std::vector<std::int8_t> part_of_;  // -1: not sampled
+  std::size_t sampled_[2] = {0, 0};
+  std::atomic<std::uint64_t> touching_[2] = {0, 0};
+};
 
 // The mean number of other boxes a sampled triangle's box touches, over the solid's
 // uncancelled triangles and the cut's (each sampled apart, the larger mean returned). Linear

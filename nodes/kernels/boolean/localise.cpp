@@ -224,8 +224,9 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
   return out;
 }
 
-void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
-                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats) {
+bool find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
+                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats,
+                double& overlaps) {
   // On the weld groups directly: every group is a point (unused ones cost nothing but a copy).
   std::vector<Point> points(c.group_position.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size()), [&](const auto& r) {
@@ -243,13 +244,27 @@ void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
   });
   for (std::size_t i = 0; i < discs.size(); ++i)
     triangles[solid.triangle_count() + i] = c.corners(cut, discs[i], true);
+  const std::size_t solid_count = solid.triangle_count();
+  OverlapSample sample(triangles.size(), [&](std::size_t i) {
+    return i < solid_count && !c.solid_gone[i] ? 0 : 1;
+  });
+  Preview preview;
+  preview.sample = &sample.boxes();
+  preview.batch = [&](const BoxPair* pairs, std::size_t n) { sample.count(pairs, n); };
+  preview.go_on = [&] {
+    overlaps = sample.mean();
+    return overlaps <= kMaxMeanOverlaps;
+  };
   std::vector<bool> marks;
-  stats.solid_self_intersections = mark_intersecting(points, triangles, nullptr, marks);
+  const auto marked = mark_intersecting(points, triangles, preview, marks);
+  if (!marked) return false;
+  stats.solid_self_intersections = *marked;
   solid_dirty.assign(marks.begin(),
                      marks.begin() + static_cast<std::ptrdiff_t>(solid.triangle_count()));
   cut_dirty.assign(cut.triangle_count(), false);
   for (std::size_t i = 0; i < discs.size(); ++i)
     cut_dirty[discs[i]] = marks[solid.triangle_count() + i];
+  return true;
 }
 
 bool is_clean_span(const Soup& span, const std::function<bool(std::int64_t)>& is_dirty) {

@@ -63,9 +63,13 @@ class SoupBuilder {
 
 // Triangles that intersect another one anywhere but at shared corners: the solid's triangles
 // and the cut's uncancelled ones (the end discs; the rest of the cut is the solid's inner wall).
-// Sets stats.solid_self_intersections to how many were marked.
-void find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
-                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats);
+// Sets stats.solid_self_intersections to how many were marked. First, on the same grid, the
+// overlap estimate (estimate_overlaps' sample: the solid's uncancelled triangles, and the cut's,
+// for whose cancelled ones the solid triangles they cancel stand, the same boxes) is taken into
+// `overlaps`; when it is over kMaxMeanOverlaps nothing is marked and the result is false.
+bool find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
+                std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats,
+                double& overlaps);
 
 struct Localisation {
   std::vector<std::int32_t> solid_span;  // per solid triangle: the carved span it is in, or -1
