@@ -149,6 +149,47 @@ TEST(Overlap, ClustersFarApartArePairedWithinEach) {
   EXPECT_EQ(reported(boxes, &among), expected_among);
 }
 
+TEST(Overlap, APreviewGetsItsSamplesPairsFirstAndCanStopTheFullPass) {
+  // On the grid (small boxes) and on the BVH (one box spanning everything): the preview's pairs
+  // are exactly those with a sampled box, they all come before any pair of the full pass, and
+  // the full pass gives every pair when the preview lets it go on, none when it does not.
+  auto spread = small_boxes(2000, 5);
+  spread.push_back(Box3{glm::vec3(-1000.0f), glm::vec3(5000.0f, 5000.0f, 60.0f)});
+  for (const auto& boxes : {small_boxes(3000, 4), spread}) {
+    std::vector<std::uint32_t> sample;
+    for (std::uint32_t i = 0; i < boxes.size(); i += 41) sample.push_back(i);
+    const auto expected_sample = brute_force(boxes, &sample);
+    ASSERT_GT(expected_sample.size(), 50u);
+    for (bool is_going_on : {true, false}) {
+      std::mutex lock;
+      std::set<Pair> previewed, all;
+      bool is_full_started = false, is_previewed_after_full = false;
+      Preview preview;
+      preview.sample = &sample;
+      preview.batch = [&](const BoxPair* pairs, std::size_t n) {
+        std::lock_guard<std::mutex> guard(lock);
+        is_previewed_after_full = is_previewed_after_full || is_full_started;
+        for (std::size_t k = 0; k < n; ++k)
+          previewed.emplace(std::min(pairs[k].first, pairs[k].second),
+                            std::max(pairs[k].first, pairs[k].second));
+      };
+      preview.go_on = [&] { return is_going_on; };
+      auto done = for_each_overlapping_pair(boxes, preview, [&](const BoxPair* pairs, std::size_t n) {
+        std::lock_guard<std::mutex> guard(lock);
+        is_full_started = true;
+        for (std::size_t k = 0; k < n; ++k)
+          all.emplace(std::min(pairs[k].first, pairs[k].second),
+                      std::max(pairs[k].first, pairs[k].second));
+      });
+      ASSERT_TRUE(done.ok());
+      EXPECT_EQ(done.value(), is_going_on);
+      EXPECT_EQ(previewed, expected_sample);
+      EXPECT_FALSE(is_previewed_after_full);
+      EXPECT_EQ(all, is_going_on ? brute_force(boxes, nullptr) : std::set<Pair>{});
+    }
+  }
+}
+
 TEST(Overlap, IdenticalAndFlatBoxesPairUp) {
   std::vector<Box3> boxes(40, Box3{glm::vec3(1.0f, 2.0f, 3.0f), glm::vec3(1.0f, 5.0f, 3.0f)});
   const auto expected = brute_force(boxes, nullptr);
