@@ -957,8 +957,7 @@ KernelError overlap_refusal(double overlaps) {
 std::optional<KernelResult<BooleanResult>> carve_locally(
     const Mesh& solid, const Mesh& cut, const Combined& c, const BooleanParams& params,
     TrackingState& state, const std::function<void(double)>& progress,
-    const BooleanStats::Timings& timings, std::optional<KernelError>& failure,
-    double& overlaps) {
+    const BooleanStats::Timings& timings, std::optional<KernelError>& failure, double& overlaps) {
   BooleanStats stats;
   stats.timings = timings;
   stats.cancelled_face_pairs = c.cancelled;
@@ -1202,7 +1201,9 @@ KernelResult<BooleanResult> run(const Mesh& solid, const Mesh& cut, const Boolea
   double overlaps = 0;
   tbb::parallel_invoke([&] { solid_error = validate(solid, combined, false, "solid"); },
                        [&] { cut_error = validate(cut, combined, true, "cut"); },
-                       [&] { if (!is_local) overlaps = estimate_overlaps(solid, cut, combined); });
+                       [&] {
+                         if (!is_local) overlaps = estimate_overlaps(solid, cut, combined);
+                       });
   if (solid_error) return *solid_error;
   if (cut_error) return *cut_error;
   if (overlaps > kMaxMeanOverlaps) return overlap_refusal(overlaps);

@@ -461,8 +461,8 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       std::vector<std::uint32_t> chosen;  // with `among`: the cell's entries of chosen boxes
       for (std::size_t k = r.begin(); k < r.end(); ++k) {
         const std::uint32_t begin = runs[k], end = runs[k + 1];
-        if (is_among_sweep &&
-            std::none_of(cell + begin, cell + end, [](const Entry& e) { return (e.tag & kAmong) != 0; }))
+        if (is_among_sweep && std::none_of(cell + begin, cell + end,
+                                           [](const Entry& e) { return (e.tag & kAmong) != 0; }))
           continue;
         run.resize(end - begin);
         for (std::uint32_t i = begin; i < end; ++i) {
@@ -509,8 +509,8 @@ KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
   return embree_pairs(boxes, among, batch);
 }
 
-KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
-                                             const Preview& preview, const PairBatch& batch) {
+KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes, const Preview& preview,
+                                             const PairBatch& batch) {
   if (boxes.empty()) return true;
   if (preview.sample->empty()) {
     if (!preview.go_on()) return false;

@@ -53,7 +53,7 @@ struct Preview {
 
 // for_each_overlapping_pair over all pairs, after `preview`: true when the full pass ran, false
 // when `preview.go_on` stopped it.
-KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes,
-                                             const Preview& preview, const PairBatch& batch);
+KernelResult<bool> for_each_overlapping_pair(const std::vector<Box3>& boxes, const Preview& preview,
+                                             const PairBatch& batch);
 
 }  // namespace grotto::kernels

@@ -55,9 +55,8 @@ Pieces pieces_of(const Mesh& small, const std::vector<int>& order, int turn) {
 
 // finish() on a copied tetrahedron of size 10 at the origin and `small`'s triangles carved, in
 // `order`, each rotated by `turn`, with Pieces::is_changed set to `is_changed`.
-KernelResult<BooleanResult> finish_with(const Mesh& small, const std::vector<int>& order,
-                                        int turn, double min_fragment,
-                                        std::vector<char> is_changed = {}) {
+KernelResult<BooleanResult> finish_with(const Mesh& small, const std::vector<int>& order, int turn,
+                                        double min_fragment, std::vector<char> is_changed = {}) {
   const Mesh solid = tetrahedron(10, glm::vec3(0));
   const Combined c = combine(solid, Mesh{});
   BooleanParams params;

@@ -174,13 +174,14 @@ TEST(Overlap, APreviewGetsItsSamplesPairsFirstAndCanStopTheFullPass) {
                             std::max(pairs[k].first, pairs[k].second));
       };
       preview.go_on = [&] { return is_going_on; };
-      auto done = for_each_overlapping_pair(boxes, preview, [&](const BoxPair* pairs, std::size_t n) {
-        std::lock_guard<std::mutex> guard(lock);
-        is_full_started = true;
-        for (std::size_t k = 0; k < n; ++k)
-          all.emplace(std::min(pairs[k].first, pairs[k].second),
-                      std::max(pairs[k].first, pairs[k].second));
-      });
+      auto done =
+          for_each_overlapping_pair(boxes, preview, [&](const BoxPair* pairs, std::size_t n) {
+            std::lock_guard<std::mutex> guard(lock);
+            is_full_started = true;
+            for (std::size_t k = 0; k < n; ++k)
+              all.emplace(std::min(pairs[k].first, pairs[k].second),
+                          std::max(pairs[k].first, pairs[k].second));
+          });
       ASSERT_TRUE(done.ok());
       EXPECT_EQ(done.value(), is_going_on);
       EXPECT_EQ(previewed, expected_sample);

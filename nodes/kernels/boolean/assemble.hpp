@@ -118,11 +118,12 @@ std::string centre_text(const CGAL::Bbox_3& box);
 // The float32 mesh as a consumer sees it (bit-identical positions welded) is checked to be a
 // closed 2-manifold, and around the carved triangles (the copied ones are input triangles,
 // already checked; of the carved ones, those Pieces::is_changed names) free of intersections
-// and flat triangles created by rounding (when params.check_rounding). Then connected pieces (triangles sharing an edge) below min_fragment
-// are removed, carved triangles are put in a canonical order (each rotated to its smallest
-// corner, then sorted: CGAL's face order can change from run to run for the same geometry)
-// ahead of the copied ones in input order, and vertices are numbered by first use. Adds its
-// time to stats.timings.finish_ms. Errors: kFailed, with the place of the problem.
+// and flat triangles created by rounding (when params.check_rounding). Then connected pieces
+// (triangles sharing an edge) below min_fragment are removed, carved triangles are put in a
+// canonical order (each rotated to its smallest corner, then sorted: CGAL's face order can change
+// from run to run for the same geometry) ahead of the copied ones in input order, and vertices are
+// numbered by first use. Adds its time to stats.timings.finish_ms. Errors: kFailed, with the place
+// of the problem.
 KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
                                    bool has_uvs, const BooleanParams& params, BooleanStats stats);
 

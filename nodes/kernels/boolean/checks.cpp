@@ -327,8 +327,8 @@ double OverlapSample::mean() const {
   double most = 0;
   for (int part = 0; part < 2; ++part) {
     if (sampled_[part] > 0)
-      most = std::max(most, static_cast<double>(touching_[part].load()) /
-                                static_cast<double>(sampled_[part]));
+      most = std::max(
+          most, static_cast<double>(touching_[part].load()) / static_cast<double>(sampled_[part]));
   }
   return most;
 }

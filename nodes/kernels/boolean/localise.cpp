@@ -245,9 +245,8 @@ bool find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
   for (std::size_t i = 0; i < discs.size(); ++i)
     triangles[solid.triangle_count() + i] = c.corners(cut, discs[i], true);
   const std::size_t solid_count = solid.triangle_count();
-  OverlapSample sample(triangles.size(), [&](std::size_t i) {
-    return i < solid_count && !c.solid_gone[i] ? 0 : 1;
-  });
+  OverlapSample sample(triangles.size(),
+                       [&](std::size_t i) { return i < solid_count && !c.solid_gone[i] ? 0 : 1; });
   Preview preview;
   preview.sample = &sample.boxes();
   preview.batch = [&](const BoxPair* pairs, std::size_t n) { sample.count(pairs, n); };
