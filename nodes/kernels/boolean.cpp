@@ -327,7 +327,7 @@ bool to_closed_mesh(const Soup& soup, SurfaceMesh& out) {
   out.clear();
   if (soup.triangles.empty() || !is_closed_manifold_soup(soup)) return false;
   PMP::polygon_soup_to_polygon_mesh(soup.points, soup.triangles, out);
-  if (out.number_of_faces() != soup.triangles.size() || !CGAL::is_closed(out)) {
+  if (out.number_of_faces() != soup.triangles.size()) {
     out.clear();
     return false;
   }

@@ -54,6 +54,13 @@ std::set<Pair> reported(const std::vector<Box3>& boxes, const std::vector<std::u
   return out;
 }
 
+// Every `step`-th index below `count`: a chosen subset (`among`, a preview's sample).
+std::vector<std::uint32_t> every(std::size_t count, std::uint32_t step) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < count; i += step) out.push_back(i);
+  return out;
+}
+
 // Small boxes scattered over a slab, like a tube's triangles: the grid route.
 std::vector<Box3> small_boxes(std::size_t count, std::uint32_t seed) {
   std::mt19937 rng(seed);
@@ -97,8 +104,7 @@ TEST(Overlap, ReportsPairsThatOnlyShareAFaceOrACorner) {
 
 TEST(Overlap, AmongLimitsPairsToTheChosenBoxes) {
   const auto boxes = small_boxes(3000, 2);
-  std::vector<std::uint32_t> among;
-  for (std::uint32_t i = 0; i < boxes.size(); i += 37) among.push_back(i);
+  const std::vector<std::uint32_t> among = every(boxes.size(), 37);
   const auto expected = brute_force(boxes, &among);
   ASSERT_GT(expected.size(), 50u);
   EXPECT_EQ(reported(boxes, &among), expected);
@@ -109,8 +115,7 @@ TEST(Overlap, AmongReportsEachPairOnceAlsoOnCellBoundaries) {
   // of two chosen cubes must come once, and cells no chosen cube enters must be skipped without
   // losing a pair.
   const std::vector<Box3> boxes = unit_cubes();
-  std::vector<std::uint32_t> among;
-  for (std::uint32_t i = 0; i < boxes.size(); i += 5) among.push_back(i);
+  const std::vector<std::uint32_t> among = every(boxes.size(), 5);
   const auto expected = brute_force(boxes, &among);
   ASSERT_GT(expected.size(), 900u);
   std::size_t repeats = 0;
@@ -142,8 +147,7 @@ TEST(Overlap, ClustersFarApartArePairedWithinEach) {
   std::size_t repeats = 0;
   EXPECT_EQ(reported(boxes, nullptr, &repeats), expected);
   EXPECT_EQ(repeats, 0u);
-  std::vector<std::uint32_t> among;
-  for (std::uint32_t i = 0; i < boxes.size(); i += 29) among.push_back(i);
+  const std::vector<std::uint32_t> among = every(boxes.size(), 29);
   const auto expected_among = brute_force(boxes, &among);
   ASSERT_GT(expected_among.size(), 50u);
   EXPECT_EQ(reported(boxes, &among), expected_among);
@@ -156,8 +160,7 @@ TEST(Overlap, APreviewGetsItsSamplesPairsFirstAndCanStopTheFullPass) {
   auto spread = small_boxes(2000, 5);
   spread.push_back(Box3{glm::vec3(-1000.0f), glm::vec3(5000.0f, 5000.0f, 60.0f)});
   for (const auto& boxes : {small_boxes(3000, 4), spread}) {
-    std::vector<std::uint32_t> sample;
-    for (std::uint32_t i = 0; i < boxes.size(); i += 41) sample.push_back(i);
+    const std::vector<std::uint32_t> sample = every(boxes.size(), 41);
     const auto expected_sample = brute_force(boxes, &sample);
     ASSERT_GT(expected_sample.size(), 50u);
     for (bool is_going_on : {true, false}) {

@@ -288,10 +288,6 @@ bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& tri
   return true;
 }
 
-// Marks every triangle that intersects another (do_triangles_intersect) and returns how many
-// were marked. When `among` is given, only pairs with at least one triangle in it are tested.
-// The broad phase is Embree's BVH collision on all cores; the marks do not depend on the
-// schedule.
 OverlapSample::OverlapSample(std::size_t box_count, const std::function<int(std::size_t)>& part_of)
     : part_of_(box_count, -1) {
   std::vector<std::uint32_t> members[2];
@@ -335,7 +331,8 @@ double OverlapSample::mean() const {
 
 namespace {
 
-// mark_intersecting, with the broad phase's `preview` first when given (nothing when it stops).
+// mark_intersecting (checks.hpp), with the broad phase's `preview` first when given (nothing
+// when it stops).
 std::optional<std::size_t> mark_pairs(const std::vector<Point>& points,
                                       const std::vector<Tri>& triangles,
                                       const std::vector<bool>* among, const Preview* preview,
