@@ -88,6 +88,39 @@ TEST(BooleanLocalise, FarApartDirtyPlacesGiveSpansNumberedAlongTheTube) {
   EXPECT_EQ(merged->span_count, 1u);
 }
 
+TEST(BooleanLocalise, EachTriangleFindsItsSpanAmongManyAlongOneTube) {
+  // Five dirty places along one tube: the spans are searched by station, so a triangle before
+  // the first, between two, inside each and after the last must each find the right answer.
+  const SweepResult tube = straight_tube(52);
+  ASSERT_FALSE(tube.tube.indices.empty());
+  const Combined c = combine(tube.tube, tube.tunnel);
+  const std::uint32_t dirty_at[] = {4, 14, 24, 34, 44};  // each dirty from station s to s + 1
+  std::vector<bool> solid_dirty(tube.tube.triangle_count(), false);
+  const std::vector<bool> cut_dirty(tube.tunnel.triangle_count(), false);
+  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t)
+    for (std::uint32_t s : dirty_at)
+      solid_dirty[t] = solid_dirty[t] || stations(tube.tube, t) == std::pair{s, s + 1};
+  const auto spans = find_spans(tube.tube, tube.tunnel, c, solid_dirty, cut_dirty, 2);
+  ASSERT_TRUE(spans.has_value());
+  ASSERT_EQ(spans->span_count, 5u);
+  std::vector<std::size_t> per_span(5, 0);
+  std::size_t outside = 0;
+  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t) {
+    const auto [lo, hi] = stations(tube.tube, t);
+    std::int32_t expected = -1;
+    for (std::int32_t k = 0; k < 5; ++k)
+      if (lo + 2 >= dirty_at[k] && hi <= dirty_at[k] + 3) expected = k;  // widened by 2
+    EXPECT_EQ(spans->solid_span[t], expected)
+        << "triangle " << t << " stations " << lo << "-" << hi;
+    if (expected < 0)
+      ++outside;
+    else
+      ++per_span[static_cast<std::size_t>(expected)];
+  }
+  EXPECT_GT(outside, 0u);
+  for (std::size_t n : per_span) EXPECT_GT(n, 0u);
+}
+
 TEST(BooleanLocalise, SectionsThatDisagreeAtAWeldedPointGiveNoSpans) {
   SweepResult tube = straight_tube(6);
   ASSERT_FALSE(tube.tube.indices.empty());

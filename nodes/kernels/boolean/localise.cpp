@@ -203,13 +203,22 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
   std::vector<std::uint32_t> span_begin(groups, kNoSpan);
   for (std::size_t i = spans.size(); i-- > 0;)
     span_begin[span_component[i]] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> span_end(groups, 0);
+  for (std::size_t i = 0; i < spans.size(); ++i)
+    span_end[span_component[i]] = static_cast<std::uint32_t>(i + 1);
+  // A component's spans are disjoint and in station order, so the only one that can hold a
+  // triangle is the last that starts at or before its lowest station: a binary search, where a
+  // scan would cost O(spans) for each of the cave's triangles.
   auto span_of = [&](const Tri& t) -> std::int32_t {
     const std::uint32_t k = component[t[0]];
     if (span_begin[k] == kNoSpan) return -1;
     const auto [lo, hi] = stations_of(t);
-    for (std::size_t i = span_begin[k]; i < spans.size() && span_component[i] == k; ++i)
-      if (spans[i].first <= lo && hi <= spans[i].second) return static_cast<std::int32_t>(i);
-    return -1;
+    const auto begin = spans.begin() + span_begin[k], end = spans.begin() + span_end[k];
+    const auto after = std::upper_bound(
+        begin, end, lo, [](std::uint32_t s, const auto& span) { return s < span.first; });
+    if (after == begin) return -1;
+    const auto i = after - 1;
+    return hi <= i->second ? static_cast<std::int32_t>(i - spans.begin()) : -1;
   };
   out.solid_span.resize(solid.triangle_count());
   out.cut_span.resize(cut.triangle_count());
