@@ -18,7 +18,8 @@ graph::NodeDecl declaration() {
   d.doc =
       "Subtracts the passage volume from the tube solid so crossing passages open into each "
       "other: a closed, self-intersection-free cave with normals and UVs";
-  d.version = 2;  // 2: carved span by span (same cave, different triangles)
+  d.version = 3;  // 2: carved span by span; 3: spans widened one by one from no margin (same
+                  // cave, fewer triangles carved)
   d.inputs = {
       {"solid", kMeshType, true, false,
        "Closed solid to carve; may cross itself (e.g. Noise's mesh from Sweep's tube, or Merge)"},

@@ -1008,8 +1008,21 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
     }
   }
   progress(0.15);
-  for (std::uint32_t margin : {1u, 2u, 4u, 8u}) {
-    auto spans = find_spans(solid, cut, c, solid_dirty, cut_dirty, margin);
+  const auto stations = find_stations(solid, cut, c);
+  if (!stations) return std::nullopt;
+  // Spans start without a margin; only a span whose caps touch something widens, to the next
+  // margin, and past the widest the localised route gives up. `previous` is the last try's
+  // spans, whose dirty triangles take their span's next margin (`widened`).
+  constexpr std::uint32_t kMargins[] = {0, 1, 2, 4, 8};
+  std::optional<Localisation> previous;
+  std::vector<std::uint32_t> widened;
+  auto margin_of = [&](bool is_cut, std::size_t t) -> std::uint32_t {
+    if (!previous) return kMargins[0];
+    const std::int32_t span = is_cut ? previous->cut_span[t] : previous->solid_span[t];
+    return span >= 0 ? widened[static_cast<std::size_t>(span)] : kMargins[0];
+  };
+  for (;;) {
+    auto spans = find_spans(solid, cut, c, *stations, solid_dirty, cut_dirty, margin_of);
     if (!spans) return std::nullopt;
     Soup hull_soup, cut_soup;
     SoupBuilder hull_builder(c, hull_soup), cut_builder(c, cut_soup);
@@ -1031,7 +1044,18 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       auto hull_border = close_with_caps(hull_soup, true, next_key);
       auto cut_border = close_with_caps(cut_soup, false, next_key);
       if (!hull_border || !cut_border) return std::nullopt;
-      if (!caps_are_clear(hull_soup, cut_soup)) continue;  // try a wider margin
+      const std::vector<std::int32_t> touching = spans_with_touching_caps(hull_soup, cut_soup);
+      if (!touching.empty()) {
+        widened = spans->margins;
+        for (std::int32_t span : touching) {
+          std::uint32_t& m = widened[static_cast<std::size_t>(span)];
+          const auto next = std::upper_bound(std::begin(kMargins), std::end(kMargins), m);
+          if (next == std::end(kMargins)) return std::nullopt;
+          m = *next;
+        }
+        previous = std::move(spans);
+        continue;  // try again, those spans wider
+      }
       const auto clusters = cluster_spans(hull_soup, cut_soup, spans->span_count);
       std::vector<Soup> hull_parts, cut_parts;
       tbb::parallel_invoke([&] { split_by_cluster(hull_soup, clusters, hull_parts); },

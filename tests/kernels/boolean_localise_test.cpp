@@ -121,6 +121,36 @@ TEST(BooleanLocalise, EachTriangleFindsItsSpanAmongManyAlongOneTube) {
   for (std::size_t n : per_span) EXPECT_GT(n, 0u);
 }
 
+TEST(BooleanLocalise, EachDirtyTriangleWidensByItsOwnMargin) {
+  // Two dirty places: the first without a margin, the second widened by 3. Each span spans its
+  // own margin, and reports the widest margin of its dirty triangles.
+  const SweepResult tube = straight_tube(30);
+  ASSERT_FALSE(tube.tube.indices.empty());
+  const Combined c = combine(tube.tube, tube.tunnel);
+  const auto stations_found = find_stations(tube.tube, tube.tunnel, c);
+  ASSERT_TRUE(stations_found.has_value());
+  std::vector<bool> solid_dirty(tube.tube.triangle_count(), false);
+  const std::vector<bool> cut_dirty(tube.tunnel.triangle_count(), false);
+  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t) {
+    const auto s = stations(tube.tube, t);
+    solid_dirty[t] = s == std::pair<std::uint32_t, std::uint32_t>{5, 6} ||
+                     s == std::pair<std::uint32_t, std::uint32_t>{20, 21};
+  }
+  const auto spans = find_spans(tube.tube, tube.tunnel, c, *stations_found, solid_dirty, cut_dirty,
+                                [&](bool is_cut, std::size_t t) -> std::uint32_t {
+                                  EXPECT_FALSE(is_cut);
+                                  return stations(tube.tube, t).first < 10 ? 0 : 3;
+                                });
+  ASSERT_TRUE(spans.has_value());
+  ASSERT_EQ(spans->span_count, 2u);
+  EXPECT_EQ(spans->margins, (std::vector<std::uint32_t>{0, 3}));
+  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t) {
+    const auto [lo, hi] = stations(tube.tube, t);
+    const std::int32_t expected = lo >= 5 && hi <= 6 ? 0 : lo >= 17 && hi <= 24 ? 1 : -1;
+    EXPECT_EQ(spans->solid_span[t], expected) << "triangle " << t;
+  }
+}
+
 TEST(BooleanLocalise, SectionsThatDisagreeAtAWeldedPointGiveNoSpans) {
   SweepResult tube = straight_tube(6);
   ASSERT_FALSE(tube.tube.indices.empty());
@@ -185,27 +215,29 @@ TEST(BooleanLocalise, ABorderThatIsNotASimpleLoopGetsNoCap) {
   EXPECT_FALSE(close_with_caps(bow, true, next_key).has_value());
 }
 
-TEST(BooleanLocalise, CapsAreClearUnlessATriangleCrossesOne) {
+TEST(BooleanLocalise, OnlyTheSpanOfACapThatATriangleCrossesIsReported) {
   Soup hull = open_box();
+  hull.spans.assign(hull.triangles.size(), 3);  // the box is span 3; its cap takes that span
   std::uint32_t next_key = 100;
   ASSERT_TRUE(close_with_caps(hull, true, next_key).has_value());
-  Soup cut;  // a triangle well inside the box, then one piercing the cap
+  Soup cut;  // a triangle well inside the box (span 5), then one piercing the cap (span 7)
   for (const auto& p : {Point(0.4, 0.4, 0.2), Point(0.6, 0.4, 0.2), Point(0.5, 0.6, 0.2)}) {
     cut.points.push_back(p);
     cut.keys.push_back(200 + static_cast<std::uint32_t>(cut.keys.size()));
   }
   cut.triangles = {{0, 1, 2}};
   cut.origins = {0};
-  cut.spans = {0};
-  EXPECT_TRUE(caps_are_clear(hull, cut));
+  cut.spans = {5};
+  EXPECT_TRUE(spans_with_touching_caps(hull, cut).empty());
   for (const auto& p : {Point(0.45, 0.45, 0.9), Point(0.55, 0.45, 0.9), Point(0.5, 0.5, 1.6)}) {
     cut.points.push_back(p);
     cut.keys.push_back(200 + static_cast<std::uint32_t>(cut.keys.size()));
   }
   cut.triangles.push_back({3, 4, 5});
   cut.origins.push_back(0);
-  cut.spans.push_back(0);
-  EXPECT_FALSE(caps_are_clear(hull, cut));
+  cut.spans.push_back(7);
+  // The cap's span widens; the triangle that crosses it is no cap, and its span stays.
+  EXPECT_EQ(spans_with_touching_caps(hull, cut), std::vector<std::int32_t>{3});
 }
 
 TEST(BooleanLocalise, ASpanIsCleanUnlessItsDirtyTrianglesMeetOrACapIsFlat) {

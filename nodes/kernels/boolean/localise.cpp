@@ -99,7 +99,7 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
   return closed;
 }
 
-bool caps_are_clear(const Soup& hull, const Soup& cut) {
+std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup& cut) {
   // Points by key: weld groups, then the caps' apexes just past them, so an array indexes them.
   std::uint32_t key_count = 0;
   for (const Soup* soup : {&hull, &cut})
@@ -109,8 +109,10 @@ bool caps_are_clear(const Soup& hull, const Soup& cut) {
   std::vector<Point> points;
   std::vector<Tri> triangles;
   std::vector<bool> is_cap;
+  std::vector<std::int32_t> span;
   triangles.reserve(hull.triangles.size() + cut.triangles.size());
   is_cap.reserve(triangles.capacity());
+  span.reserve(triangles.capacity());
   for (const Soup* soup : {&hull, &cut}) {
     for (std::size_t t = 0; t < soup->triangles.size(); ++t) {
       Tri tri;
@@ -125,26 +127,31 @@ bool caps_are_clear(const Soup& hull, const Soup& cut) {
       }
       triangles.push_back(tri);
       is_cap.push_back(soup->origins[t] == kCapOrigin);
+      span.push_back(soup->spans[t]);
     }
   }
   std::vector<bool> marks;
-  return mark_intersecting(points, triangles, &is_cap, marks) == 0;
+  std::vector<std::int32_t> touching;
+  if (mark_intersecting(points, triangles, &is_cap, marks) == 0) return touching;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (marks[t] && is_cap[t]) touching.push_back(span[t]);
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  return touching;
 }
 
-std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const Combined& c,
-                                       const std::vector<bool>& solid_dirty,
-                                       const std::vector<bool>& cut_dirty, std::uint32_t margin) {
+std::optional<Stations> find_stations(const Mesh& solid, const Mesh& cut, const Combined& c) {
   const std::uint32_t groups = c.weld.group_count;
-  std::vector<std::uint32_t> station(groups, kNoStation);
+  Stations out;
+  out.station.assign(groups, kNoStation);
   for (std::size_t v = 0; v < c.positions.size(); ++v) {
     const std::uint32_t s = v < c.cut_base ? solid.sections[v] : cut.sections[v - c.cut_base];
-    std::uint32_t& g = station[c.weld.group[v]];
+    std::uint32_t& g = out.station[c.weld.group[v]];
     if (g == kNoStation) g = s;
     if (g != s || s == kNoStation) return std::nullopt;
   }
-  // Components over both meshes: a tube and its tunnel share the tunnel wall's vertices. Each
-  // group's component is its set's root, read once so that what follows only reads.
-  std::vector<std::uint32_t> component(groups);
+  // Each group's component is its set's root, read once so that what follows only reads.
+  out.component.resize(groups);
   {
     UnionFind connected(groups);
     auto unite = [&](const Tri& t) {
@@ -153,51 +160,76 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
     };
     for (std::size_t t = 0; t < solid.triangle_count(); ++t) unite(c.corners(solid, t, false));
     for (std::size_t t = 0; t < cut.triangle_count(); ++t) unite(c.corners(cut, t, true));
-    for (std::uint32_t g = 0; g < groups; ++g) component[g] = connected.find(g);
+    for (std::uint32_t g = 0; g < groups; ++g) out.component[g] = connected.find(g);
   }
-  // Per component (by its root): station range.
-  std::vector<std::uint32_t> first(groups, kNoStation), last(groups, 0);
+  out.first.assign(groups, kNoStation);
+  out.last.assign(groups, 0);
   for (std::uint32_t g = 0; g < groups; ++g) {
-    const std::uint32_t k = component[g];
-    first[k] = std::min(first[k], station[g]);
-    last[k] = std::max(last[k], station[g]);
+    const std::uint32_t k = out.component[g];
+    out.first[k] = std::min(out.first[k], out.station[g]);
+    out.last[k] = std::max(out.last[k], out.station[g]);
   }
+  return out;
+}
+
+std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const Combined& c,
+                                       const std::vector<bool>& solid_dirty,
+                                       const std::vector<bool>& cut_dirty, std::uint32_t margin) {
+  const auto stations = find_stations(solid, cut, c);
+  if (!stations) return std::nullopt;
+  return find_spans(solid, cut, c, *stations, solid_dirty, cut_dirty,
+                    [margin](bool, std::size_t) { return margin; });
+}
+
+std::optional<Localisation> find_spans(
+    const Mesh& solid, const Mesh& cut, const Combined& c, const Stations& stations,
+    const std::vector<bool>& solid_dirty, const std::vector<bool>& cut_dirty,
+    const std::function<std::uint32_t(bool is_cut, std::size_t triangle)>& margin_of) {
+  const std::uint32_t groups = c.weld.group_count;
+  const std::vector<std::uint32_t>& station = stations.station;
+  const std::vector<std::uint32_t>& component = stations.component;
+  const std::vector<std::uint32_t>& first = stations.first;
+  const std::vector<std::uint32_t>& last = stations.last;
   auto stations_of = [&](const Tri& t) {
     return std::pair{std::min({station[t[0]], station[t[1]], station[t[2]]}),
                      std::max({station[t[0]], station[t[1]], station[t[2]]})};
   };
-  // The stations that must be carved, as (component, first, last), in component order.
+  // The stations that must be carved, as (component, first, last) and the margin they were
+  // widened by, in component order.
   struct Interval {
-    std::uint32_t component, lo, hi;
+    std::uint32_t component, lo, hi, margin;
     bool operator<(const Interval& o) const {
-      return std::tie(component, lo, hi) < std::tie(o.component, o.lo, o.hi);
+      return std::tie(component, lo, hi, margin) < std::tie(o.component, o.lo, o.hi, o.margin);
     }
   };
   std::vector<Interval> wanted;
-  auto want = [&](const Tri& t) {
+  auto want = [&](const Tri& t, std::uint32_t margin) {
     const std::uint32_t k = component[t[0]];
     const auto [lo, hi] = stations_of(t);
-    wanted.push_back({k, lo - std::min(margin, lo - first[k]), std::min(hi + margin, last[k])});
+    wanted.push_back(
+        {k, lo - std::min(margin, lo - first[k]), std::min(hi + margin, last[k]), margin});
   };
   for (std::size_t t = 0; t < solid.triangle_count(); ++t)
-    if (solid_dirty[t]) want(c.corners(solid, t, false));
+    if (solid_dirty[t]) want(c.corners(solid, t, false), margin_of(false, t));
   for (std::size_t t = 0; t < cut.triangle_count(); ++t)
-    if (cut_dirty[t]) want(c.corners(cut, t, true));
+    if (cut_dirty[t]) want(c.corners(cut, t, true), margin_of(true, t));
   std::sort(wanted.begin(), wanted.end());
   // Merge overlapping or nearly touching intervals into spans, numbered in component order, then
   // along the component; a component's spans are spans[span_begin[k], span_begin[k] + count).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> spans;
   std::vector<std::uint32_t> span_component;
+  Localisation out;
   for (const Interval& i : wanted) {
     if (!spans.empty() && span_component.back() == i.component &&
-        i.lo <= spans.back().second + margin) {
+        i.lo <= spans.back().second + std::max(out.margins.back(), i.margin)) {
       spans.back().second = std::max(spans.back().second, i.hi);
+      out.margins.back() = std::max(out.margins.back(), i.margin);
     } else {
       spans.emplace_back(i.lo, i.hi);
       span_component.push_back(i.component);
+      out.margins.push_back(i.margin);
     }
   }
-  Localisation out;
   out.span_count = spans.size();
   constexpr std::uint32_t kNoSpan = ~std::uint32_t{0};
   std::vector<std::uint32_t> span_begin(groups, kNoSpan);

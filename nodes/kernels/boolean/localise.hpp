@@ -71,16 +71,36 @@ bool find_dirty(const Mesh& solid, const Mesh& cut, const Combined& c,
                 std::vector<bool>& solid_dirty, std::vector<bool>& cut_dirty, BooleanStats& stats,
                 double& overlaps);
 
+// Where each weld group lies along its tube: its cross-section (Mesh::sections) and its
+// connected component over both meshes (a tube and its tunnel share the tunnel wall's vertices),
+// and each component's first and last station. It does not depend on what is dirty: computed
+// once, and read by every find_spans call.
+struct Stations {
+  std::vector<std::uint32_t> station;  // per weld group
+  std::vector<std::uint32_t> component;  // per weld group: its component's root group
+  std::vector<std::uint32_t> first, last;  // per root group: its component's station range
+};
+
+// Empty when the sections are missing or inconsistent (a weld group on two stations).
+std::optional<Stations> find_stations(const Mesh& solid, const Mesh& cut, const Combined& c);
+
 struct Localisation {
   std::vector<std::int32_t> solid_span;  // per solid triangle: the carved span it is in, or -1
   std::vector<std::int32_t> cut_span;  // per cut triangle
+  std::vector<std::uint32_t> margins;  // per span: the widest margin of its dirty triangles
   std::size_t span_count = 0;
 };
 
-// Which triangles lie in spans around the dirty ones, `margin` cross-sections wide on each
-// side; intervals closer than `margin` merge. Spans are numbered by connected component (over
-// both meshes), then along it. Empty when the sections are missing or inconsistent (a weld
-// group on two stations).
+// Which triangles lie in spans around the dirty ones, each dirty triangle widened by its own
+// `margin_of(is_cut, triangle)` cross-sections on each side; intervals closer than the wider of
+// their margins merge. Spans are numbered by connected component (over both meshes), then
+// along it.
+std::optional<Localisation> find_spans(
+    const Mesh& solid, const Mesh& cut, const Combined& c, const Stations& stations,
+    const std::vector<bool>& solid_dirty, const std::vector<bool>& cut_dirty,
+    const std::function<std::uint32_t(bool is_cut, std::size_t triangle)>& margin_of);
+
+// The same with one margin for every dirty triangle, and the stations found first.
 std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const Combined& c,
                                        const std::vector<bool>& solid_dirty,
                                        const std::vector<bool>& cut_dirty, std::uint32_t margin);
@@ -93,15 +113,16 @@ std::optional<Localisation> find_spans(const Mesh& solid, const Mesh& cut, const
 std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_caps(
     Soup& soup, bool is_bulge, std::uint32_t& next_key);
 
-// True when no cap triangle of either soup meets another triangle of either soup anywhere but
-// at shared corners (points are shared by key).
-bool caps_are_clear(const Soup& hull, const Soup& cut);
+// The spans (in order, each once) with a cap triangle, in either soup, that meets another
+// triangle of either soup anywhere but at shared corners (points are shared by key). Empty when
+// every cap is clear.
+std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup& cut);
 
 // Whether one span of a soup (with its caps) is free of flat triangles and of triangles that
-// meet, known without testing all of it once caps_are_clear and find_dirty have run: input
-// triangles are never flat (validate), caps meet no triangle (caps_are_clear), and two input
-// triangles can only meet where both are marked dirty (find_dirty, on the same points). So only
-// the caps' flatness and the pairs among the triangles whose origin `is_dirty` are tested.
+// meet, known without testing all of it once spans_with_touching_caps and find_dirty have run:
+// input triangles are never flat (validate), caps meet no triangle (spans_with_touching_caps), and
+// two input triangles can only meet where both are marked dirty (find_dirty, on the same points).
+// So only the caps' flatness and the pairs among the triangles whose origin `is_dirty` are tested.
 bool is_clean_span(const Soup& span, const std::function<bool(std::int64_t)>& is_dirty);
 
 // Spans whose triangles (caps included) have overlapping bounding boxes are carved together;
