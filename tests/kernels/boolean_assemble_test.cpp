@@ -137,6 +137,41 @@ TEST(BooleanAssemble, TheRoundingCheckTestsTheChangedCarvedTrianglesAgainstAllOt
   EXPECT_EQ(r.value().mesh.triangle_count(), 8u);
 }
 
+TEST(BooleanAssemble, CopiedVerticesShareAnOutputVertexExactlyWhereTheirCornersAreEqual) {
+  auto vertex_count = [](const Mesh& solid, const Pieces& pieces) -> std::size_t {
+    const Combined c = combine(solid, Mesh{});
+    BooleanParams params;
+    params.min_fragment = 0;  // the tetrahedron's ~237 cm^2 stay
+    auto r = finish(pieces, solid, c, false, params, {});
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return r.ok() ? r.value().mesh.vertex_count() : 0;
+  };
+  Pieces all_copied;
+  all_copied.copied = {0, 1, 2, 3};
+  // One corner given twice: the same position and normal merge into one output vertex...
+  Mesh twice = tetrahedron(10, glm::vec3(0));
+  twice.positions.push_back(twice.positions[0]);
+  twice.normals.push_back(twice.normals[0]);
+  twice.indices[9] = 4;  // triangle 3 (0, 3, 2) takes the copy
+  EXPECT_EQ(vertex_count(twice, all_copied), 4u);
+  // ...and stay two with another normal (a hard edge).
+  twice.normals[4] = -twice.normals[0];
+  EXPECT_EQ(vertex_count(twice, all_copied), 5u);
+  // A carved triangle whose corners equal the copied ones (the seam): they share vertices.
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  Pieces seamed;
+  seamed.copied = {0, 1, 2};
+  CornerTriangle carved;
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t v = solid.indices[9 + static_cast<std::size_t>(k)];
+    carved[static_cast<std::size_t>(k)] =
+        make_corner(solid.positions[v], Attributes{solid.normals[v], {}});
+    seamed.seam.push_back(v);  // one weld group per corner of this solid, in vertex order
+  }
+  seamed.carved = {carved};
+  EXPECT_EQ(vertex_count(solid, seamed), 4u);
+}
+
 TEST(BooleanAssemble, AnOpenResultIsRefused) {
   const Mesh solid = tetrahedron(10, glm::vec3(0));
   const Combined c = combine(solid, Mesh{});

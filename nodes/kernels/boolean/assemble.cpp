@@ -202,24 +202,40 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
 
   BooleanResult result;
   Mesh& out = result.mesh;
-  BitsIndex<8> corners(2 * carved.size() + solid.vertex_count());
+  BitsIndex<8> corners(2 * carved.size() + pieces.seam.size());
   out.indices.reserve(3 * count);
+  out.positions.reserve(carved.size() + solid.vertex_count());
+  out.normals.reserve(out.positions.capacity());
+  if (has_uvs) out.uvs.reserve(out.positions.capacity());
+  auto add_vertex = [&](const Corner& corner) {
+    out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
+    out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
+    if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
+  };
   auto emit = [&](const Corner& corner) {
     const auto [id, is_new] =
         corners.try_emplace(corner, static_cast<std::uint32_t>(out.positions.size()));
-    if (is_new) {
-      out.positions.emplace_back(as_float(corner[0]), as_float(corner[1]), as_float(corner[2]));
-      out.normals.emplace_back(as_float(corner[3]), as_float(corner[4]), as_float(corner[5]));
-      if (has_uvs) out.uvs.emplace_back(as_float(corner[6]), as_float(corner[7]));
-    }
+    if (is_new) add_vertex(corner);
     return id;
   };
   for (const CornerTriangle& t : carved)
     for (const Corner& corner : t) out.indices.push_back(emit(corner));
   // Copied triangles keep their vertices: one output vertex per solid vertex (found among the
   // carved corners on the seam), unless the solid has no normals and each face brings its own.
+  // Such a vertex's corner can equal another output corner only where its position is shared:
+  // by a carved corner (then it is among `ids`' positions) or by another solid vertex (in its
+  // weld group). Every other one is a vertex of its own, and `corners` needs no entry for it:
+  // no later corner can equal it either.
   constexpr std::uint32_t kUnset = ~std::uint32_t{0};
   std::vector<std::uint32_t> vertex_of(solid.normals.empty() ? 0 : solid.vertex_count(), kUnset);
+  std::vector<std::uint8_t> solid_vertices_in_group;  // per weld group: 0, 1, or 2 for more
+  if (!vertex_of.empty()) {
+    solid_vertices_in_group.assign(c.weld.group_count, 0);
+    for (std::size_t v = 0; v < solid.vertex_count(); ++v) {
+      std::uint8_t& n = solid_vertices_in_group[c.weld.group[v]];
+      n = n < 2 ? n + 1 : 2;
+    }
+  }
   for (std::size_t i = 0; i < pieces.copied.size(); ++i) {
     if (!is_kept(carved_count + i)) continue;
     const std::uint32_t t = pieces.copied[i];
@@ -237,7 +253,15 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
         a.normal = solid.normals[v];
         if (!solid.uvs.empty()) a.uv = solid.uvs[v];
       }
-      const std::uint32_t id = emit(make_corner(p, a));
+      const Corner corner = make_corner(p, a);
+      std::uint32_t id;
+      if (!vertex_of.empty() && solid_vertices_in_group[c.weld.group[v]] == 1 &&
+          !ids.contains({corner[0], corner[1], corner[2]})) {
+        id = static_cast<std::uint32_t>(out.positions.size());
+        add_vertex(corner);
+      } else {
+        id = emit(corner);
+      }
       if (!vertex_of.empty()) vertex_of[v] = id;
       out.indices.push_back(id);
     }

@@ -74,6 +74,18 @@ class BitsIndex {
     }
   }
 
+  // Whether `key` has an id.
+  bool contains(const Key& key) const {
+    const std::uint64_t h = hash(key);
+    const auto tag = static_cast<std::uint32_t>(h >> 32);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
+      const Slot& s = slots_[slot];
+      if (s.entry == kEmpty) return false;
+      if (s.tag == tag && keys_[s.entry] == key) return true;
+    }
+  }
+
  private:
   static constexpr std::uint32_t kEmpty = ~std::uint32_t{0};
   struct Slot {
