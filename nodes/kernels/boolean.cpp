@@ -1010,20 +1010,31 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
   progress(0.15);
   const auto stations = find_stations(solid, cut, c);
   if (!stations) return std::nullopt;
-  // Spans start without a margin; only a span whose caps touch something widens, to the next
-  // margin, and past the widest the localised route gives up. `previous` is the last try's
-  // spans, whose dirty triangles take their span's next margin (`widened`).
+  // Spans start without a margin; the dirty triangles of a span whose caps touch something
+  // widen by the next margin, and past the widest the localised route gives up. A try after
+  // the first tests only the caps near the spans that changed (`widened`, per span): the others
+  // are the same spans as before, with the same neighbours, and were clear.
   constexpr std::uint32_t kMargins[] = {0, 1, 2, 4, 8};
-  std::optional<Localisation> previous;
-  std::vector<std::uint32_t> widened;
-  auto margin_of = [&](bool is_cut, std::size_t t) -> std::uint32_t {
-    if (!previous) return kMargins[0];
-    const std::int32_t span = is_cut ? previous->cut_span[t] : previous->solid_span[t];
-    return span >= 0 ? widened[static_cast<std::size_t>(span)] : kMargins[0];
+  constexpr std::uint8_t kLevels = std::size(kMargins);
+  std::vector<std::pair<bool, std::uint32_t>> dirty;  // (is_cut, triangle)
+  for (std::size_t t = 0; t < solid.triangle_count(); ++t)
+    if (solid_dirty[t]) dirty.emplace_back(false, static_cast<std::uint32_t>(t));
+  for (std::size_t t = 0; t < cut.triangle_count(); ++t)
+    if (cut_dirty[t]) dirty.emplace_back(true, static_cast<std::uint32_t>(t));
+  // Per triangle (only dirty ones change): its margin's index in kMargins.
+  std::vector<std::uint8_t> solid_level(solid.triangle_count(), 0);
+  std::vector<std::uint8_t> cut_level(cut.triangle_count(), 0);
+  std::vector<char> is_bumped;  // per dirty triangle: widened for this try
+  auto margin_of = [&](bool is_cut, std::size_t t) {
+    return kMargins[is_cut ? cut_level[t] : solid_level[t]];
   };
   for (;;) {
     auto spans = find_spans(solid, cut, c, *stations, solid_dirty, cut_dirty, margin_of);
     if (!spans) return std::nullopt;
+    auto span_of = [&](const std::pair<bool, std::uint32_t>& d) {
+      return static_cast<std::size_t>(d.first ? spans->cut_span[d.second]
+                                              : spans->solid_span[d.second]);
+    };
     Soup hull_soup, cut_soup;
     SoupBuilder hull_builder(c, hull_soup), cut_builder(c, cut_soup);
     for (std::size_t t = 0; t < solid.triangle_count(); ++t) {
@@ -1044,16 +1055,24 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       auto hull_border = close_with_caps(hull_soup, true, next_key);
       auto cut_border = close_with_caps(cut_soup, false, next_key);
       if (!hull_border || !cut_border) return std::nullopt;
-      const std::vector<std::int32_t> touching = spans_with_touching_caps(hull_soup, cut_soup);
+      std::vector<char> widened;
+      if (!is_bumped.empty()) {
+        widened.assign(spans->span_count, 0);
+        for (std::size_t i = 0; i < dirty.size(); ++i)
+          if (is_bumped[i]) widened[span_of(dirty[i])] = 1;
+      }
+      const std::vector<std::int32_t> touching =
+          spans_with_touching_caps(hull_soup, cut_soup, widened.empty() ? nullptr : &widened);
       if (!touching.empty()) {
-        widened = spans->margins;
-        for (std::int32_t span : touching) {
-          std::uint32_t& m = widened[static_cast<std::size_t>(span)];
-          const auto next = std::upper_bound(std::begin(kMargins), std::end(kMargins), m);
-          if (next == std::end(kMargins)) return std::nullopt;
-          m = *next;
+        std::vector<char> is_touching(spans->span_count, 0);
+        for (std::int32_t span : touching) is_touching[static_cast<std::size_t>(span)] = 1;
+        is_bumped.assign(dirty.size(), 0);
+        for (std::size_t i = 0; i < dirty.size(); ++i) {
+          if (!is_touching[span_of(dirty[i])]) continue;
+          std::uint8_t& l = (dirty[i].first ? cut_level : solid_level)[dirty[i].second];
+          if (++l == kLevels) return std::nullopt;
+          is_bumped[i] = 1;
         }
-        previous = std::move(spans);
         continue;  // try again, those spans wider
       }
       const auto clusters = cluster_spans(hull_soup, cut_soup, spans->span_count);

@@ -238,6 +238,22 @@ TEST(BooleanLocalise, OnlyTheSpanOfACapThatATriangleCrossesIsReported) {
   cut.spans.push_back(7);
   // The cap's span widens; the triangle that crosses it is no cap, and its span stays.
   EXPECT_EQ(spans_with_touching_caps(hull, cut), std::vector<std::int32_t>{3});
+  // On a later try, with only some spans changed: a change near the box (span 7, which
+  // crosses it) tests the box's cap; a change far away (span 6, a triangle at 100 cm) tests
+  // only the caps it can reach, none, and the box's cap is taken to be as clear as before.
+  for (const auto& p : {Point(100, 100, 100), Point(101, 100, 100), Point(100, 101, 100)}) {
+    cut.points.push_back(p);
+    cut.keys.push_back(200 + static_cast<std::uint32_t>(cut.keys.size()));
+  }
+  cut.triangles.push_back({6, 7, 8});
+  cut.origins.push_back(0);
+  cut.spans.push_back(6);
+  std::vector<char> changed(8, 0);
+  changed[7] = 1;
+  EXPECT_EQ(spans_with_touching_caps(hull, cut, &changed), std::vector<std::int32_t>{3});
+  changed[7] = 0;
+  changed[6] = 1;
+  EXPECT_TRUE(spans_with_touching_caps(hull, cut, &changed).empty());
 }
 
 TEST(BooleanLocalise, ASpanIsCleanUnlessItsDirtyTrianglesMeetOrACapIsFlat) {

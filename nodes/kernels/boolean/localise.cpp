@@ -99,7 +99,34 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
   return closed;
 }
 
-std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup& cut) {
+std::vector<CGAL::Bbox_3> span_boxes(const Soup& hull, const Soup& cut, std::size_t span_count) {
+  std::vector<CGAL::Bbox_3> boxes(span_count);
+  for (const Soup* soup : {&hull, &cut})
+    for (std::size_t t = 0; t < soup->triangles.size(); ++t)
+      for (std::uint32_t v : soup->triangles[t])
+        boxes[static_cast<std::size_t>(soup->spans[t])] += soup->points[v].bbox();
+  return boxes;
+}
+
+std::vector<char> near_marked(const std::vector<CGAL::Bbox_3>& boxes,
+                              const std::vector<char>& marked) {
+  std::vector<char> near(boxes.size(), 0);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    if (!marked[i]) continue;
+    for (std::size_t j = 0; j < boxes.size(); ++j)
+      if (!near[j] && CGAL::do_overlap(boxes[i], boxes[j])) near[j] = 1;
+  }
+  return near;
+}
+
+std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup& cut,
+                                                   const std::vector<char>* changed) {
+  std::vector<char> is_checked, is_relevant;  // per span: its caps tested; its triangles read
+  if (changed) {
+    const std::vector<CGAL::Bbox_3> boxes = span_boxes(hull, cut, changed->size());
+    is_checked = near_marked(boxes, *changed);
+    is_relevant = near_marked(boxes, is_checked);
+  }
   // Points by key: weld groups, then the caps' apexes just past them, so an array indexes them.
   std::uint32_t key_count = 0;
   for (const Soup* soup : {&hull, &cut})
@@ -115,6 +142,8 @@ std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup&
   span.reserve(triangles.capacity());
   for (const Soup* soup : {&hull, &cut}) {
     for (std::size_t t = 0; t < soup->triangles.size(); ++t) {
+      const auto s = static_cast<std::size_t>(soup->spans[t]);
+      if (changed && !is_relevant[s]) continue;
       Tri tri;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t v = soup->triangles[t][k];
@@ -126,7 +155,7 @@ std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup&
         tri[k] = at;
       }
       triangles.push_back(tri);
-      is_cap.push_back(soup->origins[t] == kCapOrigin);
+      is_cap.push_back(soup->origins[t] == kCapOrigin && (!changed || is_checked[s]));
       span.push_back(soup->spans[t]);
     }
   }
@@ -323,11 +352,7 @@ bool is_clean_span(const Soup& span, const std::function<bool(std::int64_t)>& is
 }
 
 std::vector<std::int32_t> cluster_spans(const Soup& hull, const Soup& cut, std::size_t span_count) {
-  std::vector<CGAL::Bbox_3> boxes(span_count);
-  for (const Soup* soup : {&hull, &cut})
-    for (std::size_t t = 0; t < soup->triangles.size(); ++t)
-      for (std::uint32_t v : soup->triangles[t])
-        boxes[static_cast<std::size_t>(soup->spans[t])] += soup->points[v].bbox();
+  const std::vector<CGAL::Bbox_3> boxes = span_boxes(hull, cut, span_count);
   UnionFind groups(span_count);
   for (std::uint32_t i = 0; i < span_count; ++i)
     for (std::uint32_t j = i + 1; j < span_count; ++j)

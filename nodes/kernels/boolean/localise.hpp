@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include <CGAL/Bbox_3.h>
+
 #include "nodes/kernels/boolean.hpp"
 #include "nodes/kernels/boolean/checks.hpp"
 #include "nodes/kernels/types.hpp"
@@ -115,8 +117,19 @@ std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> close_with_c
 
 // The spans (in order, each once) with a cap triangle, in either soup, that meets another
 // triangle of either soup anywhere but at shared corners (points are shared by key). Empty when
-// every cap is clear.
-std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup& cut);
+// every cap is clear. With `changed` (per span: not the same as in a try whose caps were all
+// clear but those of changed spans), only the caps that a changed span's triangles can reach
+// are tested: those of the spans whose boxes overlap a changed span's; and only against the
+// triangles of spans whose boxes overlap theirs (no others can meet them).
+std::vector<std::int32_t> spans_with_touching_caps(const Soup& hull, const Soup& cut,
+                                                   const std::vector<char>* changed = nullptr);
+
+// Each span's bounding box over the triangles (caps included) of both soups.
+std::vector<CGAL::Bbox_3> span_boxes(const Soup& hull, const Soup& cut, std::size_t span_count);
+
+// Per span: whether its box overlaps the box of a span marked in `marked` (itself included).
+std::vector<char> near_marked(const std::vector<CGAL::Bbox_3>& boxes,
+                              const std::vector<char>& marked);
 
 // Whether one span of a soup (with its caps) is free of flat triangles and of triangles that
 // meet, known without testing all of it once spans_with_touching_caps and find_dirty have run:
