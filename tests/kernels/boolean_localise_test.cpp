@@ -215,39 +215,33 @@ TEST(BooleanLocalise, ABorderThatIsNotASimpleLoopGetsNoCap) {
   EXPECT_FALSE(close_with_caps(bow, true, next_key).has_value());
 }
 
+// Appends a triangle on three new points (keys from 200 up) to `soup`, in `span`.
+void add_triangle(Soup& soup, const Point& a, const Point& b, const Point& c, std::int32_t span) {
+  const auto first = static_cast<std::uint32_t>(soup.points.size());
+  for (const Point& p : {a, b, c}) {
+    soup.points.push_back(p);
+    soup.keys.push_back(200 + static_cast<std::uint32_t>(soup.keys.size()));
+  }
+  soup.triangles.push_back({first, first + 1, first + 2});
+  soup.origins.push_back(0);
+  soup.spans.push_back(span);
+}
+
 TEST(BooleanLocalise, OnlyTheSpanOfACapThatATriangleCrossesIsReported) {
   Soup hull = open_box();
   hull.spans.assign(hull.triangles.size(), 3);  // the box is span 3; its cap takes that span
   std::uint32_t next_key = 100;
   ASSERT_TRUE(close_with_caps(hull, true, next_key).has_value());
   Soup cut;  // a triangle well inside the box (span 5), then one piercing the cap (span 7)
-  for (const auto& p : {Point(0.4, 0.4, 0.2), Point(0.6, 0.4, 0.2), Point(0.5, 0.6, 0.2)}) {
-    cut.points.push_back(p);
-    cut.keys.push_back(200 + static_cast<std::uint32_t>(cut.keys.size()));
-  }
-  cut.triangles = {{0, 1, 2}};
-  cut.origins = {0};
-  cut.spans = {5};
+  add_triangle(cut, Point(0.4, 0.4, 0.2), Point(0.6, 0.4, 0.2), Point(0.5, 0.6, 0.2), 5);
   EXPECT_TRUE(spans_with_touching_caps(hull, cut).empty());
-  for (const auto& p : {Point(0.45, 0.45, 0.9), Point(0.55, 0.45, 0.9), Point(0.5, 0.5, 1.6)}) {
-    cut.points.push_back(p);
-    cut.keys.push_back(200 + static_cast<std::uint32_t>(cut.keys.size()));
-  }
-  cut.triangles.push_back({3, 4, 5});
-  cut.origins.push_back(0);
-  cut.spans.push_back(7);
+  add_triangle(cut, Point(0.45, 0.45, 0.9), Point(0.55, 0.45, 0.9), Point(0.5, 0.5, 1.6), 7);
   // The cap's span widens; the triangle that crosses it is no cap, and its span stays.
   EXPECT_EQ(spans_with_touching_caps(hull, cut), std::vector<std::int32_t>{3});
   // On a later try, with only some spans changed: a change near the box (span 7, which
   // crosses it) tests the box's cap; a change far away (span 6, a triangle at 100 cm) tests
   // only the caps it can reach, none, and the box's cap is taken to be as clear as before.
-  for (const auto& p : {Point(100, 100, 100), Point(101, 100, 100), Point(100, 101, 100)}) {
-    cut.points.push_back(p);
-    cut.keys.push_back(200 + static_cast<std::uint32_t>(cut.keys.size()));
-  }
-  cut.triangles.push_back({6, 7, 8});
-  cut.origins.push_back(0);
-  cut.spans.push_back(6);
+  add_triangle(cut, Point(100, 100, 100), Point(101, 100, 100), Point(100, 101, 100), 6);
   std::vector<char> changed(8, 0);
   changed[7] = 1;
   EXPECT_EQ(spans_with_touching_caps(hull, cut, &changed), std::vector<std::int32_t>{3});
