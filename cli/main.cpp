@@ -73,6 +73,7 @@ int run_eval(const std::string& graph_path, const std::string& out_path,
   if (!attached) return report_error(graph_path, attached.error());
   const std::shared_ptr<graph::DiskCache> disk = attached.value();
   job.cache = &cache;
+  job.options.is_releasing_read_outputs = true;  // one graph, one run: nothing reads them again
   cli::Progress progress(cli::Progress::should_show(is_quiet));
   progress.attach(job.options);
   const cli::Outcome o = cli::run_job(job);

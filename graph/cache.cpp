@@ -55,6 +55,15 @@ void Cache::evict_locked() {
   }
 }
 
+void Cache::forget(const Hash128& key) {
+  std::lock_guard lock(mutex_);
+  if (auto it = entries_.find(key); it != entries_.end()) {
+    bytes_ -= it->second.outputs->byte_size;
+    lru_.erase(it->second.lru);
+    entries_.erase(it);
+  }
+}
+
 void Cache::clear() {
   std::lock_guard lock(mutex_);
   entries_.clear();

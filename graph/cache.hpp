@@ -37,6 +37,8 @@ class Cache {
   std::shared_ptr<const CachedOutputs> find(const Hash128& key);  // counts a hit or a miss
   // Keeps the outputs in memory and, if attached and serialisable, on disk.
   void insert(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs);
+  // Drops the outputs kept in memory under `key` (the disk cache keeps its copy).
+  void forget(const Hash128& key);
   void attach_disk(std::shared_ptr<DiskCache> disk) { disk_ = std::move(disk); }
   DiskCache* disk() const { return disk_.get(); }
   void clear();

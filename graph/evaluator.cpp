@@ -5,6 +5,7 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 
 #include <chrono>
@@ -321,7 +322,37 @@ EvalResult evaluate(const Graph& graph, Cache& cache, const EvalOptions& options
     finish();
   };
 
-  ensure = [&](std::size_t i) { tbb::collaborative_call_once(once[i], [&] { run_node(i); }); };
+  // The nodes each node reads from (its sources, and the node it shares its work with), and
+  // how many readers of each have yet to finish (is_releasing_read_outputs).
+  std::vector<std::vector<std::size_t>> read_from(order.size());
+  std::vector<std::atomic<std::size_t>> unread(order.size());
+  std::vector<bool> is_target(order.size(), false);
+  if (options.is_releasing_read_outputs) {
+    for (const auto& l : graph.links())
+      if (index_of.count(l.from.node) && index_of.count(l.to.node))
+        read_from[index_of.at(l.to.node)].push_back(index_of.at(l.from.node));
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      if (twin[i] != i) read_from[i].push_back(twin[i]);
+      std::sort(read_from[i].begin(), read_from[i].end());
+      read_from[i].erase(std::unique(read_from[i].begin(), read_from[i].end()), read_from[i].end());
+      for (std::size_t from : read_from[i]) unread[from].fetch_add(1, std::memory_order_relaxed);
+    }
+    for (const auto& t : options.targets)
+      if (auto it = index_of.find(t); it != index_of.end()) is_target[it->second] = true;
+  }
+  auto release_read = [&](std::size_t i) {
+    for (std::size_t from : read_from[i]) {
+      if (unread[from].fetch_sub(1, std::memory_order_acq_rel) != 1 || is_target[from]) continue;
+      produced[from].reset();  // its last reader is done: nothing reads it again
+      cache.forget(result.nodes[from].key);
+    }
+  };
+  ensure = [&](std::size_t i) {
+    tbb::collaborative_call_once(once[i], [&] {
+      run_node(i);
+      release_read(i);
+    });
+  };
   // Sinks of the evaluated set (nodes nothing in it consumes) and every target drive the
   // evaluation: a target that feeds another target must produce its output even when the one
   // it feeds is a cache hit (the editor shows Noise's mesh, which also feeds Scatter).

@@ -56,6 +56,12 @@ struct EvalOptions {
   std::function<void(const std::string& id, const std::string& type)> on_node_start;
   // Called when an executing node reports progress (0..1), possibly from worker threads.
   std::function<void(const std::string& id, double fraction)> on_progress;
+  // Drop each node's outputs, from the result and from the memory cache (a disk cache keeps
+  // its copy), once every node of the evaluated set that reads them has run; the targets'
+  // outputs stay. For one-shot runs (`grotto eval`): a later stage then reuses the memory an
+  // earlier one freed instead of touching new pages, which cost ~8 us each on the development
+  // VM, and the peak is lower.
+  bool is_releasing_read_outputs = false;
 };
 
 struct EvalResult {

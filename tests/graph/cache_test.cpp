@@ -213,6 +213,36 @@ TEST_F(EvaluatorTest, DiamondRunsTheSharedNodeOnce) {
   EXPECT_EQ(counter.runs["Add"], 5);  // s1, s2, s3, t, d
 }
 
+TEST_F(EvaluatorTest, ReleasingReadOutputsKeepsOnlyTheTargetsAndWaitsForEveryReader) {
+  // The diamond again, d the target: s1 is read by t and by d, so it must outlive t.
+  ASSERT_TRUE(g.add_node("t", "Add"));
+  ASSERT_TRUE(g.set_param("t", "bias", 1.0));
+  ASSERT_TRUE(g.add_node("d", "Add"));
+  ASSERT_TRUE(g.connect(wire("s1.out", "t.a")));
+  ASSERT_TRUE(g.connect(wire("s1.out", "d.a")));
+  ASSERT_TRUE(g.connect(wire("t.out", "d.b")));
+  for (const bool is_parallel : {true, false}) {
+    graph::Cache fresh;
+    graph::EvalOptions options;
+    options.targets = {"d"};
+    options.is_parallel = is_parallel;
+    options.is_releasing_read_outputs = true;
+    auto r = graph::evaluate(g, fresh, options);
+    ASSERT_TRUE(r.ok()) << "parallel " << is_parallel;
+    EXPECT_EQ(value_of(r, g, "d"), 23.0);
+    EXPECT_EQ(r.outputs.size(), 1u);  // c1, c2, s1 and t were dropped once read
+    EXPECT_EQ(r.outputs.count("d"), 1u);
+    EXPECT_EQ(fresh.stats().entries, 1u);
+  }
+  // Without it, every node's outputs stay (the editor's case).
+  graph::EvalOptions keep;
+  keep.targets = {"d"};
+  auto r = graph::evaluate(g, cache, keep);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.outputs.size(), 5u);  // c1 c2 s1 t d
+  EXPECT_EQ(cache.stats().entries, 5u);
+}
+
 TEST(EvaluatorThreads, ANodeWaitedForByTwoOthersGetsEveryCoreForItsLoops) {
   // spread feeds s1 and s2, which feed join: join's two inputs start at once, both need spread,
   // and the one that waits must help with spread's parallel loop rather than block (with
