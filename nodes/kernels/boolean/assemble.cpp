@@ -86,6 +86,76 @@ std::array<std::uint32_t, 3> position_bits(const glm::vec3& p) {
   return {bits_of(p.x), bits_of(p.y), bits_of(p.z)};
 }
 
+namespace {
+
+// mark_intersecting(points, triangles, &is_tested, marks) given only the triangles that can
+// meet a tested one: those whose bounding box reaches a cell of a coarse grid (64 cells along
+// the tested triangles' longest extent) that a tested triangle's box touches. Each cell index
+// is a monotonic function of the coordinate, so two boxes that overlap share a cell: no pair
+// that could meet is left out, and the marks and count are the same as over all triangles.
+// On the localised route the tested triangles lie at the crossings, and most of a cave's
+// triangles are then not even boxed by the broad phase.
+std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector<Tri>& triangles,
+                             const std::vector<bool>& is_tested, std::vector<bool>& marks) {
+  constexpr int kCells = 64;
+  auto box_of = [&](const Tri& t) {
+    return points[t[0]].bbox() + points[t[1]].bbox() + points[t[2]].bbox();
+  };
+  marks.assign(triangles.size(), false);
+  CGAL::Bbox_3 bounds;
+  bool is_any = false;
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (!is_tested[t]) continue;
+    bounds += box_of(triangles[t]);
+    is_any = true;
+  }
+  if (!is_any) return 0;
+  const double lo[3] = {bounds.xmin(), bounds.ymin(), bounds.zmin()};
+  const double extent =
+      std::max({bounds.xmax() - lo[0], bounds.ymax() - lo[1], bounds.zmax() - lo[2]});
+  const double size = extent > 0 ? extent / kCells : 1.0;
+  auto cell = [&](double v, int a) {
+    return std::clamp(static_cast<int>(std::floor((v - lo[a]) / size)), 0, kCells - 1);
+  };
+  std::vector<std::uint64_t> touched(kCells * kCells * kCells / 64, 0);
+  // Calls f(index) for every cell of the box's range, until it returns true; whether one did.
+  auto any_cell = [&](const CGAL::Bbox_3& b, auto&& f) {
+    const int x0 = cell(b.xmin(), 0), x1 = cell(b.xmax(), 0), y0 = cell(b.ymin(), 1),
+              y1 = cell(b.ymax(), 1), z0 = cell(b.zmin(), 2), z1 = cell(b.zmax(), 2);
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y)
+        for (int z = z0; z <= z1; ++z)
+          if (f(static_cast<std::size_t>((x * kCells + y) * kCells + z))) return true;
+    return false;
+  };
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (is_tested[t])
+      any_cell(box_of(triangles[t]), [&](std::size_t i) {
+        touched[i / 64] |= std::uint64_t{1} << (i % 64);
+        return false;
+      });
+  std::vector<std::uint32_t> near;
+  std::vector<Tri> near_triangles;
+  std::vector<bool> near_tested;
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (!is_tested[t]) {
+      const CGAL::Bbox_3 b = box_of(triangles[t]);
+      if (!CGAL::do_overlap(b, bounds) ||
+          !any_cell(b, [&](std::size_t i) { return (touched[i / 64] >> (i % 64) & 1) != 0; }))
+        continue;
+    }
+    near.push_back(static_cast<std::uint32_t>(t));
+    near_triangles.push_back(triangles[t]);
+    near_tested.push_back(is_tested[t]);
+  }
+  std::vector<bool> near_marks;
+  const std::size_t count = mark_intersecting(points, near_triangles, &near_tested, near_marks);
+  for (std::size_t k = 0; k < near.size(); ++k) marks[near[k]] = near_marks[k];
+  return count;
+}
+
+}  // namespace
+
 KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
                                    bool has_uvs, const BooleanParams& params, BooleanStats stats) {
   const auto start = std::chrono::steady_clock::now();
@@ -125,7 +195,7 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
       [&] { problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table); },
       [&] {
         if (is_rounding_checked)
-          stats.rounding_self_intersections = mark_intersecting(points, welded, &is_tested, marks);
+          stats.rounding_self_intersections = mark_near_tested(points, welded, is_tested, marks);
       });
   if (!problem.empty()) {
     return KernelError{KernelErrc::kFailed, "",
