@@ -1,6 +1,8 @@
 // `grotto`: headless evaluation of graph files. Talks to graph/ and the registry only.
 // Exit codes: 0 success, 1 evaluation failure, 2 bad graph or usage.
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/batch_command.hpp"
@@ -228,6 +231,31 @@ __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int
 
 }  // namespace
 
+// TBB starts its worker threads on first use, and on the development VM the first wake of a
+// thread on a core that has been idle takes milliseconds: an N = 8 looping cave run after a few
+// idle seconds took a median of 48 ms, against 40 ms just after another run. This starts them
+// from a helper thread while the main thread loads and checks the graph (42.5-44 ms), and
+// joins it before the command's result is returned.
+class EarlyWorkers {
+ public:
+  explicit EarlyWorkers(bool is_wanted) {
+    if (!is_wanted) return;
+    helper_ = std::thread([] {
+      tbb::task_arena arena;
+      arena.initialize();
+      arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
+    });
+  }
+  ~EarlyWorkers() {
+    if (helper_.joinable()) helper_.join();
+  }
+  EarlyWorkers(const EarlyWorkers&) = delete;
+  EarlyWorkers& operator=(const EarlyWorkers&) = delete;
+
+ private:
+  std::thread helper_;
+};
+
 int main(int argc, char** argv) {
   graph::keep_freed_memory_for_reuse();
   CLI::App app{"Grotto: procedural 3D caves from node graphs"};
@@ -310,6 +338,7 @@ int main(int argc, char** argv) {
   }
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  const EarlyWorkers workers(threads != 1 && (*eval || *batch || *render || *check));
   try {
     if (*eval && !wedge_args.wedges.empty()) {
       wedge_args.graph_path = graph_path;
