@@ -234,7 +234,7 @@ __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int
 // TBB starts its worker threads on first use, and on the development VM the first wake of a
 // thread on a core that has been idle takes milliseconds: an N = 8 looping cave run after a few
 // idle seconds took a median of 48 ms, against 40 ms just after another run. This starts them
-// from a helper thread while the main thread loads and checks the graph (42.5-44 ms), and
+// from a helper thread while the main thread loads and checks the graph (medians of 42.6-43.6 ms), and
 // joins it before the command's result is returned.
 class EarlyWorkers {
  public:
