@@ -34,11 +34,7 @@ void Cache::insert(const Hash128& key, std::shared_ptr<const CachedOutputs> outp
 
 void Cache::insert_memory(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs) {
   std::lock_guard lock(mutex_);
-  if (auto it = entries_.find(key); it != entries_.end()) {
-    bytes_ -= it->second.outputs->byte_size;
-    lru_.erase(it->second.lru);
-    entries_.erase(it);
-  }
+  erase_locked(key);
   bytes_ += outputs->byte_size;
   lru_.push_front(key);
   entries_.emplace(key, Entry{std::move(outputs), lru_.begin()});
@@ -47,21 +43,20 @@ void Cache::insert_memory(const Hash128& key, std::shared_ptr<const CachedOutput
 
 void Cache::evict_locked() {
   // The newest entry always stays, even if it alone exceeds the budget.
-  while (bytes_ > max_bytes_ && entries_.size() > 1) {
-    auto it = entries_.find(lru_.back());
-    bytes_ -= it->second.outputs->byte_size;
-    entries_.erase(it);
-    lru_.pop_back();
-  }
+  while (bytes_ > max_bytes_ && entries_.size() > 1) erase_locked(lru_.back());
+}
+
+void Cache::erase_locked(Hash128 key) {
+  auto it = entries_.find(key);
+  if (it == entries_.end()) return;
+  bytes_ -= it->second.outputs->byte_size;
+  lru_.erase(it->second.lru);
+  entries_.erase(it);
 }
 
 void Cache::forget(const Hash128& key) {
   std::lock_guard lock(mutex_);
-  if (auto it = entries_.find(key); it != entries_.end()) {
-    bytes_ -= it->second.outputs->byte_size;
-    lru_.erase(it->second.lru);
-    entries_.erase(it);
-  }
+  erase_locked(key);
 }
 
 void Cache::clear() {

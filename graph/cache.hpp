@@ -50,6 +50,7 @@ class Cache {
     std::list<Hash128>::iterator lru;
   };
   void evict_locked();
+  void erase_locked(Hash128 key);  // the memory entry, if any (by value: it may be lru_.back())
   void insert_memory(const Hash128& key, std::shared_ptr<const CachedOutputs> outputs);
 
   std::shared_ptr<DiskCache> disk_;
