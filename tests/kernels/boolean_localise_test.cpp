@@ -38,6 +38,14 @@ std::pair<std::uint32_t, std::uint32_t> stations(const Mesh& m, std::size_t t) {
   return {std::min({a, b, c}), std::max({a, b, c})};
 }
 
+// The triangles of `m` between stations s and s + 1, for each s in `firsts`.
+std::vector<bool> dirty_between(const Mesh& m, const std::vector<std::uint32_t>& firsts) {
+  std::vector<bool> dirty(m.triangle_count(), false);
+  for (std::size_t t = 0; t < m.triangle_count(); ++t)
+    for (std::uint32_t s : firsts) dirty[t] = dirty[t] || stations(m, t) == std::pair{s, s + 1};
+  return dirty;
+}
+
 TEST(BooleanLocalise, SpansCoverTheDirtyTrianglesPlusTheMarginAndNothingElse) {
   const SweepResult tube = straight_tube(12);
   ASSERT_FALSE(tube.tube.indices.empty());
@@ -67,13 +75,8 @@ TEST(BooleanLocalise, FarApartDirtyPlacesGiveSpansNumberedAlongTheTube) {
   const SweepResult tube = straight_tube(14);
   ASSERT_FALSE(tube.tube.indices.empty());
   const Combined c = combine(tube.tube, tube.tunnel);
-  std::vector<bool> solid_dirty(tube.tube.triangle_count(), false);
+  const std::vector<bool> solid_dirty = dirty_between(tube.tube, {2, 10});
   const std::vector<bool> cut_dirty(tube.tunnel.triangle_count(), false);
-  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t) {
-    const auto s = stations(tube.tube, t);
-    solid_dirty[t] = s == std::pair<std::uint32_t, std::uint32_t>{2, 3} ||
-                     s == std::pair<std::uint32_t, std::uint32_t>{10, 11};
-  }
   const auto spans = find_spans(tube.tube, tube.tunnel, c, solid_dirty, cut_dirty, 1);
   ASSERT_TRUE(spans.has_value());
   ASSERT_EQ(spans->span_count, 2u);
@@ -94,12 +97,9 @@ TEST(BooleanLocalise, EachTriangleFindsItsSpanAmongManyAlongOneTube) {
   const SweepResult tube = straight_tube(52);
   ASSERT_FALSE(tube.tube.indices.empty());
   const Combined c = combine(tube.tube, tube.tunnel);
-  const std::uint32_t dirty_at[] = {4, 14, 24, 34, 44};  // each dirty from station s to s + 1
-  std::vector<bool> solid_dirty(tube.tube.triangle_count(), false);
+  const std::vector<std::uint32_t> dirty_at = {4, 14, 24, 34, 44};  // dirty from s to s + 1
+  const std::vector<bool> solid_dirty = dirty_between(tube.tube, dirty_at);
   const std::vector<bool> cut_dirty(tube.tunnel.triangle_count(), false);
-  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t)
-    for (std::uint32_t s : dirty_at)
-      solid_dirty[t] = solid_dirty[t] || stations(tube.tube, t) == std::pair{s, s + 1};
   const auto spans = find_spans(tube.tube, tube.tunnel, c, solid_dirty, cut_dirty, 2);
   ASSERT_TRUE(spans.has_value());
   ASSERT_EQ(spans->span_count, 5u);
@@ -129,13 +129,8 @@ TEST(BooleanLocalise, EachDirtyTriangleWidensByItsOwnMargin) {
   const Combined c = combine(tube.tube, tube.tunnel);
   const auto stations_found = find_stations(tube.tube, tube.tunnel, c);
   ASSERT_TRUE(stations_found.has_value());
-  std::vector<bool> solid_dirty(tube.tube.triangle_count(), false);
+  const std::vector<bool> solid_dirty = dirty_between(tube.tube, {5, 20});
   const std::vector<bool> cut_dirty(tube.tunnel.triangle_count(), false);
-  for (std::size_t t = 0; t < tube.tube.triangle_count(); ++t) {
-    const auto s = stations(tube.tube, t);
-    solid_dirty[t] = s == std::pair<std::uint32_t, std::uint32_t>{5, 6} ||
-                     s == std::pair<std::uint32_t, std::uint32_t>{20, 21};
-  }
   const auto spans = find_spans(tube.tube, tube.tunnel, c, *stations_found, solid_dirty, cut_dirty,
                                 [&](bool is_cut, std::size_t t) -> std::uint32_t {
                                   EXPECT_FALSE(is_cut);
