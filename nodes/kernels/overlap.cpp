@@ -119,8 +119,9 @@ KernelResult<bool> embree_pairs(const std::vector<Box3>& boxes,
 // BVH. Boxes of very different sizes, or spread over more cells than the keys
 // hold, go to the BVH instead.
 
-// A box in one cell; in a cell, entries run by the box's low x, so the pair loop sweeps along x
-// and stops at the first box that starts past the current one's end. `tag` holds the box index
+// A box in one cell; in a cell, entries run by the box's low end on the grid's sweep axis, so
+// the pair loop sweeps along it and stops at the first box that starts past the current one's
+// end. `tag` holds the box index
 // in its low kBoxBits bits; above them, whether the box is in `among` (kAmong), and one bit per
 // axis: whether the box's low corner lies in this cell's slab on that axis. A pair is reported
 // only in the cell of its overlap's low corner; as the cell index is monotone in the
@@ -133,13 +134,13 @@ constexpr std::uint32_t kAmong = std::uint32_t{1} << kBoxBits;
 constexpr std::uint32_t kAllAxes = 7u << (kBoxBits + 1);
 struct Entry {
   std::uint64_t cell;
-  float lo_x;
+  float lo;  // on the sweep axis
   std::uint32_t tag;
   std::uint32_t box() const { return tag & kBoxMask; }
-  // (lo_x, tag) as one integer, ordered as the pair is (and -0 before +0): the float's bits
+  // (lo, tag) as one integer, ordered as the pair is (and -0 before +0): the float's bits
   // made monotone (negative values flipped whole, others with the sign bit set), then the tag.
   std::uint64_t order() const {
-    const std::uint32_t bits = std::bit_cast<std::uint32_t>(lo_x);
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(lo);
     const std::uint32_t key = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
     return (static_cast<std::uint64_t>(key) << 32) | tag;
   }
@@ -162,6 +163,10 @@ struct Grid {
   // keys are dense (lexicographic in the cell's indices, as a wider key would be) and a count
   // per key can be kept when they are few (grid_pairs' counting sort).
   int bits[3] = {kAxisBits, kAxisBits, kAxisBits};
+  // The axis each cell is swept along: the one on which the boxes are thinnest (the sum of a
+  // sample's extents). A wall's triangles are long along the tube and thin across the wall, so
+  // along x alone a cell of a wall facing x compares each box with most others in it.
+  int sweep_axis = 0;
   int key_bits() const { return bits[0] + bits[1] + bits[2]; }
   std::int64_t index(float x, int axis) const {
     return static_cast<std::int64_t>(std::floor((x - origin[axis]) * inverse_size));
@@ -214,6 +219,7 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
   Grid g;
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
   std::vector<float> extents;
+  glm::dvec3 sum(0.0);
   const std::size_t stride = std::max<std::size_t>(1, boxes.size() / 4096);
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const Box3& b = boxes[i];
@@ -223,8 +229,10 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
     }
     lo = glm::min(lo, b.lo);
     hi = glm::max(hi, b.hi);
-    if (i % stride == 0)
+    if (i % stride == 0) {
       extents.push_back(std::max({b.hi.x - b.lo.x, b.hi.y - b.lo.y, b.hi.z - b.lo.z}));
+      sum += glm::dvec3(b.hi - b.lo);
+    }
   }
   auto middle = extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2);
   std::nth_element(extents.begin(), middle, extents.end());
@@ -233,6 +241,7 @@ std::optional<Grid> make_grid(const std::vector<Box3>& boxes) {
   const float size = std::max({kCellScale * *middle, spread / static_cast<float>(kAxisCells / 2), 1e-6f});
   g.origin = lo;
   g.inverse_size = 1.0f / size;
+  g.sweep_axis = sum.x <= sum.y && sum.x <= sum.z ? 0 : sum.y <= sum.z ? 1 : 2;
   for (int a = 0; a < 3; ++a) {
     const std::int64_t last = g.index(hi[a], a);  // every box's indices lie in [0, last]
     if (last >= kAxisCells) return std::nullopt;
@@ -360,13 +369,13 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     if (total > 16 * std::uint64_t{n} + 65536) return std::nullopt;  // sizes too varied
     offsets[i + 1] = static_cast<std::uint32_t>(total);
   }
-  // The entries in (cell, lo_x, tag) order, and the first entry of each cell, then the end.
+  // The entries in (cell, lo, tag) order, and the first entry of each cell, then the end.
   std::vector<Entry> entries(total);
   std::vector<std::uint32_t> runs;
   auto entry = [&](std::size_t i, std::uint64_t c, std::uint32_t axes) {
     const std::uint32_t chosen =
         (among && is_among[i]) || (!is_sampled.empty() && is_sampled[i]) ? kAmong : 0;
-    return Entry{c, boxes[i].lo.x, static_cast<std::uint32_t>(i) | axes | chosen};
+    return Entry{c, boxes[i].lo[grid->sweep_axis], static_cast<std::uint32_t>(i) | axes | chosen};
   };
   // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them; the counts take
   // at most twice the entries' memory, or 4 MB, which a few chosen boxes in a large cave need):
@@ -426,18 +435,20 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     checks += chosen * length;
   }
   if (checks > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20)) return std::nullopt;
-  // Each pair in a cell once (x before y), swept along x, reported only in the cell of the
-  // overlap's low corner, which both boxes enter (Entry::tag). A later entry starts at or after
-  // x's low x, so only y and z remain to be compared. Branch-free: whether a candidate passes is
-  // as good as random to the branch predictor.
+  // Each pair in a cell once (x before y), swept along the sweep axis, reported only in the
+  // cell of the overlap's low corner, which both boxes enter (Entry::tag). A later entry starts
+  // at or after x's low end on that axis, so only the other two remain to be compared.
+  // Branch-free: whether a candidate passes is as good as random to the branch predictor.
   // Each cell's entries are copied, with their boxes, into one short array before its sweep:
-  // the sweep then reads memory in order instead of a box per candidate pair.
+  // the sweep then reads memory in order instead of a box per candidate pair. (A looping N = 8
+  // cave, swept along y instead of x: 416 k candidates for its 116 k pairs, not 594 k.)
   struct Swept {
-    float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;
+    float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;  // x: the sweep axis; y, z: the other two
     std::uint32_t tag;
   };
   const Entry* const cell = entries.data();
   const Box3* const box = boxes.data();
+  const int sa = grid->sweep_axis, su = sa == 0 ? 1 : 0, sv = sa == 2 ? 1 : 2;
   auto offer = [](PairBuffer& out, const Swept& a, const Swept& b) {
     const bool is_pair = ((a.tag | b.tag) & kAllAxes) == kAllAxes;
     const bool is_touching =
@@ -467,7 +478,8 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
         run.resize(end - begin);
         for (std::uint32_t i = begin; i < end; ++i) {
           const Box3& b = box[cell[i].box()];
-          run[i - begin] = Swept{b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z, cell[i].tag};
+          run[i - begin] =
+              Swept{b.lo[sa], b.hi[sa], b.lo[su], b.hi[su], b.lo[sv], b.hi[sv], cell[i].tag};
         }
         if (!is_among_sweep) {
           sweep_after(out, run, [](std::uint32_t) { return true; });

@@ -95,6 +95,26 @@ TEST(Overlap, ReportsEveryTouchingPairOfSmallBoxes) {
   EXPECT_EQ(repeats, 0u);  // the grid reports each pair in one cell only
 }
 
+// Each cell is swept along the axis on which the boxes are thinnest: walls facing each axis in
+// turn (boxes flat on it, long on the others) give every pair once, whole and with `among`.
+TEST(Overlap, BoxesThinOnAnyAxisArePairedAsOnX) {
+  for (int thin = 0; thin < 3; ++thin) {
+    std::vector<Box3> boxes = small_boxes(3000, 7 + static_cast<std::uint32_t>(thin));
+    for (Box3& b : boxes) {
+      b.hi[thin] = b.lo[thin] + 0.1f * (b.hi[thin] - b.lo[thin]);
+      const int along = (thin + 1) % 3;
+      b.hi[along] = b.lo[along] + 3.0f * (b.hi[along] - b.lo[along]);
+    }
+    const auto expected = brute_force(boxes, nullptr);
+    ASSERT_GT(expected.size(), 1000u) << "thin on axis " << thin;
+    std::size_t repeats = 0;
+    EXPECT_EQ(reported(boxes, nullptr, &repeats), expected) << "thin on axis " << thin;
+    EXPECT_EQ(repeats, 0u) << "thin on axis " << thin;
+    const std::vector<std::uint32_t> among = every(boxes.size(), 29);
+    EXPECT_EQ(reported(boxes, &among), brute_force(boxes, &among)) << "thin on axis " << thin;
+  }
+}
+
 TEST(Overlap, ReportsPairsThatOnlyShareAFaceOrACorner) {
   const std::vector<Box3> boxes = unit_cubes();
   const auto expected = brute_force(boxes, nullptr);
