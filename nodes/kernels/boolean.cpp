@@ -546,8 +546,10 @@ Rounding round_with_snapping(SurfaceMesh& m, std::size_t& snapped, const SnapPol
 // crossing 3 km out the scaled ones). Where neither is clean, the widening snaps with slivers
 // flipped across input triangles (a crossing of the 4 km looping cave 2.9 km out had a sliver
 // 0.0015 cm high on a 49 cm edge, across from another input triangle; 11 of its 256 crossings
-// need them). False when rounding breaks the manifold every way.
-bool round_to_float_cleanly(SurfaceMesh& m, BooleanStats& stats) {
+// need them). False when rounding breaks the manifold every way. `is_clean`: whether the result
+// was tested and found free of intersecting and flat faces (otherwise finish finds them).
+bool round_to_float_cleanly(SurfaceMesh& m, BooleanStats& stats, bool& is_clean) {
+  is_clean = true;
   SurfaceMesh original = m;
   std::size_t scaled_snaps = 0;
   const Rounding scaled = round_with_snapping(m, scaled_snaps, kScaledSnaps);
@@ -567,6 +569,7 @@ bool round_to_float_cleanly(SurfaceMesh& m, BooleanStats& stats) {
       ++stats.widely_snapped_clusters;
       return true;
     }
+    is_clean = false;
     if (scaled == Rounding::kBroken && fixed != Rounding::kBroken) {
       m = std::move(original);
       stats.snapped_edges += fixed_snaps;
@@ -576,8 +579,6 @@ bool round_to_float_cleanly(SurfaceMesh& m, BooleanStats& stats) {
   stats.snapped_edges += scaled_snaps;
   return scaled != Rounding::kBroken;
 }
-
-
 
 std::string place_of(const SurfaceMesh& m) {
   CGAL::Bbox_3 box;
@@ -659,10 +660,12 @@ std::size_t lift_shared_patches(const SurfaceMesh& hull, SurfaceMesh& cut) {
 }
 
 // s := self-union(s) - self-union(c), then rounded to float32. Both closed, outward, with
-// "f:origin" maps; `state` tracks origins through CGAL's refinement.
+// "f:origin" maps; `state` tracks origins through CGAL's refinement. `is_rounded_cleanly`: whether
+// the rounded result was tested whole and found free of intersecting and flat faces.
 std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& state,
                                  BooleanStats& stats, const std::function<void(double)>& progress,
-                                 double from, double to, bool is_united = false) {
+                                 double from, double to, bool is_united = false,
+                                 bool* is_rounded_cleanly = nullptr) {
   if (!is_united) stats.lifted_vertices += lift_shared_patches(s, c);
   state.maps = {{&s, s.property_map<FaceIndex, std::int64_t>("f:origin").first},
                 {&c, c.property_map<FaceIndex, std::int64_t>("f:origin").first}};
@@ -724,11 +727,13 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
                        "The difference of solid and cut is not a valid solid (CGAL refused it); "
                        "check that the cut is not exactly touching the solid's outside."};
   }
-  if (!round_to_float_cleanly(s, stats)) {
+  bool is_clean = false;
+  if (!round_to_float_cleanly(s, stats, is_clean)) {
     return KernelError{KernelErrc::kFailed, "",
                        "The carved cave cannot be rounded to float32 without breaking its "
                        "surface; move the cave closer to the origin or change the noise."};
   }
+  if (is_rounded_cleanly) *is_rounded_cleanly = is_clean;
   if (progress) progress(to);
   return std::nullopt;
 }
@@ -1100,7 +1105,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
       std::vector<std::vector<CornerTriangle>> carved(hull_parts.size());
       std::vector<std::vector<char>> is_changed(hull_parts.size());
       std::vector<BooleanStats> local(hull_parts.size());
-      std::vector<char> is_done(hull_parts.size(), 0);
+      std::vector<char> is_done(hull_parts.size(), 0), is_clean(hull_parts.size(), 0);
       std::vector<std::optional<KernelError>> errors(hull_parts.size());
       tbb::parallel_for(std::size_t{0}, hull_parts.size(), [&](std::size_t k) {
         TrackingState cluster_state;
@@ -1119,10 +1124,13 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         } else if (!to_closed_mesh(hull_parts[k], sk) || !to_closed_mesh(cut_parts[k], kk)) {
           return;
         }
-        if (auto e = carve(sk, kk, cluster_state, local[k], nullptr, 0, 0, is_united)) {
+        bool is_rounded_cleanly = false;
+        if (auto e = carve(sk, kk, cluster_state, local[k], nullptr, 0, 0, is_united,
+                           &is_rounded_cleanly)) {
           errors[k] = std::move(e);
           return;
         }
+        is_clean[k] = is_rounded_cleanly ? 1 : 0;
         is_done[k] = append_carved(sk, solid, cut, c, carved[k], &changed, &is_changed[k]) ? 1 : 0;
       });
       progress(0.85);
@@ -1133,6 +1141,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
           return std::nullopt;
         }
         pieces.carved.insert(pieces.carved.end(), carved[k].begin(), carved[k].end());
+        pieces.cluster_ends.push_back(static_cast<std::uint32_t>(pieces.carved.size()));
         pieces.is_changed.insert(pieces.is_changed.end(), is_changed[k].begin(),
                                  is_changed[k].end());
         stats.solid_self_intersections += local[k].solid_self_intersections;
@@ -1143,6 +1152,8 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         stats.united_clusters += local[k].united_clusters;
       }
       stats.carved_clusters = carved.size();
+      if (std::find(is_clean.begin(), is_clean.end(), 0) != is_clean.end())
+        pieces.cluster_ends.clear();
       // The carved spans must end exactly on the rings they were cut from: the hull's border
       // edges as they were, the cut's reversed (its faces face the passage in the result).
       std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> expected,

@@ -137,6 +137,44 @@ TEST(BooleanAssemble, TheRoundingCheckTestsTheChangedCarvedTrianglesAgainstAllOt
   EXPECT_EQ(r.value().mesh.triangle_count(), 8u);
 }
 
+// Pieces::cluster_ends: pairs within one cluster were tested when it was rounded, so finish
+// tests a carved triangle only against copied ones, unless two clusters' boxes meet.
+TEST(BooleanAssemble, TheRoundingCheckTrustsEachClusterButNotClustersThatMeet) {
+  const Mesh solid = tetrahedron(10, glm::vec3(0));
+  const Combined c = combine(solid, Mesh{});
+  BooleanParams params;
+  params.min_fragment = 0;
+  // Two small tetrahedra far from the copied one, crossing each other: A's corner (20.5, 0.5,
+  // 0.5) lies inside B, whose corner (21, 0.2, 0.2) lies inside A.
+  const Mesh a = tetrahedron(2, glm::vec3(20, 0, 0));
+  const Mesh b = tetrahedron(1, glm::vec3(20.5f, 0.5f, 0.5f));
+  auto carve = [&](std::vector<std::uint32_t> cluster_ends) {
+    Pieces p = pieces_of(a, {0, 1, 2, 3}, 0);
+    const Pieces q = pieces_of(b, {0, 1, 2, 3}, 0);
+    p.carved.insert(p.carved.end(), q.carved.begin(), q.carved.end());
+    p.cluster_ends = std::move(cluster_ends);
+    return finish(p, solid, c, false, params, {});
+  };
+  // Untold, or told they are two clusters (whose boxes meet): the crossing is found.
+  for (const auto& ends : {std::vector<std::uint32_t>{}, std::vector<std::uint32_t>{4, 8}}) {
+    auto r = carve(ends);
+    ASSERT_FALSE(r.ok()) << ends.size() << " clusters";
+    EXPECT_NE(r.error().message.find("triangles intersect"), std::string::npos)
+        << r.error().message;
+  }
+  // Told they are one cluster, checked whole before: not tested again.
+  auto r = carve({8});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().mesh.triangle_count(), 12u);
+  // A cluster poking through the copied tetrahedron's face is still found.
+  Pieces p = pieces_of(tetrahedron(2, glm::vec3(3, 3, 3)), {0, 1, 2, 3}, 0);
+  p.cluster_ends = {4};
+  auto poking = finish(p, solid, c, false, params, {});
+  ASSERT_FALSE(poking.ok());
+  EXPECT_NE(poking.error().message.find("made 4 triangles intersect"), std::string::npos)
+      << poking.error().message;
+}
+
 TEST(BooleanAssemble, CopiedVerticesShareAnOutputVertexExactlyWhereTheirCornersAreEqual) {
   auto vertex_count = [](const Mesh& solid, const Pieces& pieces) -> std::size_t {
     const Combined c = combine(solid, Mesh{});

@@ -114,6 +114,24 @@ TEST(BooleanChecks, MarkingFindsExactlyTheTrianglesThatCross) {
   EXPECT_EQ(marks, (std::vector<bool>{true, true, false}));
 }
 
+TEST(BooleanChecks, MarkingWithPartnersTestsOnlyPairsAcrossTheTwoSets) {
+  // Triangles 0 and 1 cross, and 1 and 2 (a copy of 0 moved along z inside 1's span) cross.
+  const std::vector<Point> p = {{0, 0, 0},      {1, 0, 0},     {0, 1, 0},
+                                {0.2, 0.2, -1}, {0.2, 0.2, 1}, {0.3, 0.1, 0},
+                                {0, 0, 0.5},    {1, 0, 0.5},   {0, 1, 0.5}};
+  const std::vector<Tri> triangles = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+  std::vector<bool> marks;
+  ASSERT_EQ(mark_intersecting(p, triangles, nullptr, marks), 3u);
+  // Among 0 with partner 1: only 0 and 1 are tested, and marked.
+  const std::vector<bool> among = {true, false, false}, partners = {false, true, false};
+  EXPECT_EQ(mark_intersecting(p, triangles, &among, marks, &partners), 2u);
+  EXPECT_EQ(marks, (std::vector<bool>{true, true, false}));
+  // Among 0 with partner 2, which it does not cross: nothing, though 1 crosses both.
+  const std::vector<bool> only_2 = {false, false, true};
+  EXPECT_EQ(mark_intersecting(p, triangles, &among, marks, &only_2), 0u);
+  EXPECT_EQ(marks, (std::vector<bool>{false, false, false}));
+}
+
 // A fan of triangles (0, i, i + 1) around point 0 through the rim points 1..m (closing back to
 // 1 when `is_closed`), and the list of its triangles' indices.
 struct Fan {

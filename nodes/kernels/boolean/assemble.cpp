@@ -94,9 +94,11 @@ namespace {
 // is a monotonic function of the coordinate, so two boxes that overlap share a cell: no pair
 // that could meet is left out, and the marks and count are the same as over all triangles.
 // On the localised route the tested triangles lie at the crossings, and most of a cave's
-// triangles are then not even boxed by the broad phase.
+// triangles are then not even boxed by the broad phase. With `among`, only pairs of a tested
+// triangle and one in `among` are tested.
 std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector<Tri>& triangles,
-                             const std::vector<bool>& is_tested, std::vector<bool>& marks) {
+                             const std::vector<bool>& is_tested, std::vector<bool>& marks,
+                             const std::vector<bool>* among = nullptr) {
   constexpr int kCells = 64;
   auto box_of = [&](const Tri& t) {
     return points[t[0]].bbox() + points[t[1]].bbox() + points[t[2]].bbox();
@@ -136,7 +138,7 @@ std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector
       });
   std::vector<std::uint32_t> near;
   std::vector<Tri> near_triangles;
-  std::vector<bool> near_tested;
+  std::vector<bool> near_tested, near_among;
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     if (!is_tested[t]) {
       const CGAL::Bbox_3 b = box_of(triangles[t]);
@@ -147,9 +149,12 @@ std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector
     near.push_back(static_cast<std::uint32_t>(t));
     near_triangles.push_back(triangles[t]);
     near_tested.push_back(is_tested[t]);
+    if (among) near_among.push_back((*among)[t]);
   }
   std::vector<bool> near_marks;
-  const std::size_t count = mark_intersecting(points, near_triangles, &near_tested, near_marks);
+  const std::size_t count =
+      among ? mark_intersecting(points, near_triangles, &near_among, near_marks, &near_tested)
+            : mark_intersecting(points, near_triangles, &near_tested, near_marks);
   for (std::size_t k = 0; k < near.size(); ++k) marks[near[k]] = near_marks[k];
   return count;
 }
@@ -188,6 +193,28 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
 
   // The surface check and the rounding check read the same triangles: both at once.
   const bool is_rounding_checked = params.check_rounding && carved_count > 0;
+  // Each cluster was tested whole after its rounding (Pieces::cluster_ends). When no two
+  // clusters' boxes meet, a carved triangle can then only meet a copied one: only those pairs
+  // are tested (at a looping cave's crossing, the carved triangles' pairs are most).
+  std::vector<bool> is_copied;
+  if (is_rounding_checked && !pieces.cluster_ends.empty() &&
+      pieces.cluster_ends.back() == carved_count) {
+    std::vector<CGAL::Bbox_3> boxes(pieces.cluster_ends.size());
+    for (std::size_t k = 0, t = 0; k < boxes.size(); ++k)
+      for (; t < pieces.cluster_ends[k]; ++t)
+        for (std::uint32_t v : welded[t]) boxes[k] += points[v].bbox();
+    std::sort(boxes.begin(), boxes.end(),
+              [](const CGAL::Bbox_3& a, const CGAL::Bbox_3& b) { return a.xmin() < b.xmin(); });
+    bool is_apart = true;
+    for (std::size_t i = 0; i < boxes.size() && is_apart; ++i)
+      for (std::size_t j = i + 1; j < boxes.size() && boxes[j].xmin() <= boxes[i].xmax(); ++j)
+        if (CGAL::do_overlap(boxes[i], boxes[j])) is_apart = false;
+    if (is_apart) {
+      is_copied.assign(count, false);
+      std::fill(is_copied.begin() + static_cast<std::ptrdiff_t>(carved_count), is_copied.end(),
+                true);
+    }
+  }
   EdgeTable table;
   std::string problem;
   std::vector<bool> marks;
@@ -195,7 +222,8 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
       [&] { problem = manifold_problem(welded, static_cast<std::uint32_t>(points.size()), table); },
       [&] {
         if (is_rounding_checked)
-          stats.rounding_self_intersections = mark_near_tested(points, welded, is_tested, marks);
+          stats.rounding_self_intersections = mark_near_tested(
+              points, welded, is_tested, marks, is_copied.empty() ? nullptr : &is_copied);
       });
   if (!problem.empty()) {
     return KernelError{KernelErrc::kFailed, "",

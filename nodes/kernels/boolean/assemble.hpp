@@ -122,6 +122,10 @@ struct Pieces {
   std::vector<char> is_changed;
   std::vector<std::uint32_t> copied;
   std::vector<std::uint32_t> seam;  // weld groups where carved and copied triangles meet
+  // Where each carved cluster's triangles end in `carved`, when every cluster was found free of
+  // intersecting and flat faces after its own rounding, on these float positions (carve): pairs
+  // within one cluster need no test then. Empty: none is known to be.
+  std::vector<std::uint32_t> cluster_ends;
 };
 
 // "(x, y, z) cm": the centre of a bounding box, rounded to whole cm, for messages.
@@ -129,13 +133,14 @@ std::string centre_text(const CGAL::Bbox_3& box);
 
 // The float32 mesh as a consumer sees it (bit-identical positions welded) is checked to be a
 // closed 2-manifold, and around the carved triangles (the copied ones are input triangles,
-// already checked; of the carved ones, those Pieces::is_changed names) free of intersections
-// and flat triangles created by rounding (when params.check_rounding). Then connected pieces
-// (triangles sharing an edge) below min_fragment are removed, carved triangles are put in a
-// canonical order (each rotated to its smallest corner, then sorted: CGAL's face order can change
-// from run to run for the same geometry) ahead of the copied ones in input order, and vertices are
-// numbered by first use. Adds its time to stats.timings.finish_ms. Errors: kFailed, with the place
-// of the problem.
+// already checked; of the carved ones, those Pieces::is_changed names; with
+// Pieces::cluster_ends and clusters whose boxes stay apart, only against the copied ones) free
+// of intersections and flat triangles created by rounding (when params.check_rounding). Then
+// connected pieces (triangles sharing an edge) below min_fragment are removed, carved triangles are
+// put in a canonical order (each rotated to its smallest corner, then sorted: CGAL's face order can
+// change from run to run for the same geometry) ahead of the copied ones in input order, and
+// vertices are numbered by first use. Adds its time to stats.timings.finish_ms. Errors: kFailed,
+// with the place of the problem.
 KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
                                    bool has_uvs, const BooleanParams& params, BooleanStats stats);
 

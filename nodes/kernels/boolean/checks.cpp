@@ -336,7 +336,8 @@ namespace {
 std::optional<std::size_t> mark_pairs(const std::vector<Point>& points,
                                       const std::vector<Tri>& triangles,
                                       const std::vector<bool>* among, const Preview* preview,
-                                      std::vector<bool>& marks) {
+                                      std::vector<bool>& marks,
+                                      const std::vector<bool>* partners = nullptr) {
   std::vector<Box3> boxes(triangles.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size()), [&](const auto& r) {
     for (std::size_t t = r.begin(); t < r.end(); ++t) {
@@ -389,6 +390,9 @@ std::optional<std::size_t> mark_pairs(const std::vector<Point>& points,
       const auto [s, t] = pairs[k];
       if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed))
         continue;
+      if (partners && among &&
+          !(((*among)[s] && (*partners)[t]) || ((*among)[t] && (*partners)[s])))
+        continue;
       if (is_certified(triangles[s], triangles[t]) ||
           !do_triangles_intersect(points, triangles[s], triangles[t]))
         continue;
@@ -412,8 +416,9 @@ std::optional<std::size_t> mark_pairs(const std::vector<Point>& points,
 }  // namespace
 
 std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
-                              const std::vector<bool>* among, std::vector<bool>& marks) {
-  return *mark_pairs(points, triangles, among, nullptr, marks);
+                              const std::vector<bool>* among, std::vector<bool>& marks,
+                              const std::vector<bool>* partners) {
+  return *mark_pairs(points, triangles, among, nullptr, marks, partners);
 }
 
 std::optional<std::size_t> mark_intersecting(const std::vector<Point>& points,

@@ -103,11 +103,13 @@ bool is_simple_umbrella(const std::vector<Point>& p, const std::vector<Tri>& tri
                         std::uint32_t v, const std::uint32_t* around, std::size_t count);
 
 // Marks every triangle that intersects another (do_triangles_intersect) and returns how many
-// were marked. When `among` is given, only pairs with at least one triangle in it are tested.
+// were marked. When `among` is given, only pairs with at least one triangle in it are tested;
+// with `partners` as well, only pairs of a triangle in `among` and one in `partners`.
 // The broad phase is nodes/kernels/overlap.hpp's, on all cores; the marks do not depend on the
 // schedule. Throws std::runtime_error when the broad phase cannot run.
 std::size_t mark_intersecting(const std::vector<Point>& points, const std::vector<Tri>& triangles,
-                              const std::vector<bool>* among, std::vector<bool>& marks);
+                              const std::vector<bool>* among, std::vector<bool>& marks,
+                              const std::vector<bool>* partners = nullptr);
 // The same over all pairs, after the broad phase's `preview` (nodes/kernels/overlap.hpp) on the
 // same grid; nothing (and no marks) when the preview stopped it.
 std::optional<std::size_t> mark_intersecting(const std::vector<Point>& points,
