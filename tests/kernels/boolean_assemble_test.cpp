@@ -137,6 +137,23 @@ TEST(BooleanAssemble, TheRoundingCheckTestsTheChangedCarvedTrianglesAgainstAllOt
   EXPECT_EQ(r.value().mesh.triangle_count(), 8u);
 }
 
+// The rounding check boxes only the triangles near a tested one, on cells twice the tested
+// boxes' size: a copied triangle thousands of cells wide still counts as near.
+TEST(BooleanAssemble, TheRoundingCheckFindsALargeCopiedTriangleThatASmallCarvedOneCrosses) {
+  const Mesh solid = tetrahedron(20000, glm::vec3(0));
+  const Combined c = combine(solid, Mesh{});
+  BooleanParams params;
+  params.min_fragment = 0;
+  // A carved tetrahedron of size 2 poking through the big one's face x + y + z = 20000.
+  for (const glm::vec3 at : {glm::vec3(6666, 6666, 6666), glm::vec3(9000, 9000, 1999)}) {
+    Pieces p = pieces_of(tetrahedron(2, at), {0, 1, 2, 3}, 0);
+    auto r = finish(p, solid, c, false, params, {});
+    ASSERT_FALSE(r.ok()) << at.x;
+    EXPECT_NE(r.error().message.find("triangles intersect"), std::string::npos)
+        << r.error().message;
+  }
+}
+
 // Pieces::cluster_ends: pairs within one cluster were tested when it was rounded, so finish
 // tests a carved triangle only against copied ones, unless two clusters' boxes meet.
 TEST(BooleanAssemble, TheRoundingCheckTrustsEachClusterButNotClustersThatMeet) {

@@ -89,45 +89,72 @@ std::array<std::uint32_t, 3> position_bits(const glm::vec3& p) {
 namespace {
 
 // mark_intersecting(points, triangles, &is_tested, marks) given only the triangles that can
-// meet a tested one: those whose bounding box reaches a cell of a coarse grid (64 cells along
-// the tested triangles' longest extent) that a tested triangle's box touches. Each cell index
-// is a monotonic function of the coordinate, so two boxes that overlap share a cell: no pair
-// that could meet is left out, and the marks and count are the same as over all triangles.
-// On the localised route the tested triangles lie at the crossings, and most of a cave's
-// triangles are then not even boxed by the broad phase. With `among`, only pairs of a tested
-// triangle and one in `among` are tested.
+// meet a tested one: those whose bounding box reaches a cell that a tested triangle's box
+// touches, on a grid of cells twice the tested boxes' median size, kept as one bit per cell
+// hashed into 2^22 (a collision only lets a triangle in). Each cell index is a monotonic
+// function of the coordinate, so two boxes that overlap share a cell: no pair that could meet
+// is left out, and the marks and count are the same as over all triangles. On the localised
+// route the tested triangles lie at the crossings, and most of a cave's triangles are then not
+// even boxed by the broad phase (a looping N = 512 cave: 222 k triangles near with 64 cells
+// along the whole cave, 120 k with these). With `partners`, only pairs of a tested triangle and
+// one in `partners` are tested; the broad phase then follows whichever of the two sets has
+// fewer triangles near (a crossing's seam, or its changed triangles).
 std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector<Tri>& triangles,
                              const std::vector<bool>& is_tested, std::vector<bool>& marks,
-                             const std::vector<bool>* among = nullptr) {
-  constexpr int kCells = 64;
+                             const std::vector<bool>* partners = nullptr) {
+  constexpr int kFilterBits = 22;
+  constexpr std::int64_t kMostCells = 4096;  // per box; a wider untested box is taken as near
   auto box_of = [&](const Tri& t) {
     return points[t[0]].bbox() + points[t[1]].bbox() + points[t[2]].bbox();
   };
   marks.assign(triangles.size(), false);
   CGAL::Bbox_3 bounds;
-  bool is_any = false;
+  std::vector<double> extents;
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     if (!is_tested[t]) continue;
-    bounds += box_of(triangles[t]);
-    is_any = true;
+    const CGAL::Bbox_3 b = box_of(triangles[t]);
+    bounds += b;
+    extents.push_back(std::max({b.xmax() - b.xmin(), b.ymax() - b.ymin(), b.zmax() - b.zmin()}));
   }
-  if (!is_any) return 0;
+  if (extents.empty()) return 0;
   const double lo[3] = {bounds.xmin(), bounds.ymin(), bounds.zmin()};
   const double extent =
       std::max({bounds.xmax() - lo[0], bounds.ymax() - lo[1], bounds.zmax() - lo[2]});
-  const double size = extent > 0 ? extent / kCells : 1.0;
+  const auto middle = extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2);
+  std::nth_element(extents.begin(), middle, extents.end());
+  // Twice the median box, and never more than 2^16 cells along the extent (each tested box
+  // then spans few cells; one that spans too many makes the cells coarser).
+  double size = std::max(2 * *middle, extent / 65536);
+  if (!(size > 0)) size = 1.0;
+  // Clamped (monotonic still) so that a far box cannot overflow the index.
   auto cell = [&](double v, int a) {
-    return std::clamp(static_cast<int>(std::floor((v - lo[a]) / size)), 0, kCells - 1);
+    return static_cast<std::int64_t>(std::clamp(std::floor((v - lo[a]) / size), -1e12, 1e12));
   };
-  std::vector<std::uint64_t> touched(kCells * kCells * kCells / 64, 0);
-  // Calls f(index) for every cell of the box's range, until it returns true; whether one did.
+  // The box's cells, or kMostCells + 1 for more.
+  auto span = [&](const CGAL::Bbox_3& b) {
+    std::int64_t count = 1;
+    for (int a = 0; a < 3; ++a) {
+      count *= cell(b.max(a), a) - cell(b.min(a), a) + 1;
+      if (count > kMostCells) return kMostCells + 1;
+    }
+    return count;
+  };
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    while (is_tested[t] && span(box_of(triangles[t])) > kMostCells) size *= 2;
+  std::vector<std::uint64_t> touched((std::size_t{1} << kFilterBits) / 64, 0);
+  // Calls f(bit) for every cell of the box's range, until it returns true; whether one did.
   auto any_cell = [&](const CGAL::Bbox_3& b, auto&& f) {
-    const int x0 = cell(b.xmin(), 0), x1 = cell(b.xmax(), 0), y0 = cell(b.ymin(), 1),
-              y1 = cell(b.ymax(), 1), z0 = cell(b.zmin(), 2), z1 = cell(b.zmax(), 2);
-    for (int x = x0; x <= x1; ++x)
-      for (int y = y0; y <= y1; ++y)
-        for (int z = z0; z <= z1; ++z)
-          if (f(static_cast<std::size_t>((x * kCells + y) * kCells + z))) return true;
+    const std::int64_t x0 = cell(b.xmin(), 0), x1 = cell(b.xmax(), 0), y0 = cell(b.ymin(), 1),
+                       y1 = cell(b.ymax(), 1), z0 = cell(b.zmin(), 2), z1 = cell(b.zmax(), 2);
+    for (std::int64_t x = x0; x <= x1; ++x)
+      for (std::int64_t y = y0; y <= y1; ++y)
+        for (std::int64_t z = z0; z <= z1; ++z) {
+          const std::uint64_t key = (static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull) ^
+                                    (static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full) ^
+                                    (static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull);
+          if (f(static_cast<std::size_t>((key * 0xD6E8FEB86659FD93ull) >> (64 - kFilterBits))))
+            return true;
+        }
     return false;
   };
   for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -138,23 +165,29 @@ std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector
       });
   std::vector<std::uint32_t> near;
   std::vector<Tri> near_triangles;
-  std::vector<bool> near_tested, near_among;
+  std::vector<bool> near_tested, near_partners;
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     if (!is_tested[t]) {
       const CGAL::Bbox_3 b = box_of(triangles[t]);
-      if (!CGAL::do_overlap(b, bounds) ||
+      if (!CGAL::do_overlap(b, bounds)) continue;
+      if (span(b) <= kMostCells &&
           !any_cell(b, [&](std::size_t i) { return (touched[i / 64] >> (i % 64) & 1) != 0; }))
         continue;
     }
     near.push_back(static_cast<std::uint32_t>(t));
     near_triangles.push_back(triangles[t]);
     near_tested.push_back(is_tested[t]);
-    if (among) near_among.push_back((*among)[t]);
+    if (partners) near_partners.push_back((*partners)[t]);
   }
   std::vector<bool> near_marks;
+  const bool is_partners_fewer =
+      partners && std::count(near_partners.begin(), near_partners.end(), true) <
+                      std::count(near_tested.begin(), near_tested.end(), true);
   const std::size_t count =
-      among ? mark_intersecting(points, near_triangles, &near_among, near_marks, &near_tested)
-            : mark_intersecting(points, near_triangles, &near_tested, near_marks);
+      is_partners_fewer
+          ? mark_intersecting(points, near_triangles, &near_partners, near_marks, &near_tested)
+          : mark_intersecting(points, near_triangles, &near_tested, near_marks,
+                              partners ? &near_partners : nullptr);
   for (std::size_t k = 0; k < near.size(); ++k) marks[near[k]] = near_marks[k];
   return count;
 }
