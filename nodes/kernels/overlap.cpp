@@ -134,19 +134,19 @@ constexpr std::uint32_t kAmong = std::uint32_t{1} << kBoxBits;
 constexpr std::uint32_t kAllAxes = 7u << (kBoxBits + 1);
 struct Entry {
   std::uint64_t cell;
-  float lo;  // on the sweep axis
-  std::uint32_t tag;
-  std::uint32_t box() const { return tag & kBoxMask; }
-  // (lo, tag) as one integer, ordered as the pair is (and -0 before +0): the float's bits
-  // made monotone (negative values flipped whole, others with the sign bit set), then the tag.
-  std::uint64_t order() const {
+  // The box's low end on the sweep axis and its tag as one integer, ordered as the pair is
+  // (and -0 before +0): the float's bits made monotone (negative values flipped whole, others
+  // with the sign bit set) above the tag. Computed once, so sorting a cell compares integers.
+  std::uint64_t order;
+  Entry() = default;
+  Entry(std::uint64_t c, float lo, std::uint32_t tag) : cell(c) {
     const std::uint32_t bits = std::bit_cast<std::uint32_t>(lo);
     const std::uint32_t key = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
-    return (static_cast<std::uint64_t>(key) << 32) | tag;
+    order = (static_cast<std::uint64_t>(key) << 32) | tag;
   }
-  bool operator<(const Entry& o) const {
-    return cell != o.cell ? cell < o.cell : order() < o.order();
-  }
+  std::uint32_t tag() const { return static_cast<std::uint32_t>(order); }
+  std::uint32_t box() const { return tag() & kBoxMask; }
+  bool operator<(const Entry& o) const { return cell != o.cell ? cell < o.cell : order < o.order; }
 };
 
 constexpr int kAxisBits = 21;
@@ -298,24 +298,6 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       }
     }
   }
-  // Crowding, estimated from every 16th box before any full pass: the pairs in a cell grow
-  // with the square of its boxes, so a sample's pair count times 16^2 estimates the whole.
-  // Places where walls are packed tight (tiny triangles folded onto each other) would make the
-  // pair loop quadratic; they go to the BVH, which is output-sensitive, without the full sort.
-  if (!among && n > 65536) {
-    std::vector<std::uint64_t> cells;
-    for (std::size_t i = 0; i < n; i += 16) {
-      if (grid->count(boxes[i]) > kMaxCellsPerBox) return std::nullopt;
-      grid->for_each_cell(boxes[i], [&](std::uint64_t c) { cells.push_back(c); });
-    }
-    tbb::parallel_sort(cells.begin(), cells.end());
-    std::uint64_t sampled = 0;
-    for (std::size_t i = 0, j = 0; i < cells.size(); i = j) {
-      while (j < cells.size() && cells[j] == cells[i]) ++j;
-      sampled += (j - i) * (j - i - 1) / 2;
-    }
-    if (256 * sampled > kMaxChecksPerBox * std::uint64_t{n}) return std::nullopt;
-  }
   // With `among`, a box enters only the cells an `among` box touches.
   auto is_wanted = [&](std::uint64_t c) {
     if (!among) return true;
@@ -369,6 +351,29 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     if (total > 16 * std::uint64_t{n} + 65536) return std::nullopt;  // sizes too varied
     offsets[i + 1] = static_cast<std::uint32_t>(total);
   }
+  // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them; the counts take
+  // at most twice the entries' memory, or 4 MB, which a few chosen boxes in a large cave need):
+  // a counting sort puts each entry in its cell's place at once, and only the short runs within
+  // cells are sorted. Otherwise one comparison sort of all entries. Both give the same order.
+  const bool is_counted =
+      grid->key_bits() < 40 && (std::uint64_t{1} << grid->key_bits()) <= 8 * total + (1u << 20);
+  // Crowding: the pairs in a cell grow with the square of its boxes. Places where walls are
+  // packed tight (tiny triangles folded onto each other) would make the pair loop quadratic;
+  // they go to the BVH, which is output-sensitive, without the full sort. The counting sort
+  // knows each cell's boxes before placing any (below); otherwise it is estimated from every
+  // 16th box, whose pair count times 16^2 estimates the whole.
+  if (!among && n > 65536 && !is_counted) {
+    std::vector<std::uint64_t> cells;
+    for (std::size_t i = 0; i < n; i += 16)
+      grid->for_each_cell(boxes[i], [&](std::uint64_t c) { cells.push_back(c); });
+    tbb::parallel_sort(cells.begin(), cells.end());
+    std::uint64_t sampled = 0;
+    for (std::size_t i = 0, j = 0; i < cells.size(); i = j) {
+      while (j < cells.size() && cells[j] == cells[i]) ++j;
+      sampled += (j - i) * (j - i - 1) / 2;
+    }
+    if (256 * sampled > kMaxChecksPerBox * std::uint64_t{n}) return std::nullopt;
+  }
   // The entries in (cell, lo, tag) order, and the first entry of each cell, then the end.
   std::vector<Entry> entries(total);
   std::vector<std::uint32_t> runs;
@@ -377,12 +382,6 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
         (among && is_among[i]) || (!is_sampled.empty() && is_sampled[i]) ? kAmong : 0;
     return Entry{c, boxes[i].lo[grid->sweep_axis], static_cast<std::uint32_t>(i) | axes | chosen};
   };
-  // Few enough keys for a count per key (a swept cave's, 2^10 to 2^24 of them; the counts take
-  // at most twice the entries' memory, or 4 MB, which a few chosen boxes in a large cave need):
-  // a counting sort puts each entry in its cell's place at once, and only the short runs within
-  // cells are sorted. Otherwise one comparison sort of all entries. Both give the same order.
-  const bool is_counted = grid->key_bits() < 40 &&
-                          (std::uint64_t{1} << grid->key_bits()) <= 8 * total + (1u << 20);
   if (is_counted) {
     std::vector<std::uint32_t> cursor((std::size_t{1} << grid->key_bits()) + 1, 0);
     // Serial: the atomic increments a parallel pass would need cost more than they save.
@@ -392,6 +391,12 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
         for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t) {
           if (is_wanted(c)) ++cursor[c + 1];
         });
+    if (!among) {  // the crowding, exactly
+      std::uint64_t pairs = 0;
+      for (const std::uint32_t k : cursor) pairs += std::uint64_t{k} * (k - (k > 0 ? 1 : 0)) / 2;
+      if (pairs > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20))
+        return std::nullopt;
+    }
     for (std::size_t c = 1; c < cursor.size(); ++c) cursor[c] += cursor[c - 1];
     for (std::size_t c = 0; c + 1 < cursor.size(); ++c)
       if (cursor[c + 1] > cursor[c]) runs.push_back(cursor[c]);
@@ -404,7 +409,7 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k)
         std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1],
-                  [](const Entry& a, const Entry& b) { return a.order() < b.order(); });  // one cell
+                  [](const Entry& a, const Entry& b) { return a.order < b.order; });  // one cell
     });
   } else {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
@@ -473,13 +478,13 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       for (std::size_t k = r.begin(); k < r.end(); ++k) {
         const std::uint32_t begin = runs[k], end = runs[k + 1];
         if (is_among_sweep && std::none_of(cell + begin, cell + end,
-                                           [](const Entry& e) { return (e.tag & kAmong) != 0; }))
+                                           [](const Entry& e) { return (e.tag() & kAmong) != 0; }))
           continue;
         run.resize(end - begin);
         for (std::uint32_t i = begin; i < end; ++i) {
           const Box3& b = box[cell[i].box()];
           run[i - begin] =
-              Swept{b.lo[sa], b.hi[sa], b.lo[su], b.hi[su], b.lo[sv], b.hi[sv], cell[i].tag};
+              Swept{b.lo[sa], b.hi[sa], b.lo[su], b.hi[su], b.lo[sv], b.hi[sv], cell[i].tag()};
         }
         if (!is_among_sweep) {
           sweep_after(out, run, [](std::uint32_t) { return true; });
