@@ -132,21 +132,24 @@ constexpr int kBoxBits = 28;
 constexpr std::uint32_t kBoxMask = (std::uint32_t{1} << kBoxBits) - 1;
 constexpr std::uint32_t kAmong = std::uint32_t{1} << kBoxBits;
 constexpr std::uint32_t kAllAxes = 7u << (kBoxBits + 1);
-struct Entry {
+// An entry: the box's low end on the sweep axis and its tag as one integer, ordered as the pair
+// is (and -0 before +0): the float's bits made monotone (negative values flipped whole, others
+// with the sign bit set) above the tag. So sorting a cell sorts plain integers.
+using Entry = std::uint64_t;
+Entry make_entry(float lo, std::uint32_t tag) {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(lo);
+  const std::uint32_t key = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+  return (static_cast<std::uint64_t>(key) << 32) | tag;
+}
+std::uint32_t tag_of(Entry e) { return static_cast<std::uint32_t>(e); }
+std::uint32_t box_of(Entry e) { return tag_of(e) & kBoxMask; }
+// An entry with its cell's key, for the comparison sort (when the keys are too many to count).
+struct KeyedEntry {
   std::uint64_t cell;
-  // The box's low end on the sweep axis and its tag as one integer, ordered as the pair is
-  // (and -0 before +0): the float's bits made monotone (negative values flipped whole, others
-  // with the sign bit set) above the tag. Computed once, so sorting a cell compares integers.
-  std::uint64_t order;
-  Entry() = default;
-  Entry(std::uint64_t c, float lo, std::uint32_t tag) : cell(c) {
-    const std::uint32_t bits = std::bit_cast<std::uint32_t>(lo);
-    const std::uint32_t key = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
-    order = (static_cast<std::uint64_t>(key) << 32) | tag;
+  Entry entry;
+  bool operator<(const KeyedEntry& o) const {
+    return cell != o.cell ? cell < o.cell : entry < o.entry;
   }
-  std::uint32_t tag() const { return static_cast<std::uint32_t>(order); }
-  std::uint32_t box() const { return tag() & kBoxMask; }
-  bool operator<(const Entry& o) const { return cell != o.cell ? cell < o.cell : order < o.order; }
 };
 
 constexpr int kAxisBits = 21;
@@ -190,7 +193,7 @@ struct Grid {
            static_cast<std::uint64_t>(hi[2] - lo[2] + 1);
   }
   // Calls f(cell key, axes) for each cell the box enters; axes: on which axes the cell holds
-  // the box's low corner, as Entry::tag's bits.
+  // the box's low corner, as an entry's tag's bits.
   template <typename F>
   void for_each_cell_with_axes(const Box3& b, F&& f) const {
     std::int64_t lo[3], hi[3];
@@ -255,7 +258,7 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
                                              const std::vector<std::uint32_t>* among,
                                              const PairBatch& batch,
                                              const Preview* preview = nullptr) {
-  if (boxes.size() > kBoxMask) return std::nullopt;  // past what an Entry's tag holds
+  if (boxes.size() > kBoxMask) return std::nullopt;  // past what an entry's tag holds
   const auto grid = make_grid(boxes);
   if (!grid) return std::nullopt;
   const std::size_t n = boxes.size();
@@ -377,10 +380,10 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
   // The entries in (cell, lo, tag) order, and the first entry of each cell, then the end.
   std::vector<Entry> entries(total);
   std::vector<std::uint32_t> runs;
-  auto entry = [&](std::size_t i, std::uint64_t c, std::uint32_t axes) {
+  auto entry = [&](std::size_t i, std::uint32_t axes) {
     const std::uint32_t chosen =
         (among && is_among[i]) || (!is_sampled.empty() && is_sampled[i]) ? kAmong : 0;
-    return Entry{c, boxes[i].lo[grid->sweep_axis], static_cast<std::uint32_t>(i) | axes | chosen};
+    return make_entry(boxes[i].lo[grid->sweep_axis], static_cast<std::uint32_t>(i) | axes | chosen);
   };
   if (is_counted) {
     std::vector<std::uint32_t> cursor((std::size_t{1} << grid->key_bits()) + 1, 0);
@@ -404,26 +407,28 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
     for (std::size_t i = 0; i < n; ++i)
       if (offsets[i + 1] > offsets[i])
         for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t axes) {
-          if (is_wanted(c)) entries[cursor[c]++] = entry(i, c, axes);
+          if (is_wanted(c)) entries[cursor[c]++] = entry(i, axes);
         });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k)
-        std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1],
-                  [](const Entry& a, const Entry& b) { return a.order < b.order; });  // one cell
+        std::sort(entries.begin() + runs[k], entries.begin() + runs[k + 1]);  // one cell
     });
   } else {
+    std::vector<KeyedEntry> keyed(total);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
         std::uint32_t at = offsets[i];
         for_each_cell_of(i, [&](std::uint64_t c, std::uint32_t axes) {
-          if (is_wanted(c)) entries[at++] = entry(i, c, axes);
+          if (is_wanted(c)) keyed[at++] = KeyedEntry{c, entry(i, axes)};
         });
       }
     });
-    tbb::parallel_sort(entries.begin(), entries.end());
-    for (std::uint32_t e = 0; e < entries.size(); ++e)
-      if (e == 0 || entries[e].cell != entries[e - 1].cell) runs.push_back(e);
-    runs.push_back(static_cast<std::uint32_t>(entries.size()));
+    tbb::parallel_sort(keyed.begin(), keyed.end());
+    for (std::uint32_t e = 0; e < keyed.size(); ++e) {
+      if (e == 0 || keyed[e].cell != keyed[e - 1].cell) runs.push_back(e);
+      entries[e] = keyed[e].entry;
+    }
+    runs.push_back(static_cast<std::uint32_t>(keyed.size()));
   }
   // The pair loop's cost: all pairs in a cell, or with `among` each chosen box against its cell.
   // Crowded cells (tiny triangles under a coarse grid, the large fans of temporary caps) would
@@ -436,12 +441,12 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       continue;
     }
     std::uint64_t chosen = 0;
-    for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) chosen += is_among[entries[x].box()];
+    for (std::uint32_t x = runs[k]; x < runs[k + 1]; ++x) chosen += is_among[box_of(entries[x])];
     checks += chosen * length;
   }
   if (checks > kMaxChecksPerBox * std::uint64_t{n} + (std::uint64_t{1} << 20)) return std::nullopt;
   // Each pair in a cell once (x before y), swept along the sweep axis, reported only in the
-  // cell of the overlap's low corner, which both boxes enter (Entry::tag). A later entry starts
+  // cell of the overlap's low corner, which both boxes enter (tag_of). A later entry starts
   // at or after x's low end on that axis, so only the other two remain to be compared.
   // Branch-free: whether a candidate passes is as good as random to the branch predictor.
   // Each cell's entries are copied, with their boxes, into one short array before its sweep:
@@ -478,13 +483,13 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
       for (std::size_t k = r.begin(); k < r.end(); ++k) {
         const std::uint32_t begin = runs[k], end = runs[k + 1];
         if (is_among_sweep && std::none_of(cell + begin, cell + end,
-                                           [](const Entry& e) { return (e.tag() & kAmong) != 0; }))
+                                           [](Entry e) { return (tag_of(e) & kAmong) != 0; }))
           continue;
         run.resize(end - begin);
         for (std::uint32_t i = begin; i < end; ++i) {
-          const Box3& b = box[cell[i].box()];
+          const Box3& b = box[box_of(cell[i])];
           run[i - begin] =
-              Swept{b.lo[sa], b.hi[sa], b.lo[su], b.hi[su], b.lo[sv], b.hi[sv], cell[i].tag()};
+              Swept{b.lo[sa], b.hi[sa], b.lo[su], b.hi[su], b.lo[sv], b.hi[sv], tag_of(cell[i])};
         }
         if (!is_among_sweep) {
           sweep_after(out, run, [](std::uint32_t) { return true; });
