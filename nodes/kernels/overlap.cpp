@@ -1,5 +1,9 @@
 #include "nodes/kernels/overlap.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -51,11 +55,23 @@ class PairBuffer {
   explicit PairBuffer(const PairBatch& batch) : batch_(batch) {}
   ~PairBuffer() { flush(); }
   // Adds the pair when `is_kept`, without a branch on it: the slot is written either way and
-  // only counted when kept.
+  // only counted when kept. Passes the batch on while four slots are still free (add_lanes).
   void add_if(bool is_kept, std::uint32_t s, std::uint32_t t) {
     pairs_[count_] = BoxPair{s, t};
     count_ += is_kept ? 1 : 0;
-    if (count_ == kSize) flush();
+    if (count_ + 4 > kSize) flush();
+  }
+  // Adds (s, t[lane] & mask) for the lanes set in `lanes` (4 bits), in lane order, without a
+  // branch on them: four slots are written and only the kept ones counted.
+  void add_lanes(std::uint32_t s, const std::uint32_t* t, unsigned lanes, std::uint32_t mask) {
+    static constexpr std::uint8_t kOrder[16][4] = {
+        {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0},
+        {1, 2, 0, 0}, {0, 1, 2, 0}, {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0},
+        {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+    const std::uint8_t* order = kOrder[lanes];
+    for (int j = 0; j < 4; ++j) pairs_[count_ + j] = BoxPair{s, t[order[j]] & mask};
+    count_ += static_cast<std::size_t>(std::popcount(lanes));
+    if (count_ + 4 > kSize) flush();
   }
 
  private:
@@ -448,49 +464,98 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
   // Each pair in a cell once (x before y), swept along the sweep axis, reported only in the
   // cell of the overlap's low corner, which both boxes enter (tag_of). A later entry starts
   // at or after x's low end on that axis, so only the other two remain to be compared.
-  // Branch-free: whether a candidate passes is as good as random to the branch predictor.
-  // Each cell's entries are copied, with their boxes, into one short array before its sweep:
-  // the sweep then reads memory in order instead of a box per candidate pair. (A looping N = 8
-  // cave, swept along y instead of x: 416 k candidates for its 116 k pairs, not 594 k.)
-  struct Swept {
-    float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;  // x: the sweep axis; y, z: the other two
-    std::uint32_t tag;
+  // Each cell's entries are copied, with their boxes, into short arrays (one per coordinate)
+  // before its sweep: the sweep then reads memory in order instead of a box per candidate pair,
+  // and compares four candidates at once (SSE2). (A looping N = 8 cave, swept along y instead of
+  // x: 416 k candidates for its 116 k pairs, not 594 k.)
+  constexpr std::size_t kLanes = 4;
+  struct Run {
+    // x: the sweep axis; y, z: the other two. Padded past `size` with kLanes entries that
+    // start at +infinity, so a block of four never reads past the end and the padding never
+    // passes.
+    std::vector<float> lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;
+    std::vector<std::uint32_t> tag;
+    std::size_t size = 0;
+    void resize(std::size_t n) {
+      size = n;
+      for (auto* v : {&lo_x, &hi_x, &lo_y, &hi_y, &lo_z, &hi_z}) {
+        v->resize(n + kLanes);
+        std::fill(v->begin() + static_cast<std::ptrdiff_t>(n), v->end(),
+                  std::numeric_limits<float>::infinity());
+      }
+      tag.resize(n + kLanes);
+    }
   };
   const Entry* const cell = entries.data();
   const Box3* const box = boxes.data();
   const int sa = grid->sweep_axis, su = sa == 0 ? 1 : 0, sv = sa == 2 ? 1 : 2;
-  auto offer = [](PairBuffer& out, const Swept& a, const Swept& b) {
-    const bool is_pair = ((a.tag | b.tag) & kAllAxes) == kAllAxes;
-    const bool is_touching =
-        (a.lo_y <= b.hi_y) & (b.lo_y <= a.hi_y) & (a.lo_z <= b.hi_z) & (b.lo_z <= a.hi_z);
-    out.add_if(is_pair & is_touching, a.tag & kBoxMask, b.tag & kBoxMask);
+  auto fill = [&](Run& run, std::uint32_t begin, std::uint32_t end) {
+    run.resize(end - begin);
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const Box3& b = box[box_of(cell[i])];
+      const std::size_t k = i - begin;
+      run.lo_x[k] = b.lo[sa];
+      run.hi_x[k] = b.hi[sa];
+      run.lo_y[k] = b.lo[su];
+      run.hi_y[k] = b.hi[su];
+      run.lo_z[k] = b.lo[sv];
+      run.hi_z[k] = b.hi[sv];
+      run.tag[k] = tag_of(cell[i]);
+    }
+  };
+  // Entries x and y of the run as a candidate pair (x's range on the sweep axis reaches y's).
+  auto offer = [](PairBuffer& out, const Run& run, std::size_t x, std::size_t y) {
+    const bool is_pair = ((run.tag[x] | run.tag[y]) & kAllAxes) == kAllAxes;
+    const bool is_touching = (run.lo_y[x] <= run.hi_y[y]) & (run.lo_y[y] <= run.hi_y[x]) &
+                             (run.lo_z[x] <= run.hi_z[y]) & (run.lo_z[y] <= run.hi_z[x]);
+    out.add_if(is_pair & is_touching, run.tag[x] & kBoxMask, run.tag[y] & kBoxMask);
   };
   // Every y after x in the sweep, for the x that `is_first` picks.
-  auto sweep_after = [&](PairBuffer& out, const std::vector<Swept>& run, auto&& is_first) {
-    const std::size_t end = run.size();
+  auto sweep_after = [&](PairBuffer& out, const Run& run, auto&& is_first) {
+    const std::size_t end = run.size;
     for (std::size_t x = 0; x < end; ++x) {
-      const Swept a = run[x];
-      if (!is_first(a.tag)) continue;
-      for (std::size_t y = x + 1; y < end && run[y].lo_x <= a.hi_x; ++y) offer(out, a, run[y]);
+      if (!is_first(run.tag[x])) continue;
+#if defined(__SSE2__)
+      const __m128 hi_x = _mm_set1_ps(run.hi_x[x]);
+      const __m128 lo_y = _mm_set1_ps(run.lo_y[x]), hi_y = _mm_set1_ps(run.hi_y[x]);
+      const __m128 lo_z = _mm_set1_ps(run.lo_z[x]), hi_z = _mm_set1_ps(run.hi_z[x]);
+      const __m128i tag = _mm_set1_epi32(static_cast<int>(run.tag[x]));
+      const __m128i axes = _mm_set1_epi32(static_cast<int>(kAllAxes));
+      const std::uint32_t first = run.tag[x] & kBoxMask;
+      for (std::size_t y = x + 1; y < end; y += kLanes) {
+        // The entries still within x's range are a prefix of the block (sorted by low end).
+        const int within = _mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(&run.lo_x[y]), hi_x));
+        if (within == 0) break;
+        const __m128 touching =
+            _mm_and_ps(_mm_and_ps(_mm_cmple_ps(lo_y, _mm_loadu_ps(&run.hi_y[y])),
+                                  _mm_cmple_ps(_mm_loadu_ps(&run.lo_y[y]), hi_y)),
+                       _mm_and_ps(_mm_cmple_ps(lo_z, _mm_loadu_ps(&run.hi_z[y])),
+                                  _mm_cmple_ps(_mm_loadu_ps(&run.lo_z[y]), hi_z)));
+        const __m128i other = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&run.tag[y]));
+        const __m128i here = _mm_cmpeq_epi32(_mm_and_si128(_mm_or_si128(other, tag), axes), axes);
+        out.add_lanes(first, &run.tag[y],
+                      static_cast<unsigned>(
+                          within & _mm_movemask_ps(_mm_and_ps(touching, _mm_castsi128_ps(here)))),
+                      kBoxMask);
+        if (within != 0xF) break;
+      }
+#else
+      for (std::size_t y = x + 1; y < end && run.lo_x[y] <= run.hi_x[x]; ++y) offer(out, run, x, y);
+#endif
     }
   };
   // All pairs of each cell, or (`is_among_sweep`) those with a tagged box, to `to`.
   auto sweep = [&](const PairBatch& to, bool is_among_sweep) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size() - 1), [&](const auto& r) {
       PairBuffer out(to);
-      std::vector<Swept> run;
+      Run run;
       std::vector<std::uint32_t> chosen;  // with `among`: the cell's entries of chosen boxes
       for (std::size_t k = r.begin(); k < r.end(); ++k) {
         const std::uint32_t begin = runs[k], end = runs[k + 1];
         if (is_among_sweep && std::none_of(cell + begin, cell + end,
                                            [](Entry e) { return (tag_of(e) & kAmong) != 0; }))
           continue;
-        run.resize(end - begin);
-        for (std::uint32_t i = begin; i < end; ++i) {
-          const Box3& b = box[box_of(cell[i])];
-          run[i - begin] =
-              Swept{b.lo[sa], b.hi[sa], b.lo[su], b.hi[su], b.lo[sv], b.hi[sv], tag_of(cell[i])};
-        }
+        fill(run, begin, end);
         if (!is_among_sweep) {
           sweep_after(out, run, [](std::uint32_t) { return true; });
           continue;
@@ -500,15 +565,14 @@ std::optional<KernelResult<bool>> grid_pairs(const std::vector<Box3>& boxes,
         // ones only. So the sweep costs the chosen boxes' pairs plus one pass over the cell.
         sweep_after(out, run, [](std::uint32_t tag) { return (tag & kAmong) != 0; });
         chosen.clear();
-        for (std::uint32_t x = 0; x < run.size(); ++x)
-          if (run[x].tag & kAmong) chosen.push_back(x);
+        for (std::uint32_t x = 0; x < run.size; ++x)
+          if (run.tag[x] & kAmong) chosen.push_back(x);
         std::size_t next = 0;  // the first chosen entry after x
-        for (std::uint32_t x = 0; x < run.size() && next < chosen.size(); ++x) {
+        for (std::uint32_t x = 0; x < run.size && next < chosen.size(); ++x) {
           while (next < chosen.size() && chosen[next] <= x) ++next;
-          const Swept a = run[x];
-          if (a.tag & kAmong) continue;
-          for (std::size_t c = next; c < chosen.size() && run[chosen[c]].lo_x <= a.hi_x; ++c)
-            offer(out, a, run[chosen[c]]);
+          if (run.tag[x] & kAmong) continue;
+          for (std::size_t c = next; c < chosen.size() && run.lo_x[chosen[c]] <= run.hi_x[x]; ++c)
+            offer(out, run, x, chosen[c]);
         }
       }
     });
