@@ -19,9 +19,10 @@ target_link_libraries(grotto-cli PRIVATE grotto_cli_core grotto_nodes CLI11::CLI
 target_compile_definitions(grotto-cli PRIVATE GROTTO_VERSION="${PROJECT_VERSION}")
 
 # The `grotto` command: starts libexec/grotto with huge pages on, without the CLI's heavy shared
-# libraries (cli/launcher.cpp). Only the C and C++ runtimes.
+# libraries (cli/launcher.cpp). Linked statically, so that it loads nothing itself before its
+# exec (`grotto --version`: medians 8.4 -> 7.4-8.0 ms against libc and ld.so loaded).
 add_executable(grotto launcher.cpp ${PROJECT_SOURCE_DIR}/graph/memory.cpp)
 target_include_directories(grotto PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto PRIVATE grotto_warnings)
-target_link_options(grotto PRIVATE -static-libstdc++ -static-libgcc)
+target_link_options(grotto PRIVATE -static)
 add_dependencies(grotto grotto-cli)
