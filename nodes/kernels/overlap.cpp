@@ -68,9 +68,10 @@ class PairBuffer {
         {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0},
         {1, 2, 0, 0}, {0, 1, 2, 0}, {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0},
         {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+    static constexpr std::uint8_t kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     const std::uint8_t* order = kOrder[lanes];
     for (int j = 0; j < 4; ++j) pairs_[count_ + j] = BoxPair{s, t[order[j]] & mask};
-    count_ += static_cast<std::size_t>(std::popcount(lanes));
+    count_ += kCount[lanes];  // std::popcount is a library call without -mpopcnt
     if (count_ + 4 > kSize) flush();
   }
 

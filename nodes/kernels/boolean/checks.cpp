@@ -388,14 +388,14 @@ std::optional<std::size_t> mark_pairs(const std::vector<Point>& points,
   auto test = [&](const BoxPair* pairs, std::size_t n) {
     for (std::size_t k = 0; k < n; ++k) {
       const auto [s, t] = pairs[k];
+      // Certified neighbours first: most pairs are, and both already marked is rare.
+      if (is_certified(triangles[s], triangles[t])) continue;
       if (hit[s].load(std::memory_order_relaxed) && hit[t].load(std::memory_order_relaxed))
         continue;
       if (partners && among &&
           !(((*among)[s] && (*partners)[t]) || ((*among)[t] && (*partners)[s])))
         continue;
-      if (is_certified(triangles[s], triangles[t]) ||
-          !do_triangles_intersect(points, triangles[s], triangles[t]))
-        continue;
+      if (!do_triangles_intersect(points, triangles[s], triangles[t])) continue;
       hit[s].store(1, std::memory_order_relaxed);
       hit[t].store(1, std::memory_order_relaxed);
     }
