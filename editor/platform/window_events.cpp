@@ -22,7 +22,6 @@ WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
     if (action == GLFW_PRESS) self->has_press_this_pump_ = true;
     if (self->has_cursor_) {
       self->has_button_ = true;
-      self->has_moved_after_button_ = false;
       self->button_x_ = self->cursor_x_;
       self->button_y_ = self->cursor_y_;
     }
@@ -48,7 +47,6 @@ WindowEvents::WindowEvents(GLFWwindow* window) : window_(window) {
     self->cursor_x_ = x;
     self->cursor_y_ = y;
     self->has_cursor_ = true;
-    if (self->has_button_) self->has_moved_after_button_ = true;
   });
   glfwSetFramebufferSizeCallback(window,
                                  [](GLFWwindow* w, int, int) { from(w)->has_event_ = true; });
@@ -94,8 +92,11 @@ void WindowEvents::on_char(unsigned int c) {
 }
 
 bool WindowEvents::take_button_cursor(double& x, double& y) {
-  const bool is_held = has_button_ && has_moved_after_button_;
-  has_button_ = has_moved_after_button_ = false;
+  // Held whenever a button went up or down in this pump, moved after or not: the backend's own
+  // read (XQueryPointer on X11) can already see a move whose event has not been pumped yet, as
+  // when xdotool sends a release and a move in one call.
+  const bool is_held = has_button_;
+  has_button_ = false;
   is_cursor_held_ = is_held;
   if (is_held) x = button_x_, y = button_y_;
   return is_held;

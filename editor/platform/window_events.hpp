@@ -34,10 +34,10 @@ class WindowEvents {
   // button went up or down rather than where it is now: the loop must not sleep.
   bool has_deferred() const { return !deferred_.empty() || is_cursor_held_; }
   // Where the frame about to start must see the mouse, when a button went up or down in this
-  // pump and the mouse moved on after it: the position of the button's event. (The backend
-  // reads the live cursor once a frame, so a release and a move in one frame would end a drag
-  // where the mouse went next, and a press and a move would press where it went.) The next
-  // frame sees the live cursor again.
+  // pump: the position of the button's event. (The backend reads the live cursor once a frame,
+  // so a release and a move in one frame would end a drag where the mouse went next, and a
+  // press and a move would press where it went; the live read can see the move before its
+  // event is pumped.) The next frame sees the live cursor again.
   bool take_button_cursor(double& x, double& y);
   // The window was exposed (its pixels on screen may be lost) since the last call.
   bool take_exposed() {
@@ -66,7 +66,7 @@ class WindowEvents {
   // The cursor as its events left it (the window's coordinates), and where it was at this
   // pump's last button event, if it moved after that.
   double cursor_x_ = 0, cursor_y_ = 0, button_x_ = 0, button_y_ = 0;
-  bool has_cursor_ = false, has_button_ = false, has_moved_after_button_ = false;
+  bool has_cursor_ = false, has_button_ = false;
   bool is_cursor_held_ = false;  // the last frame was given button_x_, button_y_
   bool has_press_this_pump_ = false;  // a key or button went down since the last pump() began
   std::vector<Deferred> deferred_;  // releases (and what came after them) for the next frame
