@@ -1,6 +1,7 @@
 #include "nodes/kernels/boolean/assemble.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -91,7 +92,8 @@ namespace {
 // mark_intersecting(points, triangles, &is_tested, marks) given only the triangles that can
 // meet a tested one: those whose bounding box reaches a cell that a tested triangle's box
 // touches, on a grid of cells twice the tested boxes' median size, kept as one bit per cell
-// hashed into 2^22 (a collision only lets a triangle in). Each cell index is a monotonic
+// hashed into about 64 bits per tested triangle, up to 2^22 (a collision only lets a triangle
+// in). Each cell index is a monotonic
 // function of the coordinate, so two boxes that overlap share a cell: no pair that could meet
 // is left out, and the marks and count are the same as over all triangles. On the localised
 // route the tested triangles lie at the crossings, and most of a cave's triangles are then not
@@ -102,7 +104,6 @@ namespace {
 std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector<Tri>& triangles,
                              const std::vector<bool>& is_tested, std::vector<bool>& marks,
                              const std::vector<bool>* partners = nullptr) {
-  constexpr int kFilterBits = 22;
   constexpr std::int64_t kMostCells = 4096;  // per box; a wider untested box is taken as near
   auto box_of = [&](const Tri& t) {
     return points[t[0]].bbox() + points[t[1]].bbox() + points[t[2]].bbox();
@@ -141,7 +142,9 @@ std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector
   };
   for (std::size_t t = 0; t < triangles.size(); ++t)
     while (is_tested[t] && span(box_of(triangles[t])) > kMostCells) size *= 2;
-  std::vector<std::uint64_t> touched((std::size_t{1} << kFilterBits) / 64, 0);
+  // About 64 bits per tested triangle (a few cells each), from 2^12 to 2^22 bits.
+  const int filter_bits = std::clamp(static_cast<int>(std::bit_width(64 * extents.size())), 12, 22);
+  std::vector<std::uint64_t> touched((std::size_t{1} << filter_bits) / 64, 0);
   // Calls f(bit) for every cell of the box's range, until it returns true; whether one did.
   auto any_cell = [&](const CGAL::Bbox_3& b, auto&& f) {
     const std::int64_t x0 = cell(b.xmin(), 0), x1 = cell(b.xmax(), 0), y0 = cell(b.ymin(), 1),
@@ -152,7 +155,7 @@ std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector
           const std::uint64_t key = (static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull) ^
                                     (static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full) ^
                                     (static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull);
-          if (f(static_cast<std::size_t>((key * 0xD6E8FEB86659FD93ull) >> (64 - kFilterBits))))
+          if (f(static_cast<std::size_t>((key * 0xD6E8FEB86659FD93ull) >> (64 - filter_bits))))
             return true;
         }
     return false;
