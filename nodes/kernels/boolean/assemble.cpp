@@ -195,6 +195,24 @@ std::size_t mark_near_tested(const std::vector<Point>& points, const std::vector
   return count;
 }
 
+// Whether Pieces::cluster_ends covers the carved triangles (the first of `welded`) and no two
+// clusters' bounding boxes meet.
+bool are_clusters_apart(const Pieces& pieces, const std::vector<Tri>& welded,
+                        const std::vector<Point>& points) {
+  if (pieces.cluster_ends.empty() || pieces.cluster_ends.back() != pieces.carved.size())
+    return false;
+  std::vector<CGAL::Bbox_3> boxes(pieces.cluster_ends.size());
+  for (std::size_t k = 0, t = 0; k < boxes.size(); ++k)
+    for (; t < pieces.cluster_ends[k]; ++t)
+      for (std::uint32_t v : welded[t]) boxes[k] += points[v].bbox();
+  std::sort(boxes.begin(), boxes.end(),
+            [](const CGAL::Bbox_3& a, const CGAL::Bbox_3& b) { return a.xmin() < b.xmin(); });
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = i + 1; j < boxes.size() && boxes[j].xmin() <= boxes[i].xmax(); ++j)
+      if (CGAL::do_overlap(boxes[i], boxes[j])) return false;
+  return true;
+}
+
 }  // namespace
 
 KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combined& c,
@@ -233,23 +251,9 @@ KernelResult<BooleanResult> finish(Pieces pieces, const Mesh& solid, const Combi
   // clusters' boxes meet, a carved triangle can then only meet a copied one: only those pairs
   // are tested (at a looping cave's crossing, the carved triangles' pairs are most).
   std::vector<bool> is_copied;
-  if (is_rounding_checked && !pieces.cluster_ends.empty() &&
-      pieces.cluster_ends.back() == carved_count) {
-    std::vector<CGAL::Bbox_3> boxes(pieces.cluster_ends.size());
-    for (std::size_t k = 0, t = 0; k < boxes.size(); ++k)
-      for (; t < pieces.cluster_ends[k]; ++t)
-        for (std::uint32_t v : welded[t]) boxes[k] += points[v].bbox();
-    std::sort(boxes.begin(), boxes.end(),
-              [](const CGAL::Bbox_3& a, const CGAL::Bbox_3& b) { return a.xmin() < b.xmin(); });
-    bool is_apart = true;
-    for (std::size_t i = 0; i < boxes.size() && is_apart; ++i)
-      for (std::size_t j = i + 1; j < boxes.size() && boxes[j].xmin() <= boxes[i].xmax(); ++j)
-        if (CGAL::do_overlap(boxes[i], boxes[j])) is_apart = false;
-    if (is_apart) {
-      is_copied.assign(count, false);
-      std::fill(is_copied.begin() + static_cast<std::ptrdiff_t>(carved_count), is_copied.end(),
-                true);
-    }
+  if (is_rounding_checked && are_clusters_apart(pieces, welded, points)) {
+    is_copied.assign(count, false);
+    std::fill(is_copied.begin() + static_cast<std::ptrdiff_t>(carved_count), is_copied.end(), true);
   }
   EdgeTable table;
   std::string problem;
