@@ -12,6 +12,7 @@ target_compile_definitions(grotto_boolean PRIVATE CGAL_LINKED_WITH_TBB)
 add_library(grotto_kernels STATIC
   assets.cpp
   embree.cpp
+  embree_library.cpp
   frames.cpp
   mesh_checks.cpp
   gltf/chunks.cpp
@@ -33,7 +34,12 @@ add_library(grotto_kernels STATIC
 target_include_directories(grotto_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grotto_kernels
   PUBLIC glm::glm grotto_format
-  PRIVATE grotto_warnings grotto_boolean TinyGLTF::TinyGLTF TBB::tbb embree)
+  PRIVATE grotto_warnings grotto_boolean TinyGLTF::TinyGLTF TBB::tbb ${CMAKE_DL_LIBS})
+# Embree is loaded on first use (embree_library.cpp), not linked: only its headers are seen here,
+# and the path of the library they belong to.
+target_include_directories(grotto_kernels SYSTEM PRIVATE
+                           $<TARGET_PROPERTY:embree,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(grotto_kernels PRIVATE GROTTO_EMBREE_LIBRARY="$<TARGET_FILE:embree>")
 # Recast and Detour are seen only by navigation.cpp; their headers are system headers.
 target_include_directories(grotto_kernels SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
 target_link_libraries(grotto_kernels PRIVATE ${DETOUR_LIBRARY} ${RECAST_LIBRARY})

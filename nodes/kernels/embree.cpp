@@ -46,7 +46,10 @@ bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id) {
 
 std::string error_text() {
   RTCDevice d = device();
-  if (!d) return "Embree could not start";
+  if (!d) {
+    const std::string why = library_error();
+    return why.empty() ? "Embree could not start" : "Embree could not start: " + why;
+  }
   return "Embree error " + std::to_string(static_cast<int>(rtcGetDeviceError(d)));
 }
 

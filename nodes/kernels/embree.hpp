@@ -1,7 +1,8 @@
 // Embree, once: the process's device and owning handles for scenes, shared by the kernels that
 // cast rays (scatter, render) or collide boxes (overlap). Starting a device costs more than a
 // small query (it sets up Embree's task scheduler), so every kernel uses the same one; a device
-// is thread-safe for building and querying scenes.
+// is thread-safe for building and querying scenes. The library itself is loaded on first use
+// (embree_library.cpp), not when the program starts.
 #pragma once
 
 #include <memory>
@@ -13,8 +14,12 @@
 
 namespace grotto::kernels::embree {
 
-// The process's device, started on first use; nullptr when Embree cannot start.
+// The process's device, started on first use (loading the library); nullptr when Embree cannot
+// start. Thread-safe: a second caller waits for the first.
 RTCDevice device();
+
+// Why the library could not be loaded; empty when it was (or has not been tried).
+std::string library_error();
 
 struct SceneDeleter {
   void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
@@ -29,7 +34,8 @@ Scene new_scene();
 // refuses them.
 bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id);
 
-// "Embree could not start" or "Embree error N", for messages after a failed call.
+// "Embree could not start" (with the library's error when it did not load) or "Embree error N",
+// for messages after a failed call.
 std::string error_text();
 
 }  // namespace grotto::kernels::embree

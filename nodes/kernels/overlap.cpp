@@ -106,7 +106,7 @@ KernelResult<bool> embree_pairs(const std::vector<Box3>& boxes,
                                 const std::vector<std::uint32_t>* among, const PairBatch& batch) {
   if (boxes.empty() || (among && among->empty())) return true;
   if (!embree::device()) {
-    return KernelError{KernelErrc::kFailed, "", "Embree could not start (rtcNewDevice failed)"};
+    return KernelError{KernelErrc::kFailed, "", embree::error_text()};
   }
   const Geometry all{&boxes, nullptr};
   embree::Scene all_scene;

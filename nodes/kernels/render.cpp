@@ -183,7 +183,7 @@ struct World {
 
 std::optional<KernelError> build_world(const RenderScene& in, World& w) {
   w.scene = embree::new_scene();
-  if (!w.scene) return KernelError{KernelErrc::kFailed, "", "Embree could not start (rtcNewDevice failed)"};
+  if (!w.scene) return KernelError{KernelErrc::kFailed, "", embree::error_text()};
   rtcSetSceneFlags(w.scene.get(), RTC_SCENE_FLAG_ROBUST);
   if (!embree::add_triangles(w.scene.get(), *in.mesh, 0))
     return KernelError{KernelErrc::kFailed, "mesh", "Embree could not take the cave mesh"};

@@ -91,50 +91,99 @@ TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
   std::filesystem::remove_all(dir);
 }
 
+namespace {
+
+// `grotto validate FIFO`, held: the CLI blocks opening the FIFO (after its huge-page restart and
+// its libraries' loading), so its /proc entries can be read; released and reaped on destruction.
+class HeldCli {
+ public:
+  explicit HeldCli(const std::filesystem::path& dir) : fifo_(dir / "graph.json") {
+    if (::mkfifo(fifo_.c_str(), 0600) != 0) return;
+    ::unsetenv("GROTTO_HUGE_PAGES");
+    ::unsetenv("GLIBC_TUNABLES");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(GROTTO_CLI_PATH, "grotto", "validate", fifo_.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    for (int i = 0; i < 200 && pid_ > 0 && !is_restarted_; ++i) {  // up to 10 s
+      is_restarted_ = read("environ").find("glibc.malloc.hugetlb=1") != std::string::npos;
+      if (!is_restarted_) ::usleep(50000);
+    }
+  }
+  ~HeldCli() {
+    if (pid_ <= 0) return;
+    // Let it go: open the FIFO for writing and close it (the CLI then reads an empty file and
+    // refuses it). Nothing is written: a write after the reader gave up would raise SIGPIPE.
+    const auto previous = ::signal(SIGPIPE, SIG_IGN);
+    if (const int w = ::open(fifo_.c_str(), O_WRONLY | O_NONBLOCK); w >= 0) ::close(w);
+    ::signal(SIGPIPE, previous);
+    int status = 0;
+    for (int i = 0; i < 200 && ::waitpid(pid_, &status, WNOHANG) == 0; ++i) ::usleep(50000);
+    if (::waitpid(pid_, &status, WNOHANG) == 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status, 0);
+    }
+  }
+  HeldCli(const HeldCli&) = delete;
+  HeldCli& operator=(const HeldCli&) = delete;
+
+  // Whether the process runs with huge pages on: the CLI after its restart.
+  bool is_restarted() const { return is_restarted_; }
+  std::string read(const std::string& entry) const {
+    return tests::read_text("/proc/" + std::to_string(pid_) + "/" + entry);
+  }
+  std::filesystem::path program() const {
+    std::error_code error;
+    return std::filesystem::read_symlink("/proc/" + std::to_string(pid_) + "/exe", error);
+  }
+
+ private:
+  std::filesystem::path fifo_;
+  pid_t pid_ = -1;
+  bool is_restarted_ = false;
+};
+
+}  // namespace
+
 // The `grotto` command starts the CLI proper (libexec/grotto beside it) with the huge-page
 // tunable set, and the process is still named `grotto` (the CLI's own restart ran
-// /proc/self/exe before, so top and ps showed "exe"). The graph is a FIFO: the CLI blocks
-// opening it, and its program, name and environment are read then.
+// /proc/self/exe before, so top and ps showed "exe").
 TEST(Cli, TheHugePageRestartKeepsTheProcessName) {
   const auto dir = tests::scratch_dir("process_name");
-  const std::filesystem::path fifo = dir / "graph.json";
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  ::unsetenv("GROTTO_HUGE_PAGES");
-  ::unsetenv("GLIBC_TUNABLES");
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execl(GROTTO_CLI_PATH, "grotto", "validate", fifo.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
+  {
+    const HeldCli cli(dir);
+    EXPECT_TRUE(cli.is_restarted()) << "the CLI did not start with huge pages";
+    EXPECT_EQ(cli.read("comm"), "grotto\n");
+    EXPECT_EQ(cli.program().parent_path().filename(), "libexec") << cli.program();
+    EXPECT_EQ(cli.program().filename(), "grotto") << cli.program();
   }
-  const std::string proc = "/proc/" + std::to_string(pid);
-  bool is_restarted = false;
-  for (int i = 0; i < 200 && !is_restarted; ++i) {  // up to 10 s
-    is_restarted = tests::read_text(proc + "/environ").find("glibc.malloc.hugetlb=1") !=
-                   std::string::npos;
-    if (!is_restarted) ::usleep(50000);
+  std::filesystem::remove_all(dir);
+}
+
+// Embree is loaded when a kernel first casts a ray (nodes/kernels/embree_library.cpp), not when
+// the CLI starts: a command that casts none (validate, held while it loads the graph) never maps
+// it, while the libraries it links are mapped; a graph that scatters still evaluates.
+TEST(Cli, EmbreeIsLoadedOnlyWhenAKernelCastsRays) {
+  const auto dir = tests::scratch_dir("lazy_embree");
+  {
+    const HeldCli cli(dir);
+    ASSERT_TRUE(cli.is_restarted());
+    const std::string maps = cli.read("maps");
+    EXPECT_NE(maps.find("libtbb"), std::string::npos) << maps;
+    EXPECT_EQ(maps.find("libembree"), std::string::npos) << maps;
   }
-  const std::string name = tests::read_text(proc + "/comm");
-  std::error_code error;
-  const std::filesystem::path program = std::filesystem::read_symlink(proc + "/exe", error);
-  // Let it go: open the FIFO for writing and close it (the CLI then reads an empty file and
-  // refuses it). Nothing is written: a write after the reader gave up would raise SIGPIPE.
-  const auto previous = ::signal(SIGPIPE, SIG_IGN);
-  if (const int w = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); w >= 0) ::close(w);
-  ::signal(SIGPIPE, previous);
-  int status = 0;
-  for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) ::usleep(50000);
-  if (::waitpid(pid, &status, WNOHANG) == 0) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
-  }
-  EXPECT_TRUE(is_restarted) << "the CLI did not start with huge pages";
-  EXPECT_EQ(name, "grotto\n");
-  EXPECT_EQ(program.parent_path().filename(), "libexec") << program;
-  EXPECT_EQ(program.filename(), "grotto") << program;
+  const auto r = tests::run_grotto("eval graphs/paper-default.json -o '" +
+                                   (dir / "cave.glb").string() + "' --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json stats = json::parse(r.out);
+  bool has_scattered = false;
+  for (const auto& n : stats["nodes"])
+    if (n["type"] == "Scatter") has_scattered = n["status"] == "computed";
+  EXPECT_TRUE(has_scattered) << r.out;
   std::filesystem::remove_all(dir);
 }
 
