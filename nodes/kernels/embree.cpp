@@ -17,7 +17,8 @@ Scene new_scene() {
   return Scene(d ? rtcNewScene(d) : nullptr);
 }
 
-bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id) {
+bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id,
+                   const std::vector<std::uint32_t>* triangles) {
   RTCDevice d = device();
   if (!d || !scene) return false;
   RTCGeometry geometry = rtcNewGeometry(d, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -25,9 +26,9 @@ bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id) {
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
                                                                RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                                mesh.positions.size()));
-  auto* indices = static_cast<std::uint32_t*>(
-      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                              3 * sizeof(std::uint32_t), mesh.triangle_count()));
+  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
+      triangles ? triangles->size() : mesh.triangle_count()));
   if (!vertices || !indices) {
     rtcReleaseGeometry(geometry);
     return false;
@@ -37,7 +38,12 @@ bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id) {
     vertices[3 * i + 1] = mesh.positions[i].y;
     vertices[3 * i + 2] = mesh.positions[i].z;
   }
-  std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+  if (!triangles) {
+    std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+  } else {
+    for (std::size_t i = 0; i < triangles->size(); ++i)
+      std::copy_n(mesh.indices.begin() + 3 * std::ptrdiff_t{(*triangles)[i]}, 3, indices + 3 * i);
+  }
   rtcCommitGeometry(geometry);
   rtcAttachGeometryByID(scene, geometry, id);
   rtcReleaseGeometry(geometry);

@@ -5,8 +5,10 @@
 // (embree_library.cpp), not when the program starts.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <embree3/rtcore.h>
 
@@ -29,10 +31,12 @@ using Scene = std::unique_ptr<RTCSceneTy, SceneDeleter>;
 // A new empty scene on device(); null when there is no device.
 Scene new_scene();
 
-// Adds the mesh's triangles to `scene` under geometry `id`, copied into Embree-owned buffers
-// (they carry the padding Embree's SIMD loads need past the last vertex). False when Embree
-// refuses them.
-bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id);
+// Adds the mesh's triangles (or only `triangles`, by index, when given) to `scene` under
+// geometry `id`, copied into Embree-owned buffers (they carry the padding Embree's SIMD loads
+// need past the last vertex); a hit's primitive is the triangle's place in what was added.
+// False when Embree refuses them.
+bool add_triangles(RTCScene scene, const Mesh& mesh, unsigned id,
+                   const std::vector<std::uint32_t>* triangles = nullptr);
 
 // "Embree could not start" (with the library's error when it did not load) or "Embree error N",
 // for messages after a failed call.

@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
+#include "nodes/kernels/parallel.hpp"
 #include "nodes/kernels/topology.hpp"
 #include "nodes/kernels/weld.hpp"
 
@@ -35,14 +36,7 @@ constexpr glm::dvec3 kChannelOffsets[3] = {
 
 template <class F>
 void for_each_index(std::size_t n, const F& f) {
-  if (n < kParallelCount) {
-    for (std::size_t i = 0; i < n; ++i) f(i);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) f(i);
-                    });
+  kernels::for_each_index(n, kParallelCount, kGrain, f);
 }
 
 std::uint64_t splitmix64(std::uint64_t& state) {

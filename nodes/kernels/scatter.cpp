@@ -6,9 +6,12 @@
 #include "graph/format.hpp"
 
 #include "nodes/kernels/embree.hpp"
+#include "nodes/kernels/parallel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
@@ -27,6 +30,15 @@ constexpr glm::dvec3 kUp{0.0, 1.0, 0.0};
 // Below this many candidates the rays are cast on the calling thread.
 constexpr std::size_t kParallelCandidates = 4096;
 constexpr std::size_t kGrain = 512;
+// Fewer origins than one per this many cave triangles: the scene holds only the triangles under
+// them (triangles_under_points).
+constexpr std::size_t kTrianglesPerOrigin = 8;
+
+// f(c) for every candidate c, in parallel when they are many.
+template <class F>
+void for_each_candidate(std::size_t count, const F& f) {
+  for_each_index(count, kParallelCandidates, kGrain, f);
+}
 const glm::vec3 kHitColor{0.9f, 0.1f, 0.1f};
 const glm::vec3 kBackColor{0.9f, 0.8f, 0.1f};
 const glm::vec3 kMissColor{0.2f, 0.3f, 0.9f};
@@ -96,12 +108,14 @@ std::optional<KernelError> check_mesh(const Mesh& mesh, const std::string& field
 // The cave's BVH on the process's Embree device, released on every path.
 class EmbreeScene {
  public:
-  // Builds the BVH over the mesh's triangles; false (with error()) when Embree fails.
-  bool build(const Mesh& mesh) {
+  // Builds the BVH over the mesh's triangles, or only `triangles` (a hit's primitive is then its
+  // index in them); false (with error()) when Embree fails.
+  bool build(const Mesh& mesh, const std::vector<std::uint32_t>* triangles) {
+    if (triangles && triangles->empty()) return true;  // nothing to hit: every cast misses
     scene_ = embree::new_scene();
     if (!scene_) return false;
     rtcSetSceneBuildQuality(scene_.get(), RTC_BUILD_QUALITY_MEDIUM);
-    if (!embree::add_triangles(scene_.get(), mesh, 0)) return false;
+    if (!embree::add_triangles(scene_.get(), mesh, 0, triangles)) return false;
     rtcCommitScene(scene_.get());
     return rtcGetDeviceError(embree::device()) == RTC_ERROR_NONE;
   }
@@ -114,6 +128,7 @@ class EmbreeScene {
     std::int64_t primitive = -1;
   };
   Hit cast(const glm::vec3& origin, const glm::vec3& direction) const {
+    if (!scene_) return {};
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh{};
@@ -251,39 +266,66 @@ KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
   const auto per_sample = static_cast<std::size_t>(p.candidates);
   const std::size_t candidate_count = sample_count * per_sample;
 
-  EmbreeScene scene;
-  if (!scene.build(cave)) {
-    return KernelError{KernelErrc::kFailed, "cave",
-                       "Building the ray-tracing scene for the cave failed (" + scene.error() +
-                           ")."};
-  }
-
   const ScatterCategoryParams* categories[2] = {&p.floor, &p.ceiling};
   const bool has_asset[2] = {assets.floor != nullptr, assets.ceiling != nullptr};
   const double slope_cos[2] = {std::cos(p.floor.max_slope_deg * kPi / 180.0),
                                std::cos(p.ceiling.max_slope_deg * kPi / 180.0)};
-  std::vector<CandidateOut> out(candidate_count);
-  const auto run = [&](std::size_t c) {
+  // Seven draws per candidate, always, so one category's params never shift the other's: the
+  // lateral offset, then three per category.
+  struct Draws {
+    double lateral;
+    double category[2][3];
+  };
+  const auto draws_of = [&](std::size_t c) {
     const std::size_t sample = c / per_sample;
     const std::size_t k = c % per_sample;
     std::uint64_t state = p.seed ^ (0xA0761D6478BD642Full * (sample + 1)) ^
                           (0xE7037ED1A0B428DBull * (k + 1));
     splitmix64(state);
-    // Seven draws per candidate, always, so one category's params never shift the other's.
-    const double lateral_draw = uniform(state);
-    double draws[2][3];
-    for (auto& d : draws) {
-      for (double& v : d) v = uniform(state);
+    Draws d;
+    d.lateral = uniform(state);
+    for (auto& category : d.category) {
+      for (double& v : category) v = uniform(state);
     }
-
-    const CurvePoint at = curve_at(curve, static_cast<double>(sample) * p.spacing);
+    return d;
+  };
+  std::vector<CandidateOut> out(candidate_count);
+  std::vector<glm::dvec3> origins(candidate_count);
+  const auto place = [&](std::size_t c) {
+    const CurvePoint at = curve_at(curve, static_cast<double>(c / per_sample) * p.spacing);
     glm::dvec3 side = glm::cross(at.tangent, kUp);
     side = glm::length(side) > 1e-6 ? glm::normalize(side) : at.normal;
     const double bound = p.offset_fraction * p.inner_radius * at.scale;
-    const glm::dvec3 origin = at.position + side * ((2.0 * lateral_draw - 1.0) * bound);
+    origins[c] = at.position + side * ((2.0 * draws_of(c).lateral - 1.0) * bound);
+    out[c].origin = glm::vec3(origins[c]);
+  };
+  for_each_candidate(candidate_count, place);
 
+  // The rays are vertical lines through the origins: only the triangles under them can be hit,
+  // and the scene holds those alone (7 % of the N = 8 looping cave's triangles, 6 % at N = 512;
+  // Embree's build of the whole cave took 2.4 ms of the node's 5). With origins dense beside the
+  // triangles (a few per triangle or more) nearly every triangle is under one, and the whole cave
+  // goes in.
+  const bool is_culled = candidate_count * kTrianglesPerOrigin < cave.triangle_count();
+  std::vector<std::uint32_t> under;
+  if (is_culled) {
+    std::vector<glm::vec2> ray_xz(candidate_count);
+    for (std::size_t c = 0; c < candidate_count; ++c)
+      ray_xz[c] = {out[c].origin.x, out[c].origin.z};
+    under = triangles_under_points(cave, ray_xz);
+  }
+  EmbreeScene scene;
+  if (!scene.build(cave, is_culled ? &under : nullptr)) {
+    return KernelError{
+        KernelErrc::kFailed, "cave",
+        "Building the ray-tracing scene for the cave failed (" + scene.error() + ")."};
+  }
+
+  const auto run = [&](std::size_t c) {
+    const Draws d = draws_of(c);
+    const auto& draws = d.category;
+    const glm::dvec3& origin = origins[c];
     CandidateOut& o = out[c];
-    o.origin = glm::vec3(origin);
     glm::dvec3 hit_point[2];
     glm::dvec3 hit_normal[2];
     for (int r = 0; r < 2; ++r) {
@@ -294,7 +336,8 @@ KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
         o.colors[r] = kMissColor;
         continue;
       }
-      const auto t = static_cast<std::size_t>(hit.primitive) * 3;
+      const auto hit_triangle = static_cast<std::size_t>(hit.primitive);
+      const std::size_t t = 3 * (is_culled ? std::size_t{under[hit_triangle]} : hit_triangle);
       const glm::dvec3 a(cave.positions[cave.indices[t]]);
       const glm::dvec3 b(cave.positions[cave.indices[t + 1]]);
       const glm::dvec3 cc(cave.positions[cave.indices[t + 2]]);
@@ -321,14 +364,7 @@ KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
       o.transforms[r] = placement(hit_point[r], axis, draws[r][2] * 2.0 * kPi, scale);
     }
   };
-  if (candidate_count < kParallelCandidates) {
-    for (std::size_t c = 0; c < candidate_count; ++c) run(c);
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidate_count, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t c = range.begin(); c != range.end(); ++c) run(c);
-                      });
-  }
+  for_each_candidate(candidate_count, run);
 
   ScatterResult result;
   Instances& inst = result.instances;
@@ -363,6 +399,73 @@ KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
   }
   result.ray_count = candidate_count * 2;
   return result;
+}
+
+std::vector<std::uint32_t> triangles_under_points(const Mesh& mesh,
+                                                  const std::vector<glm::vec2>& xz) {
+  const std::size_t n = mesh.triangle_count();
+  if (n == 0 || xz.empty()) return {};
+  // Each triangle's bounds in x and z, widened by a few float steps at its size of coordinate
+  // (a ray along an edge or through a corner can meet the triangle by rounding).
+  std::vector<std::array<float, 4>> bounds(n);  // x0, z0, x1, z1
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      const glm::vec3& a = mesh.positions[mesh.indices[3 * t]];
+      const glm::vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
+      const glm::vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
+      const float x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
+      const float z0 = std::min({a.z, b.z, c.z}), z1 = std::max({a.z, b.z, c.z});
+      const float size = std::max({std::abs(x0), std::abs(x1), std::abs(z0), std::abs(z1), 1.0f});
+      const float margin = size * 0x1p-20f;  // 8 float steps
+      bounds[t] = {x0 - margin, z0 - margin, x1 + margin, z1 + margin};
+    }
+  });
+  // The points in square cells about twice a triangle's mean width, sorted by cell: a
+  // triangle's bounds then cover one to four cells. Wider ones (past kMostCells) are kept.
+  constexpr std::int64_t kMostCells = 64;
+  double width = 0;
+  for (const auto& b : bounds) width += std::max(b[2] - b[0], b[3] - b[1]);
+  const double cell = std::max(2.0 * width / static_cast<double>(n), 1e-3);
+  const auto cell_of = [cell](float v) {
+    return static_cast<std::int64_t>(std::floor(static_cast<double>(v) / cell));
+  };
+  const auto key_of = [](std::int64_t cx, std::int64_t cz) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
+           static_cast<std::uint32_t>(cz);
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> points(xz.size());  // (cell, point)
+  for (std::size_t i = 0; i < xz.size(); ++i)
+    points[i] = {key_of(cell_of(xz[i].x), cell_of(xz[i].y)), static_cast<std::uint32_t>(i)};
+  std::sort(points.begin(), points.end());
+  std::vector<char> is_under(n, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      const auto& b = bounds[t];
+      const std::int64_t cx0 = cell_of(b[0]), cz0 = cell_of(b[1]);
+      const std::int64_t cx1 = cell_of(b[2]), cz1 = cell_of(b[3]);
+      if ((cx1 - cx0 + 1) * (cz1 - cz0 + 1) > kMostCells) {
+        is_under[t] = 1;
+        continue;
+      }
+      for (std::int64_t cx = cx0; cx <= cx1 && !is_under[t]; ++cx) {
+        for (std::int64_t cz = cz0; cz <= cz1 && !is_under[t]; ++cz) {
+          const std::uint64_t key = key_of(cx, cz);
+          auto it = std::lower_bound(points.begin(), points.end(), std::make_pair(key, 0u));
+          for (; it != points.end() && it->first == key; ++it) {
+            const glm::vec2& q = xz[it->second];
+            if (q.x >= b[0] && q.x <= b[2] && q.y >= b[1] && q.y <= b[3]) {
+              is_under[t] = 1;
+              break;
+            }
+          }
+        }
+      }
+    }
+  });
+  std::vector<std::uint32_t> out;
+  for (std::size_t t = 0; t < n; ++t)
+    if (is_under[t]) out.push_back(static_cast<std::uint32_t>(t));
+  return out;
 }
 
 }  // namespace grotto::kernels

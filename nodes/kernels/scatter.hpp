@@ -29,6 +29,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
 
 #include "nodes/kernels/result.hpp"
 #include "nodes/kernels/types.hpp"
@@ -84,5 +87,11 @@ KernelResult<ScatterResult> scatter(const Mesh& cave, const Curve& curve,
 
 // The param checks scatter runs first: the first problem, or nullopt.
 std::optional<KernelError> check_scatter_params(const ScatterParams& params);
+
+// The triangles of `mesh` (indices, ascending) whose bounds in x and z, widened by a few float
+// steps, hold one of `xz`: every triangle a vertical line through one of those points can meet.
+// Scatter's rays are such lines; it builds its ray-tracing scene from these alone.
+std::vector<std::uint32_t> triangles_under_points(const Mesh& mesh,
+                                                  const std::vector<glm::vec2>& xz);
 
 }  // namespace grotto::kernels

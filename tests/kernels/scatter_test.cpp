@@ -255,3 +255,62 @@ TEST(Scatter, BadInputNamesTheField) {
   empty.floor = std::make_shared<const kernels::Mesh>();
   EXPECT_EQ(kernels::scatter(cave.tube, cave.curve, empty, {}).error().field, "floor_asset");
 }
+
+// The scene Scatter casts against holds only the triangles under its ray origins. Every
+// triangle whose x-z projection holds a point, and every triangle whose x-z bounds do, is kept
+// (a vertical line through the point can meet it); a triangle whose bounds are far from every
+// point is not. Triangles of mixed sizes, a few spanning many cells, and points on corners and
+// edges.
+TEST(Scatter, TheTrianglesUnderThePointsAreEveryOneAVerticalLineThroughThemCanMeet) {
+  kernels::Mesh m;
+  std::uint64_t state = 12345;
+  auto next = [&] {  // uniform in [0, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>((state >> 40) & 0xFFFFFF) / 16777216.0f;
+  };
+  for (int t = 0; t < 3000; ++t) {
+    const float size = t % 500 == 0 ? 4000.0f : 20.0f + 80.0f * next();
+    const glm::vec3 at{10000.0f * next() - 5000.0f, 100.0f * next(), 10000.0f * next() - 5000.0f};
+    for (int k = 0; k < 3; ++k) {
+      m.positions.push_back(at + glm::vec3{size * next(), 50.0f * next(), size * next()});
+      m.indices.push_back(static_cast<std::uint32_t>(m.positions.size() - 1));
+    }
+  }
+  std::vector<glm::vec2> points;
+  for (int i = 0; i < 300; ++i)
+    points.push_back({10000.0f * next() - 5000.0f, 10000.0f * next() - 5000.0f});
+  for (int t = 0; t < 3000; t += 97) {  // a corner, and an edge's midpoint
+    const glm::vec3& a = m.positions[m.indices[3 * t]];
+    const glm::vec3& b = m.positions[m.indices[3 * t + 1]];
+    points.push_back({a.x, a.z});
+    points.push_back({(a.x + b.x) / 2, (a.z + b.z) / 2});
+  }
+  const std::vector<std::uint32_t> under = kernels::triangles_under_points(m, points);
+  ASSERT_FALSE(under.empty());
+  EXPECT_TRUE(std::is_sorted(under.begin(), under.end()));
+  std::vector<char> is_under(m.triangle_count(), 0);
+  for (const std::uint32_t t : under) is_under[t] = 1;
+  std::size_t far = 0;
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    float x0 = 1e30f, x1 = -1e30f, z0 = 1e30f, z1 = -1e30f;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec3& p = m.positions[m.indices[3 * t + k]];
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), z0 = std::min(z0, p.z),
+      z1 = std::max(z1, p.z);
+    }
+    bool holds = false, is_near = false;
+    for (const glm::vec2& q : points) {
+      holds = holds || (q.x >= x0 && q.x <= x1 && q.y >= z0 && q.y <= z1);
+      is_near = is_near || (q.x >= x0 - 1 && q.x <= x1 + 1 && q.y >= z0 - 1 && q.y <= z1 + 1);
+    }
+    if (holds) {
+      EXPECT_TRUE(is_under[t]) << "triangle " << t << " holds a point but was dropped";
+    }
+    if (!is_near && x1 - x0 < 200 && z1 - z0 < 200) {
+      ++far;
+      EXPECT_FALSE(is_under[t]) << "triangle " << t << " is far from every point but was kept";
+    }
+  }
+  EXPECT_GT(far, 2000u);  // most triangles are far from the points: the test can see a drop
+  EXPECT_TRUE(kernels::triangles_under_points(m, {}).empty());
+}
