@@ -21,8 +21,9 @@
 //
 // Deterministic: every candidate draws its random numbers from its own stream seeded by
 // (seed, sample index, candidate index), so results are identical for any thread count and
-// changing one category's params does not reshuffle the other. Cost: one Embree BVH build of
-// the cave (the only Embree use in Grotto) plus two rays per candidate.
+// changing one category's params does not reshuffle the other. Cost: one Embree BVH build
+// over the cave's triangles under the ray origins (all of them when the origins are dense;
+// triangles_under_points) plus two rays per candidate.
 #pragma once
 
 #include <cstdint>
