@@ -433,9 +433,20 @@ std::vector<std::uint32_t> triangles_under_points(const Mesh& mesh,
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
            static_cast<std::uint32_t>(cz);
   };
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> points(xz.size());  // (cell, point)
-  for (std::size_t i = 0; i < xz.size(); ++i)
-    points[i] = {key_of(cell_of(xz[i].x), cell_of(xz[i].y)), static_cast<std::uint32_t>(i)};
+  // Only points within the mesh's own bounds can be under a triangle (and a point that is not
+  // finite is under none): the others are left out, so that every cell index stays small.
+  std::array<float, 4> all = bounds[0];
+  for (const auto& b : bounds)
+    all = {std::min(all[0], b[0]), std::min(all[1], b[1]), std::max(all[2], b[2]),
+           std::max(all[3], b[3])};
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> points;  // (cell, point)
+  points.reserve(xz.size());
+  for (std::size_t i = 0; i < xz.size(); ++i) {
+    const glm::vec2& q = xz[i];
+    if (!(q.x >= all[0] && q.x <= all[2] && q.y >= all[1] && q.y <= all[3])) continue;
+    points.emplace_back(key_of(cell_of(q.x), cell_of(q.y)), static_cast<std::uint32_t>(i));
+  }
+  if (points.empty()) return {};
   std::sort(points.begin(), points.end());
   std::vector<char> is_under(n, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {

@@ -313,4 +313,10 @@ TEST(Scatter, TheTrianglesUnderThePointsAreEveryOneAVerticalLineThroughThemCanMe
   }
   EXPECT_GT(far, 2000u);  // most triangles are far from the points: the test can see a drop
   EXPECT_TRUE(kernels::triangles_under_points(m, {}).empty());
+  // Points that are not finite, or far outside the mesh, are under nothing.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(
+      kernels::triangles_under_points(m, {{nan, 0.0f}, {0.0f, nan}, {inf, -inf}, {3e38f, 3e38f}})
+          .empty());
 }
