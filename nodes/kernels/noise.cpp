@@ -11,8 +11,6 @@
 #include <optional>
 #include <string>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
 #include "nodes/kernels/parallel.hpp"

@@ -423,8 +423,16 @@ std::vector<std::uint32_t> triangles_under_points(const Mesh& mesh,
   // The points in square cells about twice a triangle's mean width, sorted by cell: a
   // triangle's bounds then cover one to four cells. Wider ones (past kMostCells) are kept.
   constexpr std::int64_t kMostCells = 64;
+  // The mesh's own bounds, too: only points within them can be under a triangle (and a point
+  // that is not finite is under none), and the others are left out, so that every cell index
+  // stays small.
   double width = 0;
-  for (const auto& b : bounds) width += std::max(b[2] - b[0], b[3] - b[1]);
+  std::array<float, 4> all = bounds[0];
+  for (const auto& b : bounds) {
+    width += std::max(b[2] - b[0], b[3] - b[1]);
+    all = {std::min(all[0], b[0]), std::min(all[1], b[1]), std::max(all[2], b[2]),
+           std::max(all[3], b[3])};
+  }
   const double cell = std::max(2.0 * width / static_cast<double>(n), 1e-3);
   const auto cell_of = [cell](float v) {
     return static_cast<std::int64_t>(std::floor(static_cast<double>(v) / cell));
@@ -433,12 +441,6 @@ std::vector<std::uint32_t> triangles_under_points(const Mesh& mesh,
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
            static_cast<std::uint32_t>(cz);
   };
-  // Only points within the mesh's own bounds can be under a triangle (and a point that is not
-  // finite is under none): the others are left out, so that every cell index stays small.
-  std::array<float, 4> all = bounds[0];
-  for (const auto& b : bounds)
-    all = {std::min(all[0], b[0]), std::min(all[1], b[1]), std::max(all[2], b[2]),
-           std::max(all[3], b[3])};
   std::vector<std::pair<std::uint64_t, std::uint32_t>> points;  // (cell, point)
   points.reserve(xz.size());
   for (std::size_t i = 0; i < xz.size(); ++i) {
