@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -233,18 +234,52 @@ __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int
 
 // TBB starts its worker threads on first use, and on the development VM the first wake of a
 // thread on a core that has been idle takes milliseconds: an N = 8 looping cave run after a few
-// idle seconds took a median of 48 ms, against 40 ms just after another run. This starts them
-// from a helper thread while the main thread loads and checks the graph (medians of 42.6-43.6 ms), and
-// joins it before the command's result is returned.
+// idle seconds took a median of 48 ms, against 40 ms just after another run. So a helper thread
+// starts TBB (its libraries' loading, its first arena and worker) while the main thread runs the
+// static constructors, parses the arguments and loads the graph. The arena outlives the helper:
+// with none left, TBB shuts its worker down when the helper exits (an eval held while it read its
+// graph had one thread), and the main thread's first task waited for a new one. 30 alternated N = 8
+// runs, 3 s apart: median 38.0 ms when the helper started after parsing with an arena of its own,
+// 37.4 from the first constructor, 36.8 with the arena kept (third quartile 39.6, 40.3, 38.8).
+void start_tbb_workers() {
+  static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
+  arena.initialize();
+  arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
+}
+
+// The helper started before main() (start_early_workers); EarlyWorkers takes it over.
+std::thread& early_helper() {
+  static std::thread helper;
+  return helper;
+}
+
+// Whether the arguments name a command that evaluates graphs (eval, batch, render, check; any
+// argument spelled so is enough: the helper only starts TBB) and leave the thread count to
+// TBB: with --threads, main() starts the helper after setting the limit, or not at all for 1.
+bool wants_early_workers(int argc, char** argv) {
+  bool is_command = false;
+  for (int i = 1; i < argc && argv[i]; ++i) {
+    const std::string_view a(argv[i]);
+    if (a == "--threads" || a.starts_with("--threads=")) return false;
+    is_command = is_command || a == "eval" || a == "batch" || a == "render" || a == "check";
+  }
+  return is_command;
+}
+
+// A constructor of the first priority: it runs after the shared libraries' own (TBB's among
+// them) and before this program's others, ~1 ms before main() reads the arguments (0.4 ms of
+// static constructors, 0.5 ms of parsing). glibc passes a constructor the program's arguments.
+__attribute__((constructor(101))) void start_early_workers(int argc, char** argv, char**) {
+  if (wants_early_workers(argc, argv)) early_helper() = std::thread(start_tbb_workers);
+}
+
+// Joins the helper on every way out of main(): the one start_early_workers began, or one
+// started by start() once the arguments are known.
 class EarlyWorkers {
  public:
-  explicit EarlyWorkers(bool is_wanted) {
-    if (!is_wanted) return;
-    helper_ = std::thread([] {
-      tbb::task_arena arena;
-      arena.initialize();
-      arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
-    });
+  EarlyWorkers() : helper_(std::move(early_helper())) {}
+  void start(bool is_wanted) {
+    if (is_wanted && !helper_.joinable()) helper_ = std::thread(start_tbb_workers);
   }
   ~EarlyWorkers() {
     if (helper_.joinable()) helper_.join();
@@ -257,6 +292,7 @@ class EarlyWorkers {
 };
 
 int main(int argc, char** argv) {
+  EarlyWorkers workers;
   graph::keep_freed_memory_for_reuse();
   CLI::App app{"Grotto: procedural 3D caves from node graphs"};
   app.set_version_flag("--version", std::string(GROTTO_VERSION));
@@ -338,7 +374,7 @@ int main(int argc, char** argv) {
   }
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
-  const EarlyWorkers workers(threads != 1 && (*eval || *batch || *render || *check));
+  workers.start(threads != 1 && (*eval || *batch || *render || *check));
   try {
     if (*eval && !wedge_args.wedges.empty()) {
       wedge_args.graph_path = graph_path;

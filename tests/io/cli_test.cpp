@@ -10,8 +10,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "nodes/kernels/gltf.hpp"
 #include "nodes/register_all.hpp"
@@ -93,20 +95,30 @@ TEST(Cli, SameGraphGivesSameBytesWithOneOrTwoThreads) {
 
 namespace {
 
-// `grotto validate FIFO`, held: the CLI blocks opening the FIFO (after its huge-page restart and
-// its libraries' loading), so its /proc entries can be read; released and reaped on destruction.
+// A `grotto` command on a graph that is a FIFO, held: the CLI blocks opening the FIFO (after its
+// huge-page restart and its libraries' loading), so its /proc entries can be read; released and
+// reaped on destruction. `args` are the command's, "{graph}" standing for the FIFO.
 class HeldCli {
  public:
-  explicit HeldCli(const std::filesystem::path& dir) : fifo_(dir / "graph.json") {
+  explicit HeldCli(const std::filesystem::path& dir,
+                   std::vector<std::string> args = {"validate", "{graph}"})
+      : fifo_(dir / "graph.json") {
     if (::mkfifo(fifo_.c_str(), 0600) != 0) return;
     ::unsetenv("GROTTO_HUGE_PAGES");
     ::unsetenv("GLIBC_TUNABLES");
+    args.insert(args.begin(), "grotto");
+    std::vector<char*> argv;
+    for (std::string& a : args) {
+      if (a == "{graph}") a = fifo_.string();
+      argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ == 0) {
       const int null = ::open("/dev/null", O_WRONLY);
       ::dup2(null, 1);
       ::dup2(null, 2);
-      ::execl(GROTTO_CLI_PATH, "grotto", "validate", fifo_.c_str(), static_cast<char*>(nullptr));
+      ::execv(GROTTO_CLI_PATH, argv.data());
       ::_exit(127);
     }
     for (int i = 0; i < 200 && pid_ > 0 && !is_restarted_; ++i) {  // up to 10 s
@@ -127,6 +139,8 @@ class HeldCli {
       ::kill(pid_, SIGKILL);
       ::waitpid(pid_, &status, 0);
     }
+    std::error_code error;
+    std::filesystem::remove(fifo_, error);
   }
   HeldCli(const HeldCli&) = delete;
   HeldCli& operator=(const HeldCli&) = delete;
@@ -135,6 +149,18 @@ class HeldCli {
   bool is_restarted() const { return is_restarted_; }
   std::string read(const std::string& entry) const {
     return tests::read_text("/proc/" + std::to_string(pid_) + "/" + entry);
+  }
+  // Its threads now (the "Threads:" line of /proc/PID/status), 0 when it cannot be read.
+  int thread_count() const {
+    const std::string status = read("status");
+    const std::size_t at = status.find("\nThreads:");
+    return at == std::string::npos ? 0 : std::atoi(status.c_str() + at + 9);
+  }
+  // Whether it reaches `count` threads within 10 s.
+  bool has_threads_within(int count) const {
+    for (int i = 0; i < 200; ++i, ::usleep(50000))
+      if (thread_count() >= count) return true;
+    return false;
   }
   std::filesystem::path program() const {
     std::error_code error;
@@ -184,6 +210,31 @@ TEST(Cli, EmbreeIsLoadedOnlyWhenAKernelCastsRays) {
   for (const auto& n : stats["nodes"])
     if (n["type"] == "Scatter") has_scattered = n["status"] == "computed";
   EXPECT_TRUE(has_scattered) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
+// TBB's first arena and its worker start on a helper thread from the CLI's first constructor,
+// before main() (cli/main.cpp, start_early_workers), for the commands that evaluate graphs: an
+// eval held while it opens its graph already has TBB's worker beside the main thread. A command
+// that evaluates nothing starts no thread, nor does an eval told to use one thread.
+TEST(Cli, TbbStartsBeforeTheGraphIsReadOnlyForCommandsThatEvaluate) {
+  const auto dir = tests::scratch_dir("early_workers");
+  const std::string out = (dir / "cave.glb").string();
+  {
+    const HeldCli cli(dir, {"eval", "{graph}", "-o", out});
+    ASSERT_TRUE(cli.is_restarted());
+    EXPECT_TRUE(cli.has_threads_within(2)) << cli.read("status");
+  }
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--threads", "1", "eval", "{graph}", "-o", out},
+        std::vector<std::string>{"eval", "{graph}", "-o", out, "--threads=1"},
+        std::vector<std::string>{"validate", "{graph}"}}) {
+    const HeldCli cli(dir, args);
+    ASSERT_TRUE(cli.is_restarted()) << args[0];
+    ::usleep(300000);  // a helper would have started by now (it does within ~2 ms)
+    EXPECT_EQ(cli.thread_count(), 1) << args[0] << " " << args[2] << "\n" << cli.read("status");
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
   std::filesystem::remove_all(dir);
 }
 
