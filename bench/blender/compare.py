@@ -7,10 +7,10 @@ looping_points(N) as its Spline points), then runs, alternately and R times each
   - `grotto eval GRAPH -o out.glb --quiet` as a whole process, and
   - `blender -b --factory-startup -P bench/blender/looping_cave.py -- --graph GRAPH -o out.glb`,
     which builds the same cave as a node tree and prints its own tree + export time.
-Prints Markdown tables: the wall times (min-max) and the ratio Blender / Grotto of each
-side-by-side pair, then the two caves' bounds, triangles, crossings and instances, with the load
-average. Exits 1 if a run fails or the two caves are not the same cave, 2 on bad usage or a
-missing program.
+Prints Markdown tables: the wall times (min-max; Grotto's with its median) and the ratio
+Blender / Grotto of each side-by-side pair (min-max and median), then the two caves' bounds,
+triangles, crossings and instances, with the load average. Exits 1 if a run fails or the two
+caves are not the same cave, 2 on bad usage or a missing program.
 """
 import argparse
 import importlib.util
@@ -164,6 +164,26 @@ def span(values, fmt="%.2f"):
     return fmt % lo if fmt % lo == fmt % hi else (fmt % lo) + "–" + (fmt % hi)
 
 
+def median(values):
+    ordered = sorted(values)
+    mid = len(ordered) // 2
+    return ordered[mid] if len(ordered) % 2 else (ordered[mid - 1] + ordered[mid]) / 2
+
+
+def spread(values, fmt, unit):
+    """min–max, and the median when there are 3 runs or more: "37–50 ms, median 47 ms"."""
+    text = span(values, fmt) + unit
+    return text + (", median " + fmt % median(values) + unit if len(values) >= 3 else "")
+
+
+def seconds_or_ms(values):
+    """Wall times as spread() in s, or in ms when all are under a second (N = 8's 0.04-0.05 s
+    says little)."""
+    if max(values) < 1.0:
+        return spread([1000 * v for v in values], "%.0f", " ms")
+    return spread(values, "%.2f", " s")
+
+
 def load_text():
     return "%.2f / %.2f / %.2f" % os.getloadavg()
 
@@ -211,12 +231,12 @@ def main():
           "| Blender process | Blender CPU / wall | ratio (tree + export / Grotto) |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
     for n, runs in rows:
-        print("| %d | %s s | %s | %s s | %s s | %s | %s× |" % (
-            n, span([r["grotto"] for r in runs]),
+        print("| %d | %s | %s | %s s | %s s | %s | %s |" % (
+            n, seconds_or_ms([r["grotto"] for r in runs]),
             span([r["grotto_cpu"] / r["grotto"] for r in runs]),
             span([r["blender"] for r in runs]), span([r["blender_process"] for r in runs]),
             span([r["blender_cpu"] / r["blender_process"] for r in runs]),
-            span([r["blender"] / r["grotto"] for r in runs], "%.1f")))
+            spread([r["blender"] / r["grotto"] for r in runs], "%.1f", "×")))
 
     print("\n| N | triangles Grotto / Blender | size (cm, glTF x y z) Grotto / Blender "
           "| largest size difference | crossings carved Grotto / Blender (expected) "
