@@ -659,7 +659,74 @@ std::size_t lift_shared_patches(const SurfaceMesh& hull, SurfaceMesh& cut) {
   return moves.size();
 }
 
-// s := self-union(s) - self-union(c), then rounded to float32. Both closed, outward, with
+// The difference s - c when c lies inside s without touching it: no face of c meets a face of s
+// (exact tests, the Boolean's own broad phase) and each connected piece of c is inside s. Then
+// s - c is s with c's faces added reversed, as cavities: the faces CGAL's difference returns
+// (the cut's with their origins reversed, as OriginVisitor::after_face_copy gives them), whose
+// order step 13 makes irrelevant. It is the case wherever spans carve a crossing: the carving
+// is in the unions, each tunnel lies inside its own hull (outer_radius - inner_radius from its
+// wall) and a hull's wall inside the other hull is not in their union, so the two unions never
+// meet, and CGAL spent most of its difference testing the two walls of each tube against each
+// other (its box intersection, on one core: carve/paper_default 17.9 -> 15.5 ms). False, with s
+// unchanged, when c is not so placed.
+bool subtract_nested(SurfaceMesh& s, SurfaceMesh& c) {
+  const std::size_t offset = s.num_vertices();
+  std::vector<Point> points(offset + c.num_vertices());
+  for (VertexIndex v : s.vertices()) points[v] = s.point(v);
+  for (VertexIndex v : c.vertices()) points[offset + v] = c.point(v);
+  std::vector<Tri> triangles;
+  triangles.reserve(s.number_of_faces() + c.number_of_faces());
+  auto add = [&](const SurfaceMesh& m, std::size_t base) {
+    for (FaceIndex f : m.faces()) {
+      Tri t{};
+      int k = 0;
+      for (VertexIndex v : m.vertices_around_face(m.halfedge(f)))
+        t[k++] = static_cast<std::uint32_t>(base + v);
+      triangles.push_back(t);
+    }
+  };
+  add(s, 0);
+  const std::size_t s_faces = triangles.size();
+  add(c, offset);
+  std::vector<bool> is_solid(triangles.size(), false), is_cut(triangles.size(), false);
+  std::fill(is_solid.begin(), is_solid.begin() + static_cast<std::ptrdiff_t>(s_faces), true);
+  std::fill(is_cut.begin() + static_cast<std::ptrdiff_t>(s_faces), is_cut.end(), true);
+  std::vector<bool> marks;
+  if (mark_intersecting(points, triangles, &is_solid, marks, &is_cut) > 0) return false;
+  {
+    const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> inside(s);
+    auto piece = c.add_property_map<FaceIndex, std::size_t>("f:nest_piece", 0).first;
+    const std::size_t pieces = PMP::connected_components(c, piece);
+    std::vector<char> is_tested(pieces, 0);
+    bool is_inside = true;
+    for (FaceIndex f : c.faces()) {
+      if (is_tested[piece[f]]) continue;
+      is_tested[piece[f]] = 1;
+      if (inside(c.point(c.target(c.halfedge(f)))) != CGAL::ON_BOUNDED_SIDE) {
+        is_inside = false;
+        break;
+      }
+    }
+    c.remove_property_map(piece);
+    if (!is_inside) return false;
+  }
+  OriginMap to_origin = s.property_map<FaceIndex, std::int64_t>("f:origin").first;
+  const OriginMap from_origin = c.property_map<FaceIndex, std::int64_t>("f:origin").first;
+  std::vector<VertexIndex> to(c.num_vertices());
+  for (VertexIndex v : c.vertices()) to[v] = s.add_vertex(c.point(v));
+  for (FaceIndex f : c.faces()) {
+    VertexIndex t[3];
+    int k = 0;
+    for (VertexIndex v : c.vertices_around_face(c.halfedge(f))) t[k++] = to[v];
+    const FaceIndex g = s.add_face(t[0], t[2], t[1]);
+    const std::int64_t o = from_origin[f];
+    to_origin[g] = o >= 0 ? (o ^ 1) : o;
+  }
+  return true;
+}
+
+// s := self-union(s) - self-union(c) (directly where c lies inside s: subtract_nested), then
+// rounded to float32. Both closed, outward, with
 // "f:origin" maps; `state` tracks origins through CGAL's refinement. `is_rounded_cleanly`: whether
 // the rounded result was tested whole and found free of intersecting and flat faces.
 std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& state,
@@ -719,9 +786,12 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
   OriginVisitor visitor;
   visitor.state = &state;
   state.poll();
-  const bool is_done = PMP::corefine_and_compute_difference(
-      s, c, s, PMP::parameters::visitor(visitor), PMP::parameters::default_values(),
-      PMP::parameters::default_values());
+  const bool is_nested = state.params->subtracts_nested_directly && subtract_nested(s, c);
+  stats.nested_differences += is_nested ? 1 : 0;
+  const bool is_done =
+      is_nested || PMP::corefine_and_compute_difference(s, c, s, PMP::parameters::visitor(visitor),
+                                                        PMP::parameters::default_values(),
+                                                        PMP::parameters::default_values());
   if (!is_done || (s.number_of_faces() > 0 && !is_sound(s, false))) {
     return KernelError{KernelErrc::kFailed, "",
                        "The difference of solid and cut is not a valid solid (CGAL refused it); "
@@ -1150,6 +1220,7 @@ std::optional<KernelResult<BooleanResult>> carve_locally(
         stats.cut_self_intersections += local[k].cut_self_intersections;
         stats.lifted_vertices += local[k].lifted_vertices;
         stats.united_clusters += local[k].united_clusters;
+        stats.nested_differences += local[k].nested_differences;
       }
       stats.carved_clusters = carved.size();
       if (std::find(is_clean.begin(), is_clean.end(), 0) != is_clean.end())

@@ -36,6 +36,12 @@ struct BooleanParams {
   // difference, instead of autorefining the cluster as one mesh, wherever each span is free of
   // self-intersections (several times cheaper). Off: always autorefine (the reference).
   bool is_united_by_span = true;
+  // Where the cut lies inside the solid without touching it (each tunnel span inside its own
+  // hull, as where spans carve a crossing: the carving is in the unions), take the difference
+  // as the solid with the cut's faces added reversed, after exact checks that it is so, instead
+  // of CGAL's corefinement, which tests the two walls of each tube against each other at every
+  // face. Off: always CGAL's difference (the reference; the same result).
+  bool subtracts_nested_directly = true;
   // Refuse, before any CGAL work, crossings farther than this from the origin on an axis (cm;
   // 0: no limit). Past 2^21 cm (21 km) float32 steps reach 0.25 cm, coarser than carved walls
   // can be rounded to the float32 Mesh without moving them visibly.
@@ -68,6 +74,7 @@ struct BooleanStats {
   std::size_t localised_spans = 0;  // spans carved on their own; 0: carved globally
   std::size_t carved_clusters = 0;  // groups of spans carved independently, in parallel
   std::size_t united_clusters = 0;  // of which united span by span (is_united_by_span)
+  std::size_t nested_differences = 0;  // differences taken directly (subtracts_nested_directly)
   std::size_t carved_input_triangles = 0;  // triangles that went through CGAL (with caps)
   std::size_t copied_triangles = 0;  // solid triangles copied unchanged
   std::size_t lifted_vertices = 0;  // cut vertices moved off a patch it shares with the hull

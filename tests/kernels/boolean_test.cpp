@@ -476,21 +476,33 @@ TEST(BooleanRounding, PaperCaveUnder80CmOfNoiseKeepsTheGuarantees) {
   EXPECT_GT(c.local.stats.snapped_edges, 0u);
 }
 
+// A crossing, a noisy crossing and a junction of merged tubes (solid, cut): clusters whose
+// spans are each free of self-intersections, so the localised route unites them span by span.
+struct CrossingCases {
+  SweepResult crossing = swept(kCrossing);
+  SweepResult rough = noisy(crossing, 30);
+  SweepResult a = swept({{-1500, 0, 0}, {0, 0, 0}, {1500, 0, 0}});
+  SweepResult b = swept({{0, 40, -1500}, {0, 40, 0}, {0, 40, 1500}});
+  grotto::kernels::KernelResult<Mesh> junction_solid =
+      grotto::kernels::concatenate_meshes({&a.tube, &b.tube});
+  grotto::kernels::KernelResult<Mesh> junction_cut =
+      grotto::kernels::concatenate_meshes({&a.tunnel, &b.tunnel});
+  bool is_ok = junction_solid.ok() && junction_cut.ok();
+
+  std::vector<std::pair<const Mesh*, const Mesh*>> list() const {
+    return {{&crossing.tube, &crossing.tunnel},
+            {&rough.tube, &rough.tunnel},
+            {&junction_solid.value(), &junction_cut.value()}};
+  }
+};
+
 TEST(BooleanLocalised, UnitingSpansOneByOneGivesTheSameBytesAsAutorefining) {
   // Uniting a cluster's spans by corefinement, one span at a time, replaces the autorefinement
   // of the cluster as one mesh where every span is free of self-intersections: same cave, same
   // bytes, for a crossing, a noisy crossing and a junction of merged tubes.
-  const SweepResult a = swept({{-1500, 0, 0}, {0, 0, 0}, {1500, 0, 0}});
-  const SweepResult b = swept({{0, 40, -1500}, {0, 40, 0}, {0, 40, 1500}});
-  auto junction_solid = grotto::kernels::concatenate_meshes({&a.tube, &b.tube});
-  auto junction_cut = grotto::kernels::concatenate_meshes({&a.tunnel, &b.tunnel});
-  ASSERT_TRUE(junction_solid.ok() && junction_cut.ok());
-  const SweepResult crossing = swept(kCrossing);
-  const SweepResult rough = noisy(crossing, 30);
-  const std::vector<std::pair<const Mesh*, const Mesh*>> cases = {
-      {&crossing.tube, &crossing.tunnel},
-      {&rough.tube, &rough.tunnel},
-      {&junction_solid.value(), &junction_cut.value()}};
+  const CrossingCases crossings;
+  ASSERT_TRUE(crossings.is_ok);
+  const auto cases = crossings.list();
   BooleanParams autorefined;
   autorefined.is_united_by_span = false;
   for (const auto& [solid, cut] : cases) {
@@ -505,6 +517,37 @@ TEST(BooleanLocalised, UnitingSpansOneByOneGivesTheSameBytesAsAutorefining) {
     ASSERT_FALSE(united.value().mesh.indices.empty());
     EXPECT_EQ(united.value().mesh.positions, reference.value().mesh.positions);
     EXPECT_EQ(united.value().mesh.indices, reference.value().mesh.indices);
+  }
+}
+
+TEST(BooleanLocalised, ANestedCutIsSubtractedDirectlyWithTheSameCave) {
+  // Where spans carve a crossing, the hulls' union and the tunnels' union never meet (each
+  // tunnel lies inside its own hull), so the difference is the hulls' union with the tunnels'
+  // faces added reversed, without CGAL's search for intersections: the same cave, to the byte,
+  // as CGAL's difference, for a crossing, a noisy crossing and a junction of merged tubes. On the
+  // global route the solid's inner wall is the cut's, so the checks must send it to CGAL: the
+  // same cave there too.
+  const CrossingCases crossings;
+  ASSERT_TRUE(crossings.is_ok);
+  const auto cases = crossings.list();
+  for (const bool is_localised : {true, false}) {
+    SCOPED_TRACE(is_localised ? "localised route" : "global route");
+    BooleanParams direct_params, reference_params;
+    direct_params.is_localised = reference_params.is_localised = is_localised;
+    reference_params.subtracts_nested_directly = false;
+    for (const auto& [solid, cut] : cases) {
+      auto direct = grotto::kernels::subtract_meshes(*solid, *cut, direct_params);
+      auto reference = grotto::kernels::subtract_meshes(*solid, *cut, reference_params);
+      ASSERT_TRUE(direct.ok()) << direct.error().message;
+      ASSERT_TRUE(reference.ok()) << reference.error().message;
+      EXPECT_EQ(direct.value().stats.nested_differences > 0, is_localised);
+      EXPECT_EQ(reference.value().stats.nested_differences, 0u);
+      expect_guarantees(direct.value());
+      ASSERT_FALSE(direct.value().mesh.indices.empty());
+      EXPECT_EQ(direct.value().mesh.positions, reference.value().mesh.positions);
+      EXPECT_EQ(direct.value().mesh.normals, reference.value().mesh.normals);
+      EXPECT_EQ(direct.value().mesh.indices, reference.value().mesh.indices);
+    }
   }
 }
 
