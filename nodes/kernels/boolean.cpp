@@ -692,7 +692,11 @@ bool subtract_nested(SurfaceMesh& s, SurfaceMesh& c) {
   std::fill(is_solid.begin(), is_solid.begin() + static_cast<std::ptrdiff_t>(s_faces), true);
   std::fill(is_cut.begin() + static_cast<std::ptrdiff_t>(s_faces), is_cut.end(), true);
   std::vector<bool> marks;
-  if (mark_intersecting(points, triangles, &is_solid, marks, &is_cut) > 0) return false;
+  try {
+    if (mark_intersecting(points, triangles, &is_solid, marks, &is_cut) > 0) return false;
+  } catch (const std::runtime_error&) {
+    return false;  // the broad phase could not run: CGAL's difference decides
+  }
   {
     const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> inside(s);
     auto piece = c.add_property_map<FaceIndex, std::size_t>("f:nest_piece", 0).first;
@@ -725,10 +729,10 @@ bool subtract_nested(SurfaceMesh& s, SurfaceMesh& c) {
   return true;
 }
 
-// s := self-union(s) - self-union(c) (directly where c lies inside s: subtract_nested), then
-// rounded to float32. Both closed, outward, with
-// "f:origin" maps; `state` tracks origins through CGAL's refinement. `is_rounded_cleanly`: whether
-// the rounded result was tested whole and found free of intersecting and flat faces.
+// s := self-union(s) - self-union(c), then rounded to float32; for a cluster whose spans were
+// united (`is_united`), directly where c lies inside s (subtract_nested). Both closed, outward,
+// with "f:origin" maps; `state` tracks origins through CGAL's refinement. `is_rounded_cleanly`:
+// whether the rounded result was tested whole and found free of intersecting and flat faces.
 std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& state,
                                  BooleanStats& stats, const std::function<void(double)>& progress,
                                  double from, double to, bool is_united = false,
@@ -786,7 +790,10 @@ std::optional<KernelError> carve(SurfaceMesh& s, SurfaceMesh& c, TrackingState& 
   OriginVisitor visitor;
   visitor.state = &state;
   state.poll();
-  const bool is_nested = state.params->subtracts_nested_directly && subtract_nested(s, c);
+  // Only united clusters: elsewhere (autorefined clusters, the global route, where the solid's
+  // inner wall is the cut's) the checks would run over inputs they refuse.
+  const bool is_nested =
+      is_united && state.params->subtracts_nested_directly && subtract_nested(s, c);
   stats.nested_differences += is_nested ? 1 : 0;
   const bool is_done =
       is_nested || PMP::corefine_and_compute_difference(s, c, s, PMP::parameters::visitor(visitor),

@@ -218,11 +218,12 @@ TEST(BooleanRobustness, OpenEndInsideACrossingIsLiftedOffTheHull) {
     auto r = grotto::kernels::subtract_meshes(in.solid, in.cut, params);
     ASSERT_TRUE(r.ok()) << r.error().message;
     EXPECT_GE(r.value().stats.lifted_vertices, 1u);
-    // Whether or not the difference could be taken directly (on the global route the solid's
-    // inner wall is the cut's), the cave is CGAL's, as with the direct one off.
+    // A cluster with a lifted patch is not united, so its difference is CGAL's: the same cave as
+    // with the direct one off.
     params.subtracts_nested_directly = false;
     auto reference = grotto::kernels::subtract_meshes(in.solid, in.cut, params);
     ASSERT_TRUE(reference.ok()) << reference.error().message;
+    EXPECT_EQ(r.value().stats.nested_differences, 0u);
     ASSERT_FALSE(r.value().mesh.indices.empty());
     EXPECT_EQ(r.value().mesh.positions, reference.value().mesh.positions);
     EXPECT_EQ(r.value().mesh.indices, reference.value().mesh.indices);

@@ -524,9 +524,8 @@ TEST(BooleanLocalised, ANestedCutIsSubtractedDirectlyWithTheSameCave) {
   // Where spans carve a crossing, the hulls' union and the tunnels' union never meet (each
   // tunnel lies inside its own hull), so the difference is the hulls' union with the tunnels'
   // faces added reversed, without CGAL's search for intersections: the same cave, to the byte,
-  // as CGAL's difference, for a crossing, a noisy crossing and a junction of merged tubes. On the
-  // global route the solid's inner wall is the cut's, so the checks must send it to CGAL: the
-  // same cave there too.
+  // as CGAL's difference, for a crossing, a noisy crossing and a junction of merged tubes. The
+  // global route (the solid's inner wall is the cut's) always takes CGAL's: the same cave.
   const CrossingCases crossings;
   ASSERT_TRUE(crossings.is_ok);
   const auto cases = crossings.list();
