@@ -5,6 +5,8 @@
 #include <tbb/task_arena.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -253,15 +255,20 @@ std::thread& early_helper() {
   return helper;
 }
 
-// Whether the arguments name a command that evaluates graphs (eval, batch, render, check; any
-// argument spelled so is enough: the helper only starts TBB) and leave the thread count to
-// TBB: with --threads, main() starts the helper after setting the limit, or not at all for 1.
+// The commands that evaluate graphs, and so want TBB's worker early.
+constexpr std::array<std::string_view, 4> kEvaluatingCommands = {"eval", "batch", "render",
+                                                                 "check"};
+
+// Whether the arguments name a command that evaluates graphs (any argument spelled so is
+// enough: the helper only starts TBB) and leave the thread count to TBB: with --threads, main()
+// starts the helper after setting the limit, or not at all for 1.
 bool wants_early_workers(int argc, char** argv) {
   bool is_command = false;
   for (int i = 1; i < argc && argv[i]; ++i) {
     const std::string_view a(argv[i]);
     if (a == "--threads" || a.starts_with("--threads=")) return false;
-    is_command = is_command || a == "eval" || a == "batch" || a == "render" || a == "check";
+    is_command = is_command || std::find(kEvaluatingCommands.begin(), kEvaluatingCommands.end(),
+                                         a) != kEvaluatingCommands.end();
   }
   return is_command;
 }
@@ -374,7 +381,10 @@ int main(int argc, char** argv) {
   }
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
-  workers.start(threads != 1 && (*eval || *batch || *render || *check));
+  workers.start(threads != 1 && std::any_of(kEvaluatingCommands.begin(), kEvaluatingCommands.end(),
+                                            [&](std::string_view name) {
+                                              return app.got_subcommand(std::string(name));
+                                            }));
   try {
     if (*eval && !wedge_args.wedges.empty()) {
       wedge_args.graph_path = graph_path;
