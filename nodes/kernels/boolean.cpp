@@ -193,6 +193,15 @@ FacePairs self_intersecting_pairs(const SurfaceMesh& m) {
   return pairs;
 }
 
+// Face f's corners as vertex indices, offset by `base` (for several meshes on one point list).
+Tri corners_of(const SurfaceMesh& m, FaceIndex f, std::size_t base = 0) {
+  Tri t{};
+  int k = 0;
+  for (VertexIndex v : m.vertices_around_face(m.halfedge(f)))
+    t[k++] = static_cast<std::uint32_t>(base + v);
+  return t;
+}
+
 // The faces of `m` that are flat (collinear corners) or intersect another face anywhere but in
 // the corners they share, marked by face index: the faces PMP::self_intersections reports (a
 // flat face as the pair (f, f), and not tested against others), found by mark_intersecting
@@ -207,9 +216,7 @@ std::vector<bool> broken_faces(const SurfaceMesh& m) {
   triangles.reserve(m.number_of_faces());
   faces.reserve(m.number_of_faces());
   for (FaceIndex f : m.faces()) {
-    Tri t{};
-    int k = 0;
-    for (VertexIndex v : m.vertices_around_face(m.halfedge(f))) t[k++] = v;
+    const Tri t = corners_of(m, f);
     if (CGAL::collinear(points[t[0]], points[t[1]], points[t[2]])) {
       broken[f] = true;
       continue;
@@ -676,18 +683,9 @@ bool subtract_nested(SurfaceMesh& s, SurfaceMesh& c) {
   for (VertexIndex v : c.vertices()) points[offset + v] = c.point(v);
   std::vector<Tri> triangles;
   triangles.reserve(s.number_of_faces() + c.number_of_faces());
-  auto add = [&](const SurfaceMesh& m, std::size_t base) {
-    for (FaceIndex f : m.faces()) {
-      Tri t{};
-      int k = 0;
-      for (VertexIndex v : m.vertices_around_face(m.halfedge(f)))
-        t[k++] = static_cast<std::uint32_t>(base + v);
-      triangles.push_back(t);
-    }
-  };
-  add(s, 0);
+  for (FaceIndex f : s.faces()) triangles.push_back(corners_of(s, f));
   const std::size_t s_faces = triangles.size();
-  add(c, offset);
+  for (FaceIndex f : c.faces()) triangles.push_back(corners_of(c, f, offset));
   std::vector<bool> is_solid(triangles.size(), false), is_cut(triangles.size(), false);
   std::fill(is_solid.begin(), is_solid.begin() + static_cast<std::ptrdiff_t>(s_faces), true);
   std::fill(is_cut.begin() + static_cast<std::ptrdiff_t>(s_faces), is_cut.end(), true);
@@ -719,10 +717,8 @@ bool subtract_nested(SurfaceMesh& s, SurfaceMesh& c) {
   std::vector<VertexIndex> to(c.num_vertices());
   for (VertexIndex v : c.vertices()) to[v] = s.add_vertex(c.point(v));
   for (FaceIndex f : c.faces()) {
-    VertexIndex t[3];
-    int k = 0;
-    for (VertexIndex v : c.vertices_around_face(c.halfedge(f))) t[k++] = to[v];
-    const FaceIndex g = s.add_face(t[0], t[2], t[1]);
+    const Tri t = corners_of(c, f);
+    const FaceIndex g = s.add_face(to[t[0]], to[t[2]], to[t[1]]);
     const std::int64_t o = from_origin[f];
     to_origin[g] = o >= 0 ? (o ^ 1) : o;
   }
