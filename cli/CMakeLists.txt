@@ -5,6 +5,7 @@ add_library(grotto_cli_core STATIC
   eval_core.cpp
   progress.cpp
   render_command.cpp
+  thread_placement.cpp
   wedge.cpp
 )
 target_include_directories(grotto_cli_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,19 +9,20 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include "cli/batch_command.hpp"
 #include "cli/check_command.hpp"
 #include "cli/progress.hpp"
 #include "cli/render_command.hpp"
+#include "cli/thread_placement.hpp"
 #include "cli/wedge.hpp"
 #include "graph/evaluator.hpp"
 #include "graph/memory.hpp"
@@ -243,15 +244,49 @@ __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int
 // graph had one thread), and the main thread's first task waited for a new one. 30 alternated N = 8
 // runs, 3 s apart: median 38.0 ms when the helper started after parsing with an arena of its own,
 // 37.4 from the first constructor, 36.8 with the arena kept (third quartile 39.6, 40.3, 38.8).
+//
+// The helper starts on a CPU other than the main thread's, and once TBB's worker is up it gives
+// the main thread and each worker a CPU of their own (cli/thread_placement.hpp): 16 alternated
+// N = 8 runs, median 33.7 ms left to the kernel against 31.3 ms placed (slowest 42.9 and 37.2);
+// after a Blender run, 46.7 against 42.6 ms (slowest 47.7 and 43.7; docs/benchmarks.md).
+struct Placement {
+  bool is_wanted = false;
+  std::vector<int> cpus;  // the process's, as it started
+  int main_cpu = -1;
+  pid_t main_thread = 0;
+};
+Placement& placement() {
+  static Placement p;
+  return p;
+}
+
 void start_tbb_workers() {
+  const Placement& p = placement();
+  // TBB counts the CPUs it may use from this thread's, which its creator narrowed to one.
+  if (p.is_wanted) cli::set_thread_cpus(0, p.cpus);
   static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
   arena.initialize();
   arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
+  if (p.is_wanted)
+    cli::place_one_per_cpu(p.main_thread, p.main_cpu,
+                           cli::threads_except({p.main_thread, cli::current_thread_id()}), p.cpus);
+}
+
+// The helper, started on a CPU other than the calling (main) thread's when placement is wanted.
+cli::PlacedThread start_helper() {
+  Placement& p = placement();
+  p.cpus = cli::allowed_cpus();
+  p.main_cpu = cli::current_cpu();
+  p.main_thread = cli::current_thread_id();
+  p.is_wanted = cli::is_placement_wanted(std::getenv("GROTTO_PIN_THREADS")) && p.main_cpu >= 0;
+  const int other = cli::other_cpu(p.cpus, p.main_cpu);
+  return cli::PlacedThread(
+      start_tbb_workers, p.is_wanted && other >= 0 ? std::vector<int>{other} : std::vector<int>{});
 }
 
 // The helper started before main() (start_early_workers); EarlyWorkers takes it over.
-std::thread& early_helper() {
-  static std::thread helper;
+cli::PlacedThread& early_helper() {
+  static cli::PlacedThread helper;
   return helper;
 }
 
@@ -277,7 +312,7 @@ bool wants_early_workers(int argc, char** argv) {
 // them) and before this program's others, ~1 ms before main() reads the arguments (0.4 ms of
 // static constructors, 0.5 ms of parsing). glibc passes a constructor the program's arguments.
 __attribute__((constructor(101))) void start_early_workers(int argc, char** argv, char**) {
-  if (wants_early_workers(argc, argv)) early_helper() = std::thread(start_tbb_workers);
+  if (wants_early_workers(argc, argv)) early_helper() = start_helper();
 }
 
 // Joins the helper on every way out of main(): the one start_early_workers began, or one
@@ -286,7 +321,7 @@ class EarlyWorkers {
  public:
   EarlyWorkers() : helper_(std::move(early_helper())) {}
   void start(bool is_wanted) {
-    if (is_wanted && !helper_.joinable()) helper_ = std::thread(start_tbb_workers);
+    if (is_wanted && !helper_.joinable()) helper_ = start_helper();
   }
   ~EarlyWorkers() {
     if (helper_.joinable()) helper_.join();
@@ -295,7 +330,7 @@ class EarlyWorkers {
   EarlyWorkers& operator=(const EarlyWorkers&) = delete;
 
  private:
-  std::thread helper_;
+  cli::PlacedThread helper_;
 };
 
 int main(int argc, char** argv) {

@@ -76,8 +76,9 @@ grotto_test(grotto_io_tests
   io/loader_corpus_test.cpp
   io/render_cli_test.cpp
   io/scale_test.cpp
+  io/thread_placement_test.cpp
 )
-target_link_libraries(grotto_io_tests PRIVATE grotto_nodes TinyGLTF::TinyGLTF)
+target_link_libraries(grotto_io_tests PRIVATE grotto_cli_core grotto_nodes TinyGLTF::TinyGLTF)
 target_compile_definitions(grotto_io_tests PRIVATE GROTTO_CLI_PATH="$<TARGET_FILE:grotto>")
 add_dependencies(grotto_io_tests grotto)
 

@@ -1,6 +1,7 @@
 // End to end: the `grotto` binary on the shipped graphs.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -10,11 +11,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli/thread_placement.hpp"
 #include "nodes/kernels/gltf.hpp"
 #include "nodes/register_all.hpp"
 #include "tests/io/cli_runner.hpp"
@@ -100,8 +104,10 @@ namespace {
 // reaped on destruction. `args` are the command's, "{graph}" standing for the FIFO.
 class HeldCli {
  public:
+  // `cpus`, when given, are the only CPUs the command may use (its affinity mask from the start).
   explicit HeldCli(const std::filesystem::path& dir,
-                   std::vector<std::string> args = {"validate", "{graph}"})
+                   std::vector<std::string> args = {"validate", "{graph}"},
+                   const std::vector<int>& cpus = {})
       : fifo_(dir / "graph.json") {
     if (::mkfifo(fifo_.c_str(), 0600) != 0) return;
     ::unsetenv("GROTTO_HUGE_PAGES");
@@ -115,6 +121,12 @@ class HeldCli {
     argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ == 0) {
+      if (!cpus.empty()) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        for (const int cpu : cpus) CPU_SET(cpu, &set);
+        if (::sched_setaffinity(0, sizeof set, &set) != 0) ::_exit(126);
+      }
       const int null = ::open("/dev/null", O_WRONLY);
       ::dup2(null, 1);
       ::dup2(null, 2);
@@ -162,6 +174,28 @@ class HeldCli {
       if (thread_count() >= count) return true;
     return false;
   }
+  // Each of its threads' CPUs ("Cpus_allowed_list" of /proc/PID/task/TID/status, such as
+  // "0-3,6"), by thread id.
+  std::map<int, std::set<int>> thread_cpus() const {
+    std::map<int, std::set<int>> cpus;
+    std::error_code error;
+    const std::filesystem::path tasks = "/proc/" + std::to_string(pid_) + "/task";
+    for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+      const std::string status = tests::read_text(task.path() / "status");
+      const std::size_t at = status.find("Cpus_allowed_list:");
+      if (at == std::string::npos) continue;
+      std::set<int>& list = cpus[std::atoi(task.path().filename().c_str())];
+      std::istringstream ranges(status.substr(at + 18, status.find('\n', at) - at - 18));
+      for (std::string range; std::getline(ranges, range, ',');) {
+        const std::size_t dash = range.find('-');
+        const int first = std::atoi(range.c_str());
+        const int last = dash == std::string::npos ? first : std::atoi(range.c_str() + dash + 1);
+        for (int cpu = first; cpu <= last; ++cpu) list.insert(cpu);
+      }
+    }
+    return cpus;
+  }
+  int pid() const { return pid_; }
   std::filesystem::path program() const {
     std::error_code error;
     return std::filesystem::read_symlink("/proc/" + std::to_string(pid_) + "/exe", error);
@@ -235,6 +269,63 @@ TEST(Cli, TbbStartsBeforeTheGraphIsReadOnlyForCommandsThatEvaluate) {
     EXPECT_EQ(cli.thread_count(), 1) << args[0] << " " << args[2] << "\n" << cli.read("status");
   }
   EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove_all(dir);
+}
+
+// With as many threads as CPUs (two here: the main thread and TBB's worker), the CLI gives each
+// thread a CPU of its own once TBB has started (cli/thread_placement.hpp); GROTTO_PIN_THREADS=0
+// leaves them on every CPU the process may use, and so does a single CPU.
+TEST(Cli, TheMainThreadAndTbbsWorkerGetACpuEach) {
+  const std::vector<int> cpus = cli::allowed_cpus();
+  if (cpus.size() < 2) GTEST_SKIP() << "needs two CPUs; this machine lets the test use one";
+  const std::vector<int> two{cpus[0], cpus[1]};
+  const std::set<int> both(two.begin(), two.end());
+  const auto dir = tests::scratch_dir("placement");
+  const std::string out = (dir / "cave.glb").string();
+  // The helper exits once it has placed them: two threads, each on one CPU.
+  auto is_placed = [&](const HeldCli& cli) {
+    for (int i = 0; i < 200; ++i, ::usleep(50000)) {
+      const auto threads = cli.thread_cpus();
+      if (threads.size() != 2) continue;
+      std::set<std::set<int>> lists;
+      for (const auto& [tid, list] : threads) lists.insert(list);
+      if (lists == std::set<std::set<int>>{{two[0]}, {two[1]}})
+        return threads.count(cli.pid()) == 1;
+    }
+    return false;
+  };
+  {
+    const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, two);
+    ASSERT_TRUE(cli.is_restarted());
+    EXPECT_TRUE(is_placed(cli)) << cli.read("status");
+  }
+  ::setenv("GROTTO_PIN_THREADS", "0", 1);
+  {
+    const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, two);
+    ASSERT_TRUE(cli.is_restarted());
+    ASSERT_TRUE(cli.has_threads_within(2)) << cli.read("status");
+    ::usleep(300000);  // placed threads would be by now (within ~5 ms of the start)
+    for (const auto& [tid, list] : cli.thread_cpus()) EXPECT_EQ(list, both) << tid;
+  }
+  ::unsetenv("GROTTO_PIN_THREADS");
+  {
+    const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, {two[1]});
+    ASSERT_TRUE(cli.is_restarted());
+    ::usleep(300000);
+    for (const auto& [tid, list] : cli.thread_cpus()) EXPECT_EQ(list, std::set<int>{two[1]}) << tid;
+  }
+  // And the cave is the same placed or not.
+  const std::string placed = (dir / "placed.glb").string(), free = (dir / "free.glb").string();
+  ASSERT_EQ(
+      tests::run_grotto("eval graphs/paper-default.json -o '" + placed + "' --quiet").exit_code, 0);
+  ::setenv("GROTTO_PIN_THREADS", "0", 1);
+  const int free_exit =
+      tests::run_grotto("eval graphs/paper-default.json -o '" + free + "' --quiet").exit_code;
+  ::unsetenv("GROTTO_PIN_THREADS");
+  ASSERT_EQ(free_exit, 0);
+  const auto a = read_bytes(placed);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, read_bytes(free));
   std::filesystem::remove_all(dir);
 }
 
