@@ -250,7 +250,8 @@ __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int
 // N = 8 runs, median 33.7 ms left to the kernel against 31.3 ms placed (slowest 42.9 and 37.2);
 // after a Blender run, 46.7 against 42.6 ms (slowest 47.7 and 43.7; docs/benchmarks.md).
 struct Placement {
-  bool is_wanted = false;
+  cli::PlacementMode mode = cli::PlacementMode::kAuto;
+  bool is_wanted = false;  // at the helper's start (off: the mode's, or something else ran)
   std::vector<int> cpus;  // the process's, as it started
   int main_cpu = -1;
   pid_t main_thread = 0;
@@ -267,7 +268,8 @@ void start_tbb_workers() {
   static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
   arena.initialize();
   arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
-  if (p.is_wanted)
+  // A busy program shows at both looks, ~3 ms apart; a kernel thread's moment at one at most.
+  if (p.main_cpu >= 0 && (p.is_wanted || cli::is_placement_wanted(p.mode)))
     cli::place_one_per_cpu(p.main_thread, p.main_cpu,
                            cli::threads_except({p.main_thread, cli::current_thread_id()}), p.cpus);
 }
@@ -278,7 +280,8 @@ cli::PlacedThread start_helper() {
   p.cpus = cli::allowed_cpus();
   p.main_cpu = cli::current_cpu();
   p.main_thread = cli::current_thread_id();
-  p.is_wanted = cli::is_placement_wanted(std::getenv("GROTTO_PIN_THREADS")) && p.main_cpu >= 0;
+  p.mode = cli::placement_mode(std::getenv("GROTTO_PIN_THREADS"));
+  p.is_wanted = p.main_cpu >= 0 && cli::is_placement_wanted(p.mode);
   const int other = cli::other_cpu(p.cpus, p.main_cpu);
   return cli::PlacedThread(
       start_tbb_workers, p.is_wanted && other >= 0 ? std::vector<int>{other} : std::vector<int>{});

@@ -8,8 +8,10 @@
 #endif
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <utility>
 
 namespace grotto::cli {
@@ -99,8 +101,38 @@ std::vector<pid_t> threads_except(const std::vector<pid_t>& except) {
   return threads;
 }
 
+namespace {
+
+// The whole of a small /proc file, or "" when it cannot be read.
+std::string read_proc(const char* path) {
+  std::string text;
+  if (FILE* f = std::fopen(path, "r")) {
+    char buffer[512];
+    const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, f);
+    text.assign(buffer, n);
+    std::fclose(f);
+  }
+  return text;
+}
+
+}  // namespace
+
+int other_running_threads() {
+  const int running = running_in_loadavg(read_proc("/proc/loadavg").c_str());
+  if (running < 0) return -1;
+  int mine = 0;
+  for (const pid_t tid : threads_except({})) {
+    const std::string stat =
+        read_proc(("/proc/self/task/" + std::to_string(tid) + "/stat").c_str());
+    const std::size_t name_end = stat.rfind(')');  // "TID (NAME) STATE ...", NAME may hold ')'
+    mine += name_end != std::string::npos && stat.compare(name_end, 3, ") R") == 0;
+  }
+  return std::max(running - mine, 0);
+}
+
 #else
 
+int other_running_threads() { return -1; }
 std::vector<int> thread_cpus(pid_t) { return {}; }
 std::vector<int> allowed_cpus() { return {}; }
 int current_cpu() { return -1; }
@@ -156,8 +188,28 @@ bool place_one_per_cpu(pid_t main_thread, int main_cpu, const std::vector<pid_t>
   return true;
 }
 
-bool is_placement_wanted(const char* pin_threads_value) {
-  return !pin_threads_value || std::strcmp(pin_threads_value, "0") != 0;
+PlacementMode placement_mode(const char* pin_threads_value) {
+  if (pin_threads_value && std::strcmp(pin_threads_value, "0") == 0) return PlacementMode::kOff;
+  if (pin_threads_value && std::strcmp(pin_threads_value, "1") == 0) return PlacementMode::kOn;
+  return PlacementMode::kAuto;
+}
+
+int running_in_loadavg(const char* text) {
+  if (!text) return -1;
+  const char* at = text;
+  for (int field = 0; field < 3; ++field) {  // past the three averages
+    at = std::strchr(at, ' ');
+    if (!at) return -1;
+    ++at;
+  }
+  char* end = nullptr;
+  const long running = std::strtol(at, &end, 10);
+  return end != at && *end == '/' && running >= 0 ? static_cast<int>(running) : -1;
+}
+
+bool is_placement_wanted(PlacementMode mode) {
+  return mode == PlacementMode::kOn ||
+         (mode == PlacementMode::kAuto && other_running_threads() == 0);
 }
 
 }  // namespace grotto::cli

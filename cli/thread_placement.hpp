@@ -7,8 +7,8 @@
 // the idle CPU, and a woken one now and then 1.8-3.0 ms late (docs/benchmarks.md, "Threads
 // placed one per CPU"). So the CLI starts its TBB helper on a CPU other than the main thread's,
 // and once TBB's workers are up gives the main thread and each worker a CPU of its own, when
-// they are exactly one per CPU the process may use. GROTTO_PIN_THREADS=0 leaves it all to the
-// kernel.
+// they are exactly one per CPU the process may use and no other program is running
+// (PlacementMode below).
 #pragma once
 
 #include <pthread.h>
@@ -46,8 +46,23 @@ std::vector<pid_t> threads_except(const std::vector<pid_t>& except);
 bool place_one_per_cpu(pid_t main_thread, int main_cpu, const std::vector<pid_t>& workers,
                        const std::vector<int>& cpus);
 
-// Whether the environment lets the CLI place its threads (GROTTO_PIN_THREADS is not "0").
-bool is_placement_wanted(const char* pin_threads_value);
+// What GROTTO_PIN_THREADS asks for: "0" never place threads, "1" place them whenever they are
+// one per CPU, anything else (or unset) place them when, besides, nothing else on the machine
+// was running at one of the CLI's two looks (is_placement_wanted, at the helper's start and once
+// TBB is up) (a thread pinned beside another program's cannot move away from it; several grotto
+// processes side by side, from GNU parallel or the fuzz harness, are left to the kernel).
+enum class PlacementMode { kOff, kAuto, kOn };
+PlacementMode placement_mode(const char* pin_threads_value);
+
+// The running count of /proc/loadavg's text ("0.52 0.58 0.59 2/467 12345" -> 2), or -1.
+int running_in_loadavg(const char* text);
+
+// How many threads of other processes are running or runnable now (the machine's running count
+// less this process's threads in state R), or -1 when /proc cannot say.
+int other_running_threads();
+
+// Whether threads should be placed now, in `mode`.
+bool is_placement_wanted(PlacementMode mode);
 
 // A thread that runs `body`, from its first instruction on `cpus` only (every CPU when empty or
 // when the kernel refuses them), unlike a std::thread narrowed after its start. Joined on

@@ -273,8 +273,10 @@ TEST(Cli, TbbStartsBeforeTheGraphIsReadOnlyForCommandsThatEvaluate) {
 }
 
 // With as many threads as CPUs (two here: the main thread and TBB's worker), the CLI gives each
-// thread a CPU of its own once TBB has started (cli/thread_placement.hpp); GROTTO_PIN_THREADS=0
-// leaves them on every CPU the process may use, and so does a single CPU.
+// thread a CPU of its own once TBB has started (cli/thread_placement.hpp). GROTTO_PIN_THREADS=1
+// places them even with other programs running (CTest runs tests side by side);
+// GROTTO_PIN_THREADS=0 leaves them on every CPU the process may use, as does a single CPU, and so
+// does the default while another program is busy.
 TEST(Cli, TheMainThreadAndTbbsWorkerGetACpuEach) {
   const std::vector<int> cpus = cli::allowed_cpus();
   if (cpus.size() < 2) GTEST_SKIP() << "needs two CPUs; this machine lets the test use one";
@@ -294,6 +296,14 @@ TEST(Cli, TheMainThreadAndTbbsWorkerGetACpuEach) {
     }
     return false;
   };
+  auto is_left = [&](const HeldCli& cli) {
+    if (!cli.has_threads_within(2)) return false;
+    ::usleep(300000);  // placed threads would be by now (within ~5 ms of the start)
+    for (const auto& [tid, list] : cli.thread_cpus())
+      if (list != both) return false;
+    return true;
+  };
+  ::setenv("GROTTO_PIN_THREADS", "1", 1);
   {
     const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, two);
     ASSERT_TRUE(cli.is_restarted());
@@ -303,11 +313,34 @@ TEST(Cli, TheMainThreadAndTbbsWorkerGetACpuEach) {
   {
     const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, two);
     ASSERT_TRUE(cli.is_restarted());
-    ASSERT_TRUE(cli.has_threads_within(2)) << cli.read("status");
-    ::usleep(300000);  // placed threads would be by now (within ~5 ms of the start)
-    for (const auto& [tid, list] : cli.thread_cpus()) EXPECT_EQ(list, both) << tid;
+    EXPECT_TRUE(is_left(cli)) << cli.read("status");
   }
   ::unsetenv("GROTTO_PIN_THREADS");
+  {
+    // A busy program on each of the two CPUs: the default leaves the threads to the kernel.
+    std::vector<pid_t> spinners;
+    for (const int cpu : two) {
+      const pid_t spinner = ::fork();
+      if (spinner == 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(cpu, &set);
+        ::sched_setaffinity(0, sizeof set, &set);
+        for (;;) {
+        }
+      }
+      spinners.push_back(spinner);
+    }
+    {
+      const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, two);
+      ASSERT_TRUE(cli.is_restarted());
+      EXPECT_TRUE(is_left(cli)) << cli.read("status");
+    }
+    for (const pid_t spinner : spinners) {
+      ::kill(spinner, SIGKILL);
+      ::waitpid(spinner, nullptr, 0);
+    }
+  }
   {
     const HeldCli cli(dir, {"eval", "{graph}", "-o", out}, {two[1]});
     ASSERT_TRUE(cli.is_restarted());
@@ -316,12 +349,14 @@ TEST(Cli, TheMainThreadAndTbbsWorkerGetACpuEach) {
   }
   // And the cave is the same placed or not.
   const std::string placed = (dir / "placed.glb").string(), free = (dir / "free.glb").string();
-  ASSERT_EQ(
-      tests::run_grotto("eval graphs/paper-default.json -o '" + placed + "' --quiet").exit_code, 0);
+  ::setenv("GROTTO_PIN_THREADS", "1", 1);
+  const int placed_exit =
+      tests::run_grotto("eval graphs/paper-default.json -o '" + placed + "' --quiet").exit_code;
   ::setenv("GROTTO_PIN_THREADS", "0", 1);
   const int free_exit =
       tests::run_grotto("eval graphs/paper-default.json -o '" + free + "' --quiet").exit_code;
   ::unsetenv("GROTTO_PIN_THREADS");
+  ASSERT_EQ(placed_exit, 0);
   ASSERT_EQ(free_exit, 0);
   const auto a = read_bytes(placed);
   ASSERT_FALSE(a.empty());

@@ -2,6 +2,9 @@
 #include "cli/thread_placement.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <condition_variable>
@@ -79,11 +82,38 @@ TEST(ThreadPlacement, AnotherCpuIsNeverTheOneGiven) {
   EXPECT_EQ(cli::other_cpu({}, 0), -1);
 }
 
-TEST(ThreadPlacement, OnlyZeroTurnsItOff) {
-  EXPECT_TRUE(cli::is_placement_wanted(nullptr));
-  EXPECT_TRUE(cli::is_placement_wanted("1"));
-  EXPECT_TRUE(cli::is_placement_wanted(""));
-  EXPECT_FALSE(cli::is_placement_wanted("0"));
+TEST(ThreadPlacement, ZeroTurnsItOffOneForcesItElseItIsAutomatic) {
+  EXPECT_EQ(cli::placement_mode("0"), cli::PlacementMode::kOff);
+  EXPECT_EQ(cli::placement_mode("1"), cli::PlacementMode::kOn);
+  EXPECT_EQ(cli::placement_mode(nullptr), cli::PlacementMode::kAuto);
+  EXPECT_EQ(cli::placement_mode(""), cli::PlacementMode::kAuto);
+  EXPECT_EQ(cli::placement_mode("yes"), cli::PlacementMode::kAuto);
+  EXPECT_FALSE(cli::is_placement_wanted(cli::PlacementMode::kOff));
+  EXPECT_TRUE(cli::is_placement_wanted(cli::PlacementMode::kOn));
+}
+
+TEST(ThreadPlacement, TheRunningCountIsReadFromLoadavg) {
+  EXPECT_EQ(cli::running_in_loadavg("0.52 0.58 0.59 2/467 12345\n"), 2);
+  EXPECT_EQ(cli::running_in_loadavg("10.00 9.50 8.00 17/2048 99"), 17);
+  EXPECT_EQ(cli::running_in_loadavg("0.52 0.58 0.59"), -1);
+  EXPECT_EQ(cli::running_in_loadavg("0.52 0.58 0.59 x/467 1"), -1);
+  EXPECT_EQ(cli::running_in_loadavg(""), -1);
+  EXPECT_EQ(cli::running_in_loadavg(nullptr), -1);
+}
+
+// Another program's busy thread counts; this process's own running threads do not.
+TEST(ThreadPlacement, AnotherProgramRunningIsSeen) {
+  const pid_t spinner = ::fork();
+  ASSERT_GE(spinner, 0);
+  if (spinner == 0)
+    for (;;) {
+    }
+  int most = -1;
+  for (int i = 0; i < 200 && most < 1; ++i, ::usleep(5000))
+    most = std::max(most, cli::other_running_threads());
+  ::kill(spinner, SIGKILL);
+  ::waitpid(spinner, nullptr, 0);
+  EXPECT_GE(most, 1);
 }
 
 TEST(ThreadPlacement, TheThreadListHasEveryThreadButTheExcluded) {
