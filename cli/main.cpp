@@ -251,10 +251,11 @@ __attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int
 // after a Blender run, 46.7 against 42.6 ms (slowest 47.7 and 43.7; docs/benchmarks.md).
 struct Placement {
   cli::PlacementMode mode = cli::PlacementMode::kAuto;
-  bool is_wanted = false;  // at the helper's start (off: the mode's, or something else ran)
+  bool is_free_at_start = false;  // no other program was running when the helper was made
   std::vector<int> cpus;  // the process's, as it started
   int main_cpu = -1;
   pid_t main_thread = 0;
+  bool is_helper_narrowed = false;
 };
 Placement& placement() {
   static Placement p;
@@ -264,27 +265,33 @@ Placement& placement() {
 void start_tbb_workers() {
   const Placement& p = placement();
   // TBB counts the CPUs it may use from this thread's, which its creator narrowed to one.
-  if (p.is_wanted) cli::set_thread_cpus(0, p.cpus);
+  if (p.is_helper_narrowed) cli::set_thread_cpus(0, p.cpus);
   static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
   arena.initialize();
   arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
   // A busy program shows at both looks, ~3 ms apart; a kernel thread's moment at one at most.
-  if (p.main_cpu >= 0 && (p.is_wanted || cli::is_placement_wanted(p.mode)))
+  const bool is_wanted = p.mode == cli::PlacementMode::kOn ||
+                         (p.mode == cli::PlacementMode::kAuto &&
+                          (p.is_free_at_start || cli::is_placement_wanted(p.mode)));
+  if (p.main_cpu >= 0 && is_wanted)
     cli::place_one_per_cpu(p.main_thread, p.main_cpu,
                            cli::threads_except({p.main_thread, cli::current_thread_id()}), p.cpus);
 }
 
-// The helper, started on a CPU other than the calling (main) thread's when placement is wanted.
+// The helper, started on a CPU other than the calling (main) thread's unless placement is off:
+// left to the kernel, it would often wait behind the main thread (the first look at the machine
+// sees a kernel thread running in about a third of the starts, so it does not decide this).
 cli::PlacedThread start_helper() {
   Placement& p = placement();
   p.cpus = cli::allowed_cpus();
   p.main_cpu = cli::current_cpu();
   p.main_thread = cli::current_thread_id();
   p.mode = cli::placement_mode(std::getenv("GROTTO_PIN_THREADS"));
-  p.is_wanted = p.main_cpu >= 0 && cli::is_placement_wanted(p.mode);
+  p.is_free_at_start = p.mode == cli::PlacementMode::kAuto && cli::is_placement_wanted(p.mode);
   const int other = cli::other_cpu(p.cpus, p.main_cpu);
-  return cli::PlacedThread(
-      start_tbb_workers, p.is_wanted && other >= 0 ? std::vector<int>{other} : std::vector<int>{});
+  p.is_helper_narrowed = p.mode != cli::PlacementMode::kOff && p.main_cpu >= 0 && other >= 0;
+  return cli::PlacedThread(start_tbb_workers,
+                           p.is_helper_narrowed ? std::vector<int>{other} : std::vector<int>{});
 }
 
 // The helper started before main() (start_early_workers); EarlyWorkers takes it over.
