@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "cli/batch_command.hpp"
@@ -220,19 +223,6 @@ int run_nodes(bool is_json) {
   return kExitOk;
 }
 
-// The `grotto` command (cli/launcher.cpp) starts this program with the huge-page tunable
-// already set, so this restart only runs when the CLI is started directly.
-// The restart for huge pages (graph/memory.hpp) runs from the executable's .preinit_array: after
-// the shared libraries are mapped and relocated but before any of their constructors (Embree's,
-// libstdc++'s, TBB's), so the first process does as little as it can before the exec: 5.7 ms
-// instead of 8.8 ms from main(), of a ~90 ms N = 8 cave (docs/benchmarks.md).
-void restart_early(int, char** argv, char** envp) {
-  graph::align_heap_to_huge_pages();
-  graph::restart_with_huge_pages(argv, envp);
-}
-__attribute__((section(".preinit_array"), used)) void (*const kRestartEarly)(int, char**,
-                                                                            char**) = &restart_early;
-
 }  // namespace
 
 // TBB starts its worker threads on first use, and on the development VM the first wake of a
@@ -262,10 +252,38 @@ Placement& placement() {
   return p;
 }
 
+// Set once the libraries' constructors have run (say_libraries_ready): TBB may be used.
+std::atomic<bool> are_libraries_ready{false};
+
+// One turn of a spin-wait loop.
+inline void spin_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Until the libraries are ready, on this CPU: spinning keeps it awake (a vCPU that halts takes
+// up to 5 ms to wake here), for 50 ms at most, then sleeping between looks.
+void wait_for_libraries() {
+  const auto start = std::chrono::steady_clock::now();
+  while (!are_libraries_ready.load(std::memory_order_acquire)) {
+    if (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(50))
+      spin_pause();
+    else
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
 void start_tbb_workers() {
   const Placement& p = placement();
   // TBB counts the CPUs it may use from this thread's, which its creator narrowed to one.
   if (p.is_helper_narrowed) cli::set_thread_cpus(0, p.cpus);
+  // Started from the .preinit_array, this thread makes its malloc arena (a fresh huge page)
+  // while the main thread runs the libraries' constructors, then waits for them.
+  std::free(std::malloc(1));
+  wait_for_libraries();
   static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
   arena.initialize();
   arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
@@ -281,12 +299,12 @@ void start_tbb_workers() {
 // The helper, started on a CPU other than the calling (main) thread's unless placement is off:
 // left to the kernel, it would often wait behind the main thread (the first look at the machine
 // sees a kernel thread running in about a third of the starts, so it does not decide this).
-cli::PlacedThread start_helper() {
+cli::PlacedThread start_helper(const char* pin_threads) {
   Placement& p = placement();
   p.cpus = cli::allowed_cpus();
   p.main_cpu = cli::current_cpu();
   p.main_thread = cli::current_thread_id();
-  p.mode = cli::placement_mode(std::getenv("GROTTO_PIN_THREADS"));
+  p.mode = cli::placement_mode(pin_threads);
   p.is_free_at_start = p.mode == cli::PlacementMode::kAuto && cli::is_placement_wanted(p.mode);
   const int other = cli::other_cpu(p.cpus, p.main_cpu);
   p.is_helper_narrowed = p.mode != cli::PlacementMode::kOff && p.main_cpu >= 0 && other >= 0;
@@ -294,7 +312,7 @@ cli::PlacedThread start_helper() {
                            p.is_helper_narrowed ? std::vector<int>{other} : std::vector<int>{});
 }
 
-// The helper started before main() (start_early_workers); EarlyWorkers takes it over.
+// The helper started before main() (start_early); EarlyWorkers takes it over.
 cli::PlacedThread& early_helper() {
   static cli::PlacedThread helper;
   return helper;
@@ -318,20 +336,49 @@ bool wants_early_workers(int argc, char** argv) {
   return is_command;
 }
 
-// A constructor of the first priority: it runs after the shared libraries' own (TBB's among
-// them) and before this program's others, ~1 ms before main() reads the arguments (0.4 ms of
-// static constructors, 0.5 ms of parsing). glibc passes a constructor the program's arguments.
-__attribute__((constructor(101))) void start_early_workers(int argc, char** argv, char**) {
-  if (wants_early_workers(argc, argv)) early_helper() = start_helper();
+// The value of `name` in `envp` ("NAME=VALUE"), or null. Before the C library's own constructors
+// have run (a .preinit_array entry), `environ` and getenv are not set up yet.
+const char* env_value(char** envp, std::string_view name) {
+  for (char** e = envp; e && *e; ++e) {
+    const std::string_view entry(*e);
+    if (entry.size() > name.size() && entry.starts_with(name) && entry[name.size()] == '=')
+      return *e + name.size() + 1;
+  }
+  return nullptr;
 }
 
-// Joins the helper on every way out of main(): the one start_early_workers began, or one
+// The restart for huge pages (graph/memory.hpp) runs from the executable's .preinit_array: after
+// the shared libraries are mapped and relocated but before any of their constructors (Embree's,
+// libstdc++'s, TBB's), so the first process does as little as it can before the exec: 5.7 ms
+// instead of 8.8 ms from main(), of a ~90 ms N = 8 cave (docs/benchmarks.md). The `grotto`
+// command (cli/launcher.cpp) starts this program with the huge-page tunable already set, so this
+// restart only runs when the CLI is started directly.
+// Then the helper starts, for the commands that evaluate graphs: its CPU wakes, and its malloc
+// arena is made, while the main thread runs the libraries' constructors (the first of which
+// cost ~4 ms after a Blender run: the main heap's first huge page, cold).
+void start_early(int argc, char** argv, char** envp) {
+  graph::align_heap_to_huge_pages();
+  graph::restart_with_huge_pages(argv, envp);
+  if (wants_early_workers(argc, argv))
+    early_helper() = start_helper(env_value(envp, "GROTTO_PIN_THREADS"));
+}
+__attribute__((section(".preinit_array"), used)) void (*const kStartEarly)(int, char**,
+                                                                           char**) = &start_early;
+
+// A constructor of the first priority: it runs after the shared libraries' own (TBB's among
+// them) and before this program's others, ~1 ms before main() reads the arguments (0.4 ms of
+// static constructors, 0.5 ms of parsing).
+__attribute__((constructor(101))) void say_libraries_ready() {
+  are_libraries_ready.store(true, std::memory_order_release);
+}
+
+// Joins the helper on every way out of main(): the one start_early began, or one
 // started by start() once the arguments are known.
 class EarlyWorkers {
  public:
   EarlyWorkers() : helper_(std::move(early_helper())) {}
   void start(bool is_wanted) {
-    if (is_wanted && !helper_.joinable()) helper_ = start_helper();
+    if (is_wanted && !helper_.joinable()) helper_ = start_helper(std::getenv("GROTTO_PIN_THREADS"));
   }
   ~EarlyWorkers() {
     if (helper_.joinable()) helper_.join();

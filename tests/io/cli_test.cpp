@@ -247,8 +247,8 @@ TEST(Cli, EmbreeIsLoadedOnlyWhenAKernelCastsRays) {
   std::filesystem::remove_all(dir);
 }
 
-// TBB's first arena and its worker start on a helper thread from the CLI's first constructor,
-// before main() (cli/main.cpp, start_early_workers), for the commands that evaluate graphs: an
+// TBB's first arena and its worker start on a helper thread from the CLI's .preinit_array,
+// before main() (cli/main.cpp, start_early), for the commands that evaluate graphs: an
 // eval held while it opens its graph already has TBB's worker beside the main thread. A command
 // that evaluates nothing starts no thread, nor does an eval told to use one thread.
 TEST(Cli, TbbStartsBeforeTheGraphIsReadOnlyForCommandsThatEvaluate) {
