@@ -223,8 +223,6 @@ int run_nodes(bool is_json) {
   return kExitOk;
 }
 
-}  // namespace
-
 // TBB starts its worker threads on first use, and on the development VM the first wake of a
 // thread on a core that has been idle takes milliseconds: an N = 8 looping cave run after a few
 // idle seconds took a median of 48 ms, against 40 ms just after another run. So a helper thread
@@ -389,6 +387,8 @@ class EarlyWorkers {
  private:
   cli::PlacedThread helper_;
 };
+
+}  // namespace
 
 int main(int argc, char** argv) {
   EarlyWorkers workers;
