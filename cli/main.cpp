@@ -239,7 +239,6 @@ int run_nodes(bool is_json) {
 // after a Blender run, 46.7 against 42.6 ms (slowest 47.7 and 43.7; docs/benchmarks.md).
 struct Placement {
   cli::PlacementMode mode = cli::PlacementMode::kAuto;
-  bool is_free_at_start = false;  // no other program was running when the helper was made
   std::vector<int> cpus;  // the process's, as it started
   int main_cpu = -1;
   pid_t main_thread = 0;
@@ -278,6 +277,9 @@ void start_tbb_workers() {
   const Placement& p = placement();
   // TBB counts the CPUs it may use from this thread's, which its creator narrowed to one.
   if (p.is_helper_narrowed) cli::set_thread_cpus(0, p.cpus);
+  // The first of two looks at the machine; a busy program shows at both, ~3 ms apart, a kernel
+  // thread's moment at one at most.
+  const bool is_wanted_at_start = cli::is_placement_wanted(p.mode);
   // Started from the .preinit_array, this thread makes its malloc arena (a fresh huge page)
   // while the main thread runs the libraries' constructors, then waits for them.
   std::free(std::malloc(1));
@@ -285,25 +287,21 @@ void start_tbb_workers() {
   static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
   arena.initialize();
   arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
-  // A busy program shows at both looks, ~3 ms apart; a kernel thread's moment at one at most.
-  const bool is_wanted = p.mode == cli::PlacementMode::kOn ||
-                         (p.mode == cli::PlacementMode::kAuto &&
-                          (p.is_free_at_start || cli::is_placement_wanted(p.mode)));
-  if (p.main_cpu >= 0 && is_wanted)
+  if (p.main_cpu >= 0 && (is_wanted_at_start || cli::is_placement_wanted(p.mode)))
     cli::place_one_per_cpu(p.main_thread, p.main_cpu,
                            cli::threads_except({p.main_thread, cli::current_thread_id()}), p.cpus);
 }
 
 // The helper, started on a CPU other than the calling (main) thread's unless placement is off:
-// left to the kernel, it would often wait behind the main thread (the first look at the machine
-// sees a kernel thread running in about a third of the starts, so it does not decide this).
+// left to the kernel, it would often wait behind the main thread. Whether the machine is free
+// does not decide this (a first look sees a kernel thread running in about a third of the
+// starts), and the helper takes the looks, off the main thread.
 cli::PlacedThread start_helper(const char* pin_threads) {
   Placement& p = placement();
   p.cpus = cli::allowed_cpus();
   p.main_cpu = cli::current_cpu();
   p.main_thread = cli::current_thread_id();
   p.mode = cli::placement_mode(pin_threads);
-  p.is_free_at_start = p.mode == cli::PlacementMode::kAuto && cli::is_placement_wanted(p.mode);
   const int other = cli::other_cpu(p.cpus, p.main_cpu);
   p.is_helper_narrowed = p.mode != cli::PlacementMode::kOff && p.main_cpu >= 0 && other >= 0;
   return cli::PlacedThread(start_tbb_workers,
