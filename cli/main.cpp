@@ -286,6 +286,14 @@ void start_tbb_workers() {
   wait_for_libraries();
   static tbb::task_arena arena;  // destroyed at exit, after main() has joined the helper
   arena.initialize();
+  // TBB's worker, idle until the evaluation's first parallel loop, faults in the main heap's
+  // second huge page. An N = 8 cave first writes it in the Boolean's whole-cave test, ~3 ms
+  // into the evaluation, and there the first write cost 3.3-3.7 ms when the host had taken the
+  // memory back (after a Blender run; ~0.15 ms otherwise). It helps when it finishes first: a
+  // write meanwhile clears a page of its own. After Blender, 8-10 alternated runs each, three
+  // rounds: the Boolean's median 17.1 -> 14.0, 16.4 -> 14.9 ms; the process 43.1 -> 40.9,
+  // 42.9 -> 42.2, 44.0 -> 42.3 ms (docs/benchmarks.md).
+  arena.enqueue([] { graph::prefault_heap(graph::kHugePageBytes, graph::kHugePageBytes); });
   arena.execute([] { tbb::parallel_for(0, 2, [](int) {}); });
   if (p.main_cpu >= 0 && (is_wanted_at_start || cli::is_placement_wanted(p.mode)))
     cli::place_one_per_cpu(p.main_thread, p.main_cpu,

@@ -1,10 +1,12 @@
 #include "graph/memory.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #if defined(__GLIBC__)
@@ -22,7 +24,10 @@ constexpr std::string_view kTunables = "GLIBC_TUNABLES=";
 // development VM (1650 page faults in an N = 8 looping cave; 540-950 with this pad). The pad is
 // address space, not memory: only the pages touched are backed.
 constexpr int kTopPad = 32 << 20;
-constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;  // x86-64's transparent huge page
+constexpr std::uintptr_t kHugePage = kHugePageBytes;
+
+// The main heap's start, once align_heap_to_huge_pages has run.
+std::atomic<char*> heap_start{nullptr};
 
 // What restart_with_huge_pages adds to GLIBC_TUNABLES (whose value is `set`): huge pages, and
 // the same pad as keep_freed_memory_for_reuse from the first allocation on (before main(); a
@@ -78,7 +83,27 @@ void align_heap_to_huge_pages() {
   if (current == reinterpret_cast<void*>(-1)) return;
   const auto at = reinterpret_cast<std::uintptr_t>(current);
   const std::uintptr_t aligned = (at + kHugePage - 1) & ~(kHugePage - 1);
-  if (aligned != at) ::sbrk(static_cast<std::intptr_t>(aligned - at));
+  if (aligned != at &&
+      ::sbrk(static_cast<std::intptr_t>(aligned - at)) == reinterpret_cast<void*>(-1))
+    return;
+  heap_start.store(reinterpret_cast<char*>(aligned), std::memory_order_release);
+#endif
+}
+
+bool prefault_heap(std::size_t offset, std::size_t length) {
+#if defined(__GLIBC__) && defined(MADV_POPULATE_WRITE)
+  char* const start = heap_start.load(std::memory_order_acquire);
+  if (!start || length == 0) return false;
+  // The break only grows here (M_TRIM_THRESHOLD, keep_freed_memory_for_reuse); were the heap
+  // trimmed meanwhile, madvise would refuse the unmapped part (ENOMEM).
+  const auto end = reinterpret_cast<std::uintptr_t>(::sbrk(0));
+  const auto first = reinterpret_cast<std::uintptr_t>(start) + offset;
+  if (end < first || end - first < length) return false;
+  return ::madvise(start + offset, length, MADV_POPULATE_WRITE) == 0;
+#else
+  (void)offset;
+  (void)length;
+  return false;
 #endif
 }
 

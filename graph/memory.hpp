@@ -1,6 +1,7 @@
 // Process-wide memory settings for programs that evaluate graphs (CLI, editor, benchmarks).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,22 @@ void restart_with_huge_pages(char** argv, char** envp);
 // The same with the process's `environ`, for a call from main().
 void restart_with_huge_pages(char** argv);
 
+// x86-64's transparent huge page, 2 MB.
+constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+
 // Moves the program break up to the next 2 MB boundary, so that the main heap, which glibc
 // grows from it, starts on a huge page. Call before the first malloc (a .preinit_array entry).
+// The boundary is remembered as the heap's start, for prefault_heap.
 void align_heap_to_huge_pages();
+
+// Faults in bytes [offset, offset + length) of the main heap, counted from the start
+// align_heap_to_huge_pages gave it, as writes would (MADV_POPULATE_WRITE): for memory an
+// evaluation is about to write, from a thread that would otherwise wait. The contents do not
+// change, so the heap's owner may be using it meanwhile. On this 2-core VM a huge page's first
+// write costs ~0.15 ms, or 3.3-3.7 ms when the host has taken its memory back (after another
+// large program's exit). Returns false, doing nothing, when align_heap_to_huge_pages has not run,
+// the heap does not reach that far, or the kernel refuses (before Linux 5.14).
+bool prefault_heap(std::size_t offset, std::size_t length);
 
 // The path of the running program's file (/proc/self/exe, resolved), or empty when it cannot be
 // read or the file is gone.

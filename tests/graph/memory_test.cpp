@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 using grotto::graph::huge_page_environment;
@@ -98,5 +99,42 @@ TEST(HugePageHeap, TheBreakMovesToA2MbBoundaryAndMallocGoesOnFromThere) {
     EXPECT_EQ(blocks[i][0], static_cast<char>(i));
     std::free(blocks[i]);
   }
+}
+#endif
+
+#if defined(__GLIBC__) && defined(MADV_POPULATE_WRITE)
+// What the CLI's TBB worker does for the evaluation ahead (cli/main.cpp): it faults in a stretch
+// of the heap before the main thread writes it, and the main thread may already be using it.
+TEST(HugePageHeap, PrefaultingFaultsInTheHeapWhereItReachesAndKeepsWhatIsThere) {
+  constexpr std::size_t kHuge = grotto::graph::kHugePageBytes;
+  constexpr std::size_t kBlock = 6 << 20;  // under the 32 MB mmap threshold: from the heap
+  grotto::graph::keep_freed_memory_for_reuse();
+  grotto::graph::align_heap_to_huge_pages();
+  char* const start = static_cast<char*>(::sbrk(0));
+  EXPECT_FALSE(grotto::graph::prefault_heap(std::size_t{1} << 40, 4096)) << "past the break";
+  // Blocks until one lies above the heap's start (earlier tests' freed memory comes first).
+  std::vector<char*> blocks;
+  while (blocks.size() < 100 && (blocks.empty() || blocks.back() < start))
+    blocks.push_back(static_cast<char*>(std::malloc(kBlock)));
+  ASSERT_GE(blocks.back(), start) << "100 blocks of 6 MB did not reach the new break";
+  char* const block = blocks.back();
+  const std::size_t offset = (static_cast<std::size_t>(block - start) + kHuge - 1) / kHuge * kHuge;
+  char* const stretch = start + offset;  // a 2 MB-aligned stretch inside the block
+  ASSERT_LE(stretch + kHuge, block + kBlock);
+  stretch[100] = 'g';  // in use while it is faulted in
+  const std::size_t pages = kHuge / static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  auto resident = [&] {
+    std::vector<unsigned char> in(pages);
+    EXPECT_EQ(::mincore(stretch, kHuge, in.data()), 0);
+    std::size_t n = 0;
+    for (unsigned char c : in) n += c & 1;
+    return n;
+  };
+  ASSERT_LT(resident(), pages) << "nothing left to fault in";
+  EXPECT_TRUE(grotto::graph::prefault_heap(offset, kHuge));
+  EXPECT_EQ(resident(), pages);
+  EXPECT_EQ(stretch[100], 'g');
+  EXPECT_EQ(stretch[kHuge - 1], 0) << "fresh memory reads as zeros";
+  for (char* b : blocks) std::free(b);
 }
 #endif
