@@ -121,7 +121,6 @@ TEST(HugePageHeap, PrefaultingFaultsInTheHeapWhereItReachesAndKeepsWhatIsThere) 
   const std::size_t offset = (static_cast<std::size_t>(block - start) + kHuge - 1) / kHuge * kHuge;
   char* const stretch = start + offset;  // a 2 MB-aligned stretch inside the block
   ASSERT_LE(stretch + kHuge, block + kBlock);
-  stretch[100] = 'g';  // in use while it is faulted in
   const std::size_t pages = kHuge / static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
   auto resident = [&] {
     std::vector<unsigned char> in(pages);
@@ -131,6 +130,7 @@ TEST(HugePageHeap, PrefaultingFaultsInTheHeapWhereItReachesAndKeepsWhatIsThere) 
     return n;
   };
   ASSERT_LT(resident(), pages) << "nothing left to fault in";
+  stretch[100] = 'g';  // in use while it is faulted in
   EXPECT_TRUE(grotto::graph::prefault_heap(offset, kHuge));
   EXPECT_EQ(resident(), pages);
   EXPECT_EQ(stretch[100], 'g');
