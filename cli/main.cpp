@@ -361,11 +361,7 @@ const char* env_value(char** envp, std::string_view name) {
 // arena is made, while the main thread runs the libraries' constructors (the first of which
 // cost ~4 ms after a Blender run: the main heap's first huge page, cold).
 void start_early(int argc, char** argv, char** envp) {
-  // The heap's first 64 KB stay 4 KB pages: what is allocated before the helper is created
-  // (its thread's TLS among it) fits there, so the first huge page's first write, ~3.3 ms when
-  // the host has taken the memory back, comes in the libraries' constructors, with the helper
-  // already started, instead of before its creation.
-  graph::align_heap_to_huge_pages(std::size_t{64} << 10);
+  graph::align_heap_to_huge_pages();
   graph::restart_with_huge_pages(argv, envp);
   if (wants_early_workers(argc, argv))
     early_helper() = start_helper(env_value(envp, "GROTTO_PIN_THREADS"));

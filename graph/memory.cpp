@@ -26,7 +26,7 @@ constexpr std::string_view kTunables = "GLIBC_TUNABLES=";
 constexpr int kTopPad = 32 << 20;
 constexpr std::uintptr_t kHugePage = kHugePageBytes;
 
-// The main heap's first huge page, once align_heap_to_huge_pages has run.
+// The main heap's start, once align_heap_to_huge_pages has run.
 std::atomic<char*> heap_start{nullptr};
 
 // What restart_with_huge_pages adds to GLIBC_TUNABLES (whose value is `set`): huge pages, and
@@ -77,19 +77,16 @@ std::vector<std::string> huge_page_environment(const char* const* envp) {
   return env;
 }
 
-void align_heap_to_huge_pages(std::size_t small_head) {
+void align_heap_to_huge_pages() {
 #if defined(__GLIBC__)
   void* const current = ::sbrk(0);
-  if (current == reinterpret_cast<void*>(-1) || small_head >= kHugePage) return;
+  if (current == reinterpret_cast<void*>(-1)) return;
   const auto at = reinterpret_cast<std::uintptr_t>(current);
-  const std::uintptr_t boundary = (at + small_head + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t target = boundary - small_head;
-  if (target != at &&
-      ::sbrk(static_cast<std::intptr_t>(target - at)) == reinterpret_cast<void*>(-1))
+  const std::uintptr_t aligned = (at + kHugePage - 1) & ~(kHugePage - 1);
+  if (aligned != at &&
+      ::sbrk(static_cast<std::intptr_t>(aligned - at)) == reinterpret_cast<void*>(-1))
     return;
-  heap_start.store(reinterpret_cast<char*>(boundary), std::memory_order_release);
-#else
-  (void)small_head;
+  heap_start.store(reinterpret_cast<char*>(aligned), std::memory_order_release);
 #endif
 }
 

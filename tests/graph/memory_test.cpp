@@ -81,21 +81,13 @@ TEST(KeptMemory, TheHeapGrowsAtLeast32MbAtATime) {
 #if defined(__GLIBC__)
 // Only the 2 MB-aligned pages inside the heap can be huge pages; a heap starting anywhere else
 // leaves up to 2 MB of 4 KB pages at its start (350 of an N = 8 cave's page faults).
-TEST(HugePageHeap, TheBreakMovesToA2MbBoundaryOrASmallHeadBelowOneAndMallocGoesOnFromThere) {
+TEST(HugePageHeap, TheBreakMovesToA2MbBoundaryAndMallocGoesOnFromThere) {
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   grotto::graph::align_heap_to_huge_pages();
   const auto at = reinterpret_cast<std::uintptr_t>(::sbrk(0));
   EXPECT_EQ(at % kHuge, 0u);
   grotto::graph::align_heap_to_huge_pages();  // already aligned: nothing moves
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(::sbrk(0)), at);
-  // With 64 KB of 4 KB pages first: the break goes to 64 KB below the next boundary.
-  constexpr std::uintptr_t kHead = 64 << 10;
-  grotto::graph::align_heap_to_huge_pages(kHead);
-  const auto headed = reinterpret_cast<std::uintptr_t>(::sbrk(0));
-  EXPECT_EQ((headed + kHead) % kHuge, 0u);
-  EXPECT_EQ(headed + kHead, at + kHuge);
-  grotto::graph::align_heap_to_huge_pages(kHead);  // there already: nothing moves
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(::sbrk(0)), headed);
   // malloc, whose heap now ends below the break, grows on from the new break.
   std::vector<char*> blocks;
   for (int i = 0; i < 64; ++i) {
